@@ -4,14 +4,20 @@
 get_filename_component(MLW_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
 set(MLW_ICT_DIR "${MLW_SHARED_DIR}/data/ict-facekit" CACHE PATH "ICT-FaceKit checkout (optional)")
 
+# What the tools share (flags, scan loading, fit outputs), compiled once.
+file(GLOB app_support_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp")
+add_library(mlw_app_support STATIC ${app_support_sources})
+target_include_directories(mlw_app_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/support")
+target_link_libraries(mlw_app_support PUBLIC pcl_mlwave CLI11::CLI11)
+target_compile_definitions(mlw_app_support PUBLIC
+  MLW_DEFAULT_ICT_DIR="${MLW_ICT_DIR}"
+  MLW_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}"
+  MLW_DEFAULT_LAUNCH_CONFIG_DIR="${PROJECT_SOURCE_DIR}/launch_configs")
+
 function(mlw_add_app name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE pcl_mlwave CLI11::CLI11 yaml-cpp)
+  target_link_libraries(${name} PRIVATE mlw_app_support pcl_mlwave CLI11::CLI11 yaml-cpp)
   target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-  target_compile_definitions(${name} PRIVATE
-    MLW_DEFAULT_ICT_DIR="${MLW_ICT_DIR}"
-    MLW_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}"
-    MLW_DEFAULT_LAUNCH_CONFIG_DIR="${PROJECT_SOURCE_DIR}/launch_configs")
   install(TARGETS ${name} RUNTIME DESTINATION bin)
 endfunction()
 

@@ -12,8 +12,10 @@ namespace mlwave {
 class BiLaplacianSmoothingResidual : public fitting_detail::ProjectedSynthesisCost
 {
 public:
-  /** \brief The term of a stencil point (a SynthesisedPoint of biLaplacianStencil ()). */
-  BiLaplacianSmoothingResidual (SynthesisedPoint stencil, double weight);
+  /** \brief The term of a stencil point (a SynthesisedPoint of biLaplacianStencil ()); \a fixed_part is the
+    * share of U^2 x of coefficients held out of the problem (r = sqrt (w) (x + fixed_part)). */
+  BiLaplacianSmoothingResidual (SynthesisedPoint stencil, double weight,
+                                const Eigen::Vector3d& fixed_part = Eigen::Vector3d::Zero ());
 
   /** \brief The term at grid vertex \a g, or nullptr where the reference skips it (masked or border
     * vertices in the stencil) or where every coefficient cancels. */

@@ -75,10 +75,11 @@ PointToPointResidual::PointToPointResidual (SynthesisedPoint vertex, const Simil
                           std::sqrt (weight) * (similarity.translation - target))
 {}
 
-BiLaplacianSmoothingResidual::BiLaplacianSmoothingResidual (SynthesisedPoint stencil, double weight)
+BiLaplacianSmoothingResidual::BiLaplacianSmoothingResidual (SynthesisedPoint stencil, double weight,
+                                                            const Eigen::Vector3d& fixed_part)
 : ProjectedSynthesisCost (std::move (stencil),
                           fitting_detail::checkedSqrtWeight (weight, "bi-Laplacian residual") * Eigen::Matrix3d::Identity (),
-                          Eigen::Vector3d::Zero ())
+                          std::sqrt (weight) * fixed_part)
 {}
 
 std::unique_ptr<BiLaplacianSmoothingResidual>

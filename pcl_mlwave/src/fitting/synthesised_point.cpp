@@ -62,10 +62,55 @@ SynthesisedPoint::parameterBlocks (Eigen::MatrixXd& identity, Eigen::MatrixXd& e
   return blocks;
 }
 
+namespace {
+
+/** evaluate () for compile-time ranks and residual rows: the fitting hot path (m2 = m3 = 3 in every model
+  * the paper trains), free of heap temporaries. */
+template <int M2, int M3, int Rows> Eigen::Vector3d
+evaluateFixed (const std::vector<double>& alphas, const Eigen::Matrix3Xd& means, const Eigen::MatrixXd& cores,
+               double const* const* parameters, const Eigen::Matrix<double, Eigen::Dynamic, 3>& projection_dynamic,
+               double** jacobians)
+{
+  using Core = Eigen::Matrix<double, 3, M2 * M3>;
+  const Eigen::Matrix<double, Rows, 3> projection = projection_dynamic;
+  Eigen::Vector3d x = Eigen::Vector3d::Zero ();
+  for (std::size_t k = 0; k < alphas.size (); ++k) {
+    const Eigen::Map<const Eigen::Matrix<double, M2, 1>> w2 (parameters[2 * k]);
+    const Eigen::Map<const Eigen::Matrix<double, M3, 1>> w3 (parameters[2 * k + 1]);
+    const Eigen::Map<const Core> core (cores.col (static_cast<Eigen::Index> (k)).data ());
+    Eigen::Matrix<double, 3, M2> j2;
+    for (int a = 0; a < M2; ++a)
+      j2.col (a).noalias () = core.template middleCols<M3> (a * M3) * w3;
+    const double alpha = alphas[k];
+    x += alpha * (means.col (static_cast<Eigen::Index> (k)) + j2 * w2);
+    if (!jacobians)
+      continue;
+    if (jacobians[2 * k])
+      Eigen::Map<Eigen::Matrix<double, Rows, M2, Eigen::RowMajor>> (jacobians[2 * k]).noalias () =
+        alpha * (projection * j2);
+    if (jacobians[2 * k + 1]) {
+      Eigen::Matrix<double, 3, M3> j3 = w2[0] * core.template middleCols<M3> (0);
+      for (int a = 1; a < M2; ++a)
+        j3.noalias () += w2[a] * core.template middleCols<M3> (a * M3);
+      Eigen::Map<Eigen::Matrix<double, Rows, M3, Eigen::RowMajor>> (jacobians[2 * k + 1]).noalias () =
+        alpha * (projection * j3);
+    }
+  }
+  return x;
+}
+
+} // namespace
+
 Eigen::Vector3d
 SynthesisedPoint::evaluate (double const* const* parameters, const Eigen::Matrix<double, Eigen::Dynamic, 3>& projection,
                             double** jacobians) const
 {
+  if (m2_ == 3 && m3_ == 3 && (projection.rows () == 1 || projection.rows () == 3 || !jacobians)) {
+    if (projection.rows () == 1)
+      return evaluateFixed<3, 3, 1> (weights_, means_, cores_, parameters, projection, jacobians);
+    return evaluateFixed<3, 3, 3> (weights_, means_, cores_, parameters,
+                                   jacobians ? projection : Eigen::Matrix<double, Eigen::Dynamic, 3>::Zero (3, 3), jacobians);
+  }
   using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   const Eigen::Index rows = projection.rows ();
   Eigen::Vector3d x = Eigen::Vector3d::Zero ();

@@ -1,3 +1,4 @@
+#include "../parallel_for.h"
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/local_wavelet_pca.h>
 #include <pcl/mlwave/multilinear_wavelet_model.h>
@@ -16,23 +17,6 @@ namespace {
 
 /** Orthonormality of decoded components is checked to this tolerance (float32 files round them). */
 constexpr double kOrthonormalityTolerance = 1e-4;
-
-/** Runs work (c) for c in [0, n) on \a threads threads. */
-template <typename Work> void
-parallelFor (int n, unsigned threads, const Work& work)
-{
-  std::atomic<int> next (0);
-  const auto run = [&] {
-    for (int c = next++; c < n; c = next++)
-      work (c);
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t)
-    pool.emplace_back (run);
-  run ();
-  for (std::thread& thread : pool)
-    thread.join ();
-}
 
 } // namespace
 
@@ -217,7 +201,7 @@ LocalWaveletPcaTrainer::train (const Eigen::Ref<const Eigen::MatrixXd>& grid_sha
     pca.stddev.resize (3, n);
   }
   const unsigned threads = options.threads > 0 ? options.threads : std::max (1u, std::thread::hardware_concurrency ());
-  parallelFor (n, threads, [&] (int c) {
+  detail::parallelFor (n, threads, [&] (int c) {
     Eigen::Matrix3Xd sample (3, identities);
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
     for (int e = 0; e < expressions; ++e) {

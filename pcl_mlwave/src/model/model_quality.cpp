@@ -1,3 +1,4 @@
+#include "../parallel_for.h"
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/io/global_multilinear_model_io.h>
 #include <pcl/mlwave/io/local_wavelet_pca_io.h>
@@ -30,23 +31,6 @@ double
 secondsSince (Clock::time_point start)
 {
   return std::chrono::duration<double> (Clock::now () - start).count ();
-}
-
-/** Runs work (k) for k in [0, count) on \a threads threads, dealing items one at a time. */
-template <typename Work> void
-parallelFor (Eigen::Index count, unsigned threads, const Work& work)
-{
-  std::atomic<Eigen::Index> next (0);
-  const auto run = [&] {
-    for (Eigen::Index k = next++; k < count; k = next++)
-      work (k);
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < std::min<Eigen::Index> (threads, std::max<Eigen::Index> (count, 1)); ++t)
-    pool.emplace_back (run);
-  run ();
-  for (std::thread& thread : pool)
-    thread.join ();
 }
 
 /** Shape s of the trainer layout as 3 x vertices. */
@@ -287,7 +271,7 @@ struct Evaluation
   {
     const int count = options.specificity_samples;
     std::vector<double> distances (static_cast<std::size_t> (std::max (count, 0)));
-    parallelFor (count, threads, [&] (Eigen::Index s) {
+    detail::parallelFor (count, threads, [&] (Eigen::Index s) {
       SeededRandom random = SeededRandom::stream (options.seed + stream, static_cast<std::uint64_t> (s));
       const Eigen::Matrix3Xd face = sample (static_cast<int> (s), random);
       distances[static_cast<std::size_t> (s)] = nearestShapeDistance (face, shapes, face_template->mask ());
@@ -348,7 +332,7 @@ Evaluation::multilinearWavelet () const
     const auto& k = model.getCoefficients ();
     const Eigen::MatrixXd held_coefficients = analyseShapes (model.getWavelet (), model.gridToHierarchy (), heldOut ());
     Eigen::MatrixXd shape_fit (n, 3 * expressions), identity_fit (n, 3 * expressions), box_fit (n, 3 * expressions);
-    parallelFor (n, threads, [&] (Eigen::Index ci) {
+    detail::parallelFor (n, threads, [&] (Eigen::Index ci) {
       const int c = static_cast<int> (ci);
       const Eigen::Map<const Eigen::Matrix3Xd> core (k.core.col (c).data (), 3, m2 * m3);
       const Eigen::MatrixXd gram = core.transpose () * core;
@@ -458,7 +442,7 @@ Evaluation::globalMultilinear () const
     Eigen::MatrixXd products (static_cast<Eigen::Index> (r2) * r3, 3 * expressions);
     std::vector<Eigen::MatrixXd> h2s (static_cast<std::size_t> (expressions));
     std::vector<Eigen::VectorXd> g2s (static_cast<std::size_t> (expressions));
-    parallelFor (expressions, threads, [&] (Eigen::Index e) {
+    detail::parallelFor (expressions, threads, [&] (Eigen::Index e) {
       AlsOptions free_als, box_als;
       free_als.iterations = box_als.iterations = options.als_iterations;
       box_als.identity_bounds = &bounds2;

@@ -8,7 +8,7 @@
 namespace pcl {
 namespace mlwave {
 
-/** \brief A YAML launch configuration (launch_configs/*.yaml): typed look-ups of dotted keys ("fit.rho_s"),
+/** \brief A YAML launch configuration (the files under launch_configs/): typed look-ups of dotted keys ("fit.rho_s"),
   * with errors that name the file, the line and the key. Command-line flags override what it says.
   * Unknown keys are reported by unusedKeys() so that a misspelt parameter is not silently ignored. */
 class LaunchConfig

@@ -1,0 +1,73 @@
+// mlw_fit: fits the multilinear wavelet model to one scan (paper section 5) and writes the fitted mesh, the
+// weights, the similarity, per-vertex distances and a report.
+#include "app_support.h"
+#include "fit_support.h"
+
+#include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
+#include <pcl/mlwave/io/fit_result_io.h>
+#include <pcl/mlwave/io/mesh_io.h>
+#include <pcl/mlwave/io/model_io.h>
+#include <pcl/mlwave/launch_config.h>
+
+#include <filesystem>
+#include <iostream>
+
+using namespace pcl::mlwave;
+
+int
+main (int argc, char** argv)
+{
+  CLI::App app {"mlw_fit: fit the multilinear wavelet face model to a scan", "mlw_fit"};
+  app.footer (std::string ("Outputs beside MESH (BASE = MESH without its extension): BASE.weights.txt, "
+                           "BASE.transform.txt, BASE.distances.csv, BASE.landmarks.txt, BASE.report.yaml.\n") +
+              mlw_app::kExitCodeHelp);
+  mlw_app::ScanFlags scan_flags;
+  mlw_app::addScanFlags (app, scan_flags);
+  std::string output, model_path = mlw_app::dataFile ("models/default.mlw.gz"), config_path, frame = "scan";
+  mlw_app::FitFlags fit_flags;
+  bool quiet = false;
+  app.add_option ("--output,-o", output, "fitted mesh (.obj, .ply, .off, .wrl; masked grid faces left out)")->required ();
+  app.add_option ("--model,-m", model_path, "model file (.mlw[.gz])")->capture_default_str ();
+  app.add_option ("--config,-c", config_path,
+                  "launch config (default launch_configs/fit_static.yaml; fit_smooth.yaml smooths with rho_S = 100)");
+  app.add_option ("--frame", frame, "coordinates of the output mesh: scan (default) or model")
+    ->check (CLI::IsMember ({"scan", "model"}));
+  mlw_app::addFitFlags (app, fit_flags);
+  app.add_flag ("--quiet,-q", quiet, "print warnings and errors only");
+  CLI11_PARSE (app, argc, argv);
+
+  return mlw_app::run ("mlw_fit", [&] {
+    const auto model = std::make_shared<const MultilinearWaveletModel> (loadModel (model_path));
+    const std::string config_file = config_path.empty () ? mlw_app::dataFile ("launch_configs/fit_static.yaml") : config_path;
+    const FittingOptions options = mlw_app::applyFitFlags (loadFittingOptions (LaunchConfig::load (config_file)), fit_flags);
+    MultilinearWaveletFitter fitter (model);
+    fitter.setOptions (options);
+
+    mlw_app::ScanInput input = mlw_app::loadScanInput (scan_flags, fitter);
+    for (const std::string& warning : input.warnings)
+      std::cerr << "mlw_fit: warning: " << warning << "\n";
+    const FittingTarget target = FittingTarget::fromMesh (input.scan);
+    if (!quiet)
+      std::cout << "mlw_fit: " << scan_flags.scan << ": " << target.size () << " points, " << input.landmarks.size ()
+                << " landmarks; " << toString (options.solver) << " solver, rho_S = " << options.smoothing_weight << "\n";
+    const FitResult result = fitter.fit (target, input.landmarks);
+    for (const std::string& warning : result.report.warnings)
+      std::cerr << "mlw_fit: warning: " << warning << "\n";
+
+    const Eigen::Matrix3Xd& vertices = frame == "model" ? result.model_shape : result.fitted_vertices;
+    Mesh mesh = model->getFaceTemplate ().mesh (vertices);
+    mesh.unit = LengthUnit::Millimetre;
+    const std::string base = mlw_app::outputBase (output);
+    // Sidecars first and the mesh last: a mesh on disk means the whole fit was written.
+    saveFitWeights (base + ".weights.txt", {result.identity_weights, result.expression_weights});
+    saveSimilarity (base + ".transform.txt", result.similarity);
+    mlw_app::saveVertexDistances (base + ".distances.csv", result, model->getFaceTemplate ().grid ().cols);
+    LandmarkSet fitted_landmarks = fitter.modelLandmarks (vertices, input.landmarks);
+    saveLandmarks (base + ".landmarks.txt", fitted_landmarks);
+    mlw_app::saveFitReport (base + ".report.yaml", scan_flags, model_path, config_file, options, result);
+    saveMesh (output, mesh);
+    if (!quiet)
+      mlw_app::printFitSummary (std::cout, output, result);
+    return mlw_app::kOk;
+  });
+}

@@ -1,0 +1,222 @@
+#include "fit_support.h"
+#include "app_support.h"
+
+#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
+#include <pcl/mlwave/fitting/unit_check.h>
+#include <pcl/mlwave/io/file_bytes.h>
+#include <pcl/mlwave/io/mesh_io.h>
+#include <pcl/mlwave/landmark_mapping.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+
+using namespace pcl::mlwave;
+
+namespace mlw_app {
+
+void
+addScanFlags (CLI::App& app, ScanFlags& flags)
+{
+  app.add_option ("--scan,-s", flags.scan, "scan: .bnt .wrl .obj .ply .off .stl .pcd (also .gz)")->required ();
+  app.add_option ("--landmarks,-l", flags.landmarks, "landmarks: Bosphorus .lm3, BU .bnd, or text 'name x y z'")->required ();
+  app.add_option ("--landmark-mapping", flags.landmark_mapping,
+                  "landmark name table (default: launch_configs/landmarks/bosphorus.yaml for .lm3, bu3dfe_bnd.yaml "
+                  "for .bnd; 'none': the file uses template names)");
+  app.add_option ("--unit", flags.unit, "unit of scan and landmarks: mm (default), cm, m, or auto")
+    ->check (CLI::IsMember ({"mm", "cm", "m", "auto"}));
+}
+
+namespace {
+
+bool
+hasExtension (const std::string& path, const std::string& extension)
+{
+  return formatExtension (path) == extension;
+}
+
+} // namespace
+
+std::string
+defaultLandmarkMapping (const std::string& landmark_path)
+{
+  if (hasExtension (landmark_path, ".lm3"))
+    return dataFile ("launch_configs/landmarks/bosphorus.yaml");
+  if (hasExtension (landmark_path, ".bnd"))
+    return dataFile ("launch_configs/landmarks/bu3dfe_bnd.yaml");
+  return "none";
+}
+
+LandmarkSet
+mapLandmarks (const LandmarkSet& landmarks, const std::string& landmark_path, const std::string& mapping)
+{
+  const std::string table = mapping.empty () ? defaultLandmarkMapping (landmark_path) : mapping;
+  if (table == "none")
+    return landmarks;
+  return loadLandmarkMapping (table).apply (landmarks);
+}
+
+ScanInput
+loadScanInput (const ScanFlags& flags, const MultilinearWaveletFitter& fitter)
+{
+  ScanInput input;
+  const LengthUnit given = flags.unit == "auto" ? LengthUnit::Millimetre : parseLengthUnit (flags.unit);
+  input.scan = loadMesh (flags.scan, given);
+  if (input.scan.vertices.cols () == 0)
+    throw InvalidInputError (flags.scan + ": the scan has no points");
+  const LandmarkSet raw = loadLandmarks (flags.landmarks, given);
+  input.landmarks = mapLandmarks (raw, flags.landmarks, flags.landmark_mapping);
+  if (input.landmarks.empty ())
+    throw InvalidInputError (flags.landmarks + ": none of its " + std::to_string (raw.size ()) +
+                             " landmarks maps to a template landmark (wrong --landmark-mapping?)");
+  input.scan.convertTo (LengthUnit::Millimetre);
+  input.landmarks.convertTo (LengthUnit::Millimetre);
+
+  const LandmarkSet model_landmarks =
+    fitter.modelLandmarks (fitter.getModel ().meanShape (), input.landmarks);
+  const UnitCheck check = checkLandmarkUnits (model_landmarks, input.landmarks);
+  if (check.likely_unit) {
+    std::ostringstream message;
+    message << flags.landmarks << ": the landmarks spread " << std::setprecision (3) << check.spread_ratio
+            << " times as far as the model's: the data look like " << toString (*check.likely_unit) << ", not "
+            << toString (given);
+    if (flags.unit == "auto") {
+      const double factor = millimetresPer (*check.likely_unit);
+      input.scan.vertices *= factor;
+      LandmarkSet scaled;
+      for (const Landmark& landmark : input.landmarks)
+        scaled.add (landmark.name, landmark.position * factor, landmark.vertex_index);
+      input.landmarks = scaled;
+      message << "; converted (--unit auto)";
+    }
+    else
+      message << "; pass --unit " << toString (*check.likely_unit) << " or --unit auto";
+    input.warnings.push_back (message.str ());
+  }
+  return input;
+}
+
+void
+addFitFlags (CLI::App& app, FitFlags& flags)
+{
+  app.add_option ("--solver", flags.solver, "level (one Ceres problem per level) or paper (each coefficient alone)")
+    ->check (CLI::IsMember ({"level", "paper"}));
+  app.add_option ("--smoothing", flags.smoothing_weight, "rho_S of the surface stage (overrides the config)");
+  app.add_option ("--max-distance", flags.max_distance, "tau, mm: farther nearest neighbours are ignored");
+  app.add_option ("--threads", flags.threads, "worker threads (0: all cores)");
+}
+
+FittingOptions
+applyFitFlags (FittingOptions options, const FitFlags& flags)
+{
+  if (!flags.solver.empty ())
+    options.solver = parseFittingSolver (flags.solver);
+  if (flags.smoothing_weight)
+    options.smoothing_weight = *flags.smoothing_weight;
+  if (flags.max_distance)
+    options.max_correspondence_distance = *flags.max_distance;
+  if (flags.threads)
+    options.threads = *flags.threads;
+  options.validate ();
+  return options;
+}
+
+std::string
+outputBase (const std::string& path)
+{
+  std::string base = path;
+  if (base.size () > 3 && base.compare (base.size () - 3, 3, ".gz") == 0)
+    base.resize (base.size () - 3);
+  const std::filesystem::path p (base);
+  return p.has_extension () ? (p.parent_path () / p.stem ()).string () : base;
+}
+
+void
+saveVertexDistances (const std::string& path, const FitResult& result, int grid_columns)
+{
+  std::ostringstream out;
+  out << "vertex,row,col,distance_mm,correspondence\n" << std::setprecision (9);
+  for (Eigen::Index g = 0; g < result.vertex_distances.size (); ++g) {
+    out << g << ',' << g / grid_columns << ',' << g % grid_columns << ',';
+    if (std::isfinite (result.vertex_distances[g]))
+      out << result.vertex_distances[g];
+    out << ',' << int (result.vertex_has_correspondence[static_cast<std::size_t> (g)]) << '\n';
+  }
+  writeFileAtomically (path, out.str ());
+}
+
+DistanceSummary
+summariseDistances (const FitResult& result)
+{
+  std::vector<double> used;
+  for (Eigen::Index g = 0; g < result.vertex_distances.size (); ++g)
+    if (result.vertex_has_correspondence[static_cast<std::size_t> (g)])
+      used.push_back (result.vertex_distances[g]);
+  DistanceSummary summary;
+  summary.count = static_cast<int> (used.size ());
+  if (used.empty ())
+    return summary;
+  std::sort (used.begin (), used.end ());
+  summary.median = used[used.size () / 2];
+  double sum = 0.0;
+  int below = 0;
+  for (double d : used) {
+    sum += d;
+    below += d < 1.0 ? 1 : 0;
+  }
+  summary.mean = sum / static_cast<double> (used.size ());
+  summary.below_1mm = static_cast<double> (below) / static_cast<double> (used.size ());
+  return summary;
+}
+
+void
+saveFitReport (const std::string& path, const ScanFlags& scan, const std::string& model, const std::string& config,
+               const FittingOptions& options, const FitResult& result)
+{
+  const DistanceSummary distances = summariseDistances (result);
+  const FitReport& report = result.report;
+  std::ostringstream out;
+  out << std::setprecision (9);
+  out << "# mlw_fit report\n"
+      << "scan: \"" << scan.scan << "\"\nlandmarks: \"" << scan.landmarks << "\"\nmodel: \"" << model
+      << "\"\nconfig: \"" << config << "\"\n"
+      << "solver: " << toString (options.solver) << "\nsmoothing_weight: " << options.smoothing_weight
+      << "\nmax_correspondence_distance: " << options.max_correspondence_distance << "\n"
+      << "landmarks_used: " << report.landmarks_used << "\n"
+      << "mirrored_landmarks_corrected: " << (report.mirrored_landmarks_corrected ? "true" : "false") << "\n"
+      << "similarity:\n  scale: " << result.similarity.scale << "\n  landmark_rms_mm: " << report.similarity_landmark_rms
+      << "\n"
+      << "distance_to_data:\n  vertices: " << distances.count << "\n  median_mm: " << distances.median
+      << "\n  mean_mm: " << distances.mean << "\n  below_1mm: " << distances.below_1mm << "\n"
+      << "converged: " << (report.converged () ? "true" : "false") << "\n"
+      << "seconds:\n  total: " << report.total_seconds << "\n  nearest_neighbours: " << report.correspondence_seconds
+      << "\n  solve: " << report.solve_seconds << "\n"
+      << "warnings:" << (report.warnings.empty () ? " []\n" : "\n");
+  for (const std::string& warning : report.warnings)
+    out << "  - \"" << warning << "\"\n";
+  out << "passes:\n";
+  for (const FitPassReport& pass : report.passes)
+    out << "  - {stage: " << (pass.stage == FittingStage::Initialisation ? "initialisation" : "surface")
+        << ", level: " << pass.level << ", pass: " << pass.pass << ", coefficients: " << pass.free_coefficients
+        << ", surface_terms: " << pass.surface_terms << ", initial_cost: " << pass.initial_cost
+        << ", final_cost: " << pass.final_cost << ", iterations: " << pass.iterations
+        << ", converged: " << (pass.converged ? "true" : "false") << ", landmark_rms_mm: " << pass.landmark_rms
+        << ", seconds: " << pass.seconds << "}\n";
+  writeFileAtomically (path, out.str ());
+}
+
+void
+printFitSummary (std::ostream& out, const std::string& output, const FitResult& result)
+{
+  const DistanceSummary distances = summariseDistances (result);
+  out << "mlw_fit: wrote " << output << " in " << std::fixed << std::setprecision (2) << result.report.total_seconds
+      << " s; similarity scale " << std::setprecision (4) << result.similarity.scale << ", landmark RMS "
+      << std::setprecision (2) << result.report.similarity_landmark_rms << " mm; distance to data: median "
+      << distances.median << " mm, " << std::setprecision (1) << 100.0 * distances.below_1mm << " % under 1 mm ("
+      << distances.count << " vertices)\n";
+}
+
+} // namespace mlw_app

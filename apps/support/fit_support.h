@@ -1,0 +1,104 @@
+#pragma once
+// What mlw_fit, mlw_track and mlw_eval share: scan + landmark loading (mapping tables, units), fitting
+// flags on top of a launch config, and the fit's side outputs.
+
+#include <pcl/mlwave/fitting/fit_result.h>
+#include <pcl/mlwave/fitting/fitting_options.h>
+#include <pcl/mlwave/landmark_set.h>
+#include <pcl/mlwave/mesh.h>
+
+#include <CLI/CLI.hpp>
+
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace pcl {
+namespace mlwave {
+class MultilinearWaveletFitter;
+}
+} // namespace pcl
+
+namespace mlw_app {
+
+/** The scan and its landmarks as given on the command line. */
+struct ScanFlags
+{
+  std::string scan;
+  std::string landmarks;
+  /** A mapping table, "none" (names are template names), or empty: chosen by the landmark format. */
+  std::string landmark_mapping;
+  /** mm, cm, m, or auto (mm unless the landmark spread says otherwise). */
+  std::string unit = "mm";
+};
+
+void
+addScanFlags (CLI::App& app, ScanFlags& flags);
+
+/** The mapping table for a landmark file: Bosphorus .lm3 and BU .bnd have one shipped; other formats are
+  * read as template names. */
+std::string
+defaultLandmarkMapping (const std::string& landmark_path);
+
+/** A scan in mm with its landmarks under template names. */
+struct ScanInput
+{
+  pcl::mlwave::Mesh scan;
+  pcl::mlwave::LandmarkSet landmarks;
+  std::vector<std::string> warnings;
+};
+
+/** Loads the scan and landmarks, maps landmark names, checks the unit against the model's landmarks. Throws
+  * InvalidInputError for an empty scan or no usable landmark (naming the files). */
+ScanInput
+loadScanInput (const ScanFlags& flags, const pcl::mlwave::MultilinearWaveletFitter& fitter);
+
+/** \a landmarks under template names through \a mapping (as ScanFlags::landmark_mapping). */
+pcl::mlwave::LandmarkSet
+mapLandmarks (const pcl::mlwave::LandmarkSet& landmarks, const std::string& landmark_path, const std::string& mapping);
+
+/** Command-line overrides of the launch config's fit section. */
+struct FitFlags
+{
+  std::string solver;
+  std::optional<double> smoothing_weight;
+  std::optional<double> max_distance;
+  std::optional<unsigned> threads;
+};
+
+void
+addFitFlags (CLI::App& app, FitFlags& flags);
+
+pcl::mlwave::FittingOptions
+applyFitFlags (pcl::mlwave::FittingOptions options, const FitFlags& flags);
+
+/** \a path without its extension (and a trailing ".gz"). */
+std::string
+outputBase (const std::string& path);
+
+/** CSV "vertex,row,col,distance_mm,correspondence" for every grid vertex (empty distance where masked). */
+void
+saveVertexDistances (const std::string& path, const pcl::mlwave::FitResult& result, int grid_columns);
+
+/** The fit report as YAML: inputs, options, similarity, distance statistics, per-pass convergence, timing. */
+void
+saveFitReport (const std::string& path, const ScanFlags& scan, const std::string& model, const std::string& config,
+               const pcl::mlwave::FittingOptions& options, const pcl::mlwave::FitResult& result);
+
+/** Median and fraction under 1 mm of the distances of vertices with a correspondence. */
+struct DistanceSummary
+{
+  double median = 0.0;
+  double mean = 0.0;
+  double below_1mm = 0.0;  ///< fraction in [0, 1]
+  int count = 0;
+};
+
+DistanceSummary
+summariseDistances (const pcl::mlwave::FitResult& result);
+
+void
+printFitSummary (std::ostream& out, const std::string& output, const pcl::mlwave::FitResult& result);
+
+} // namespace mlw_app

@@ -1,0 +1,25 @@
+# mlw_fit / mlw_eval parameters: the paper's fit without smoothing (rho_S = 0), section 5.
+#   build/apps/mlw_fit --scan data/sample/bs000_E_HAPPY_0.bnt.gz --landmarks data/sample/bs000_E_HAPPY_0.lm3 \
+#     --output fit.obj --config launch_configs/fit_static.yaml
+# Defaults are the reference implementation's schedule (FACTS.md section 1).
+fit:
+  solver: level                   # level: one Ceres problem per level; paper: each coefficient on its own
+  # Initialisation: landmarks + prior + smoothing on levels 0..2, similarity re-solved before every pass.
+  landmark_last_level: 2
+  landmark_passes: 4
+  landmark_smoothing_weight: 1000
+  landmark_box_half_width: 1.0    # lambda, in training standard deviations (paper: 1)
+  # Surface fitting: similarity fixed, nearest neighbours recomputed every pass; level j gets 6 - j passes.
+  surface_passes: [6, 5, 4, 3, 2, 1]
+  smoothing_weight: 0             # rho_S
+  surface_box_half_width: 0.5     # lambda (paper: 0.5), widened to hold the initialisation's values
+  max_correspondence_distance: 10 # tau, mm
+  max_normal_angle_deg: 180       # 180: no normal test (the reference MLW fitter has none)
+  vertex_sampling_levels: 2       # level-l problems use the vertices of level l+2 (-1: all, the reference)
+  landmark_weight: 1.0            # rho_L
+  max_solver_iterations: 10      # Levenberg-Marquardt iterations per solve
+  max_linear_solver_iterations: 20  # conjugate-gradient steps per iteration (level problems)
+  threads: 0                      # all cores
+  min_landmarks: 4
+  max_landmark_surface_distance: 15   # mm; a landmark farther from every scan point is an error
+  correct_mirrored_landmarks: true

@@ -1,0 +1,74 @@
+#pragma once
+
+#include <pcl/mlwave/fitting/similarity_estimation.h>
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace pcl {
+namespace mlwave {
+
+/** \brief The fitting stage a pass belongs to. */
+enum class FittingStage
+{
+  Initialisation,  ///< landmarks, prior, smoothing; similarity re-solved
+  Surface          ///< all terms; similarity fixed
+};
+
+/** \brief What one pass (one Ceres problem, or one sweep of per-coefficient problems) did. */
+struct FitPassReport
+{
+  FittingStage stage = FittingStage::Initialisation;
+  int level = 0;
+  int pass = 0;
+  int free_coefficients = 0;     ///< coefficients optimised in the pass
+  int surface_terms = 0;         ///< vertices with a correspondence within tau
+  int landmark_terms = 0;
+  double initial_cost = 0.0;     ///< Ceres cost 1/2 |r|^2 before and after (sums over problems for "paper")
+  double final_cost = 0.0;
+  int iterations = 0;            ///< Levenberg-Marquardt iterations (summed over problems for "paper")
+  bool converged = true;         ///< every solve ended by a convergence test, not the iteration cap
+  double landmark_rms = 0.0;     ///< RMS landmark error after the pass (mm, scan frame)
+  double seconds = 0.0;
+};
+
+/** \brief A fit's outcome in one place: convergence report, timings and warnings. */
+struct FitReport
+{
+  std::vector<FitPassReport> passes;
+  std::vector<std::string> warnings;  ///< e.g. a mirrored landmark labelling that was corrected
+  int landmarks_used = 0;
+  bool mirrored_landmarks_corrected = false;
+  double similarity_landmark_rms = 0.0;  ///< RMS of the similarity fit at the end of initialisation (mm)
+  double correspondence_seconds = 0.0;   ///< nearest-neighbour searches
+  double solve_seconds = 0.0;            ///< building and solving problems
+  double total_seconds = 0.0;
+  /** \brief True when every pass converged. */
+  bool converged () const;
+};
+
+/** \brief A fitted face.
+  *
+  * Vertex order is the template's row-major grid; weights are per coefficient (hierarchy order), as the
+  * model stores them. The similarity maps model coordinates to scan coordinates.
+  */
+struct FitResult
+{
+  Eigen::Matrix3Xd model_shape;      ///< 3 x grid vertices, model frame (mm)
+  Eigen::Matrix3Xd fitted_vertices;  ///< similarity applied: 3 x grid vertices, scan frame
+  SimilarityTransform similarity;
+  Eigen::MatrixXd identity_weights;    ///< m2 x coefficients
+  Eigen::MatrixXd expression_weights;  ///< m3 x coefficients
+  /** \brief Per grid vertex: distance (mm) from the fitted vertex to its nearest scan point at the end; NaN
+    * for masked vertices. */
+  Eigen::VectorXd vertex_distances;
+  /** \brief Per grid vertex: 1 where the final surface term used the vertex (unmasked, within tau). */
+  std::vector<std::uint8_t> vertex_has_correspondence;
+  FitReport report;
+};
+
+} // namespace mlwave
+} // namespace pcl

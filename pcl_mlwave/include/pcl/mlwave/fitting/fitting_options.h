@@ -1,0 +1,99 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace pcl {
+namespace mlwave {
+
+class LaunchConfig;
+
+/** \brief How the per-coefficient weights of one level are optimised. */
+enum class FittingSolver
+{
+  /** One Ceres problem per level and pass, holding every coefficient new at that level (multi-threaded). */
+  LevelProblem,
+  /** The authors' scheme: each coefficient new at the level optimised on its own, one after another, with
+    * every other coefficient held at its current value (FACTS.md section 1). */
+  PerCoefficient
+};
+
+/** \brief "level" or "paper". */
+std::string
+toString (FittingSolver solver);
+
+/** \brief Parses "level" / "paper"; throws InvalidInputError for anything else. */
+FittingSolver
+parseFittingSolver (const std::string& text);
+
+/** \brief Every parameter of a static fit (paper section 5), with the reference's values as defaults.
+  *
+  * The fit runs two stages, both coarse to fine over wavelet levels. Initialisation fits landmarks, prior and
+  * smoothing on levels 0..landmark_last_level, re-solving the similarity from the landmarks before every
+  * pass. Surface fitting then fixes the similarity and fits all terms on levels 0..finest; level j gets
+  * surface_passes[j] passes, each starting with a fresh nearest-neighbour search.
+  */
+struct FittingOptions
+{
+  FittingSolver solver = FittingSolver::LevelProblem;
+
+  // Initialisation (landmark stage).
+  /** Finest level fitted in the landmark stage (the reference: 2). */
+  int landmark_last_level = 2;
+  /** Passes per level in the landmark stage (the reference: 4). */
+  int landmark_passes = 4;
+  /** rho_S during initialisation (the reference: 1000). */
+  double landmark_smoothing_weight = 1000.0;
+  /** Box half-width lambda during initialisation, in training standard deviations (paper: 1). */
+  double landmark_box_half_width = 1.0;
+
+  // Surface fitting.
+  /** Passes of level j = surface_passes[j]; levels beyond the list get none (the reference: 6 - j). */
+  std::vector<int> surface_passes = {6, 5, 4, 3, 2, 1};
+  /** rho_S during surface fitting: 0 (fit_static) or 100 (fit_smooth) in the paper. */
+  double smoothing_weight = 0.0;
+  /** Box half-width lambda during surface fitting (paper: 0.5), widened to include the initialisation. */
+  double surface_box_half_width = 0.5;
+  /** tau: nearest neighbours farther than this (mm) give no surface term (paper: 10 mm). */
+  double max_correspondence_distance = 10.0;
+  /** Neighbours whose normal deviates more than this from the model normal are dropped (degrees;
+    * 180 disables the test, as in the reference MLW fitter). */
+  double max_normal_angle_deg = 180.0;
+
+  /** Vertex terms (surface, smoothing, temporal) of a level-l problem are taken at the grid vertices of
+    * level l + this (weighted up to stand for all vertices): coarse coefficients are smooth, so a sparser
+    * sample determines them at a fraction of the cost. -1 uses every vertex at every level, as the reference. */
+  int vertex_sampling_levels = 2;
+
+  // Both stages.
+  /** rho_L in rho_L |X| / |L| (paper: 1). */
+  double landmark_weight = 1.0;
+  /** rho_T of the temporal term (tracking; 0 = off). */
+  double temporal_weight = 0.0;
+  /** Levenberg-Marquardt iterations per Ceres solve (each pass repeats the solve). */
+  int max_solver_iterations = 10;
+  /** Conjugate-gradient iterations per Levenberg-Marquardt step of a level problem. */
+  int max_linear_solver_iterations = 20;
+  /** Worker threads (nearest neighbours, Ceres); 0 = all cores. */
+  unsigned threads = 0;
+
+  // Landmarks and their checks.
+  /** Fewest landmarks shared by template and data (at least 3 for the similarity). */
+  int min_landmarks = 4;
+  /** A data landmark farther than this from every scan point (mm) is an error (0 disables the check). */
+  double max_landmark_surface_distance = 15.0;
+  /** Detect a left/right mirrored landmark labelling, warn and correct it. */
+  bool correct_mirrored_landmarks = true;
+
+  /** \brief Throws InvalidInputError naming the first parameter out of its range. */
+  void validate () const;
+};
+
+/** \brief \a defaults with every key of the `fit:` section of \a config applied (keys named as the fields,
+  * solver as "level"/"paper"); throws InvalidInputError naming the file and key for a value of the wrong
+  * type or range, and for any unknown key under `fit:`. */
+FittingOptions
+loadFittingOptions (const LaunchConfig& config, FittingOptions defaults = FittingOptions ());
+
+} // namespace mlwave
+} // namespace pcl

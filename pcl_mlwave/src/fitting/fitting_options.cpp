@@ -1,0 +1,133 @@
+#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/fitting/fitting_options.h>
+#include <pcl/mlwave/launch_config.h>
+
+#include <charconv>
+#include <cmath>
+
+namespace pcl {
+namespace mlwave {
+
+std::string
+toString (FittingSolver solver)
+{
+  return solver == FittingSolver::PerCoefficient ? "paper" : "level";
+}
+
+FittingSolver
+parseFittingSolver (const std::string& text)
+{
+  if (text == "level")
+    return FittingSolver::LevelProblem;
+  if (text == "paper")
+    return FittingSolver::PerCoefficient;
+  throw InvalidInputError ("fitting solver '" + text + "' is neither 'level' nor 'paper'");
+}
+
+namespace {
+
+void
+require (bool condition, const std::string& what)
+{
+  if (!condition)
+    throw InvalidInputError ("fitting option " + what);
+}
+
+bool
+nonNegative (double value)
+{
+  return value >= 0.0 && std::isfinite (value);
+}
+
+} // namespace
+
+void
+FittingOptions::validate () const
+{
+  require (landmark_last_level >= -1, "landmark_last_level must be -1 (no landmark stage) or a level");
+  require (landmark_passes >= 0, "landmark_passes must be >= 0");
+  require (nonNegative (landmark_smoothing_weight), "landmark_smoothing_weight must be finite and >= 0");
+  require (landmark_box_half_width > 0.0 && std::isfinite (landmark_box_half_width),
+           "landmark_box_half_width must be finite and > 0");
+  for (int passes : surface_passes)
+    require (passes >= 0, "surface_passes must be >= 0");
+  require (nonNegative (smoothing_weight), "smoothing_weight must be finite and >= 0");
+  require (surface_box_half_width > 0.0 && std::isfinite (surface_box_half_width),
+           "surface_box_half_width must be finite and > 0");
+  require (max_correspondence_distance > 0.0 && std::isfinite (max_correspondence_distance),
+           "max_correspondence_distance must be finite and > 0 (mm)");
+  require (max_normal_angle_deg > 0.0 && max_normal_angle_deg <= 180.0, "max_normal_angle_deg must be in (0, 180]");
+  require (vertex_sampling_levels >= -1, "vertex_sampling_levels must be -1 (every vertex) or >= 0");
+  require (nonNegative (landmark_weight), "landmark_weight must be finite and >= 0");
+  require (nonNegative (temporal_weight), "temporal_weight must be finite and >= 0");
+  require (max_solver_iterations >= 1, "max_solver_iterations must be >= 1");
+  require (max_linear_solver_iterations >= 1, "max_linear_solver_iterations must be >= 1");
+  require (min_landmarks >= 3, "min_landmarks must be >= 3 (a similarity needs 3 points)");
+  require (nonNegative (max_landmark_surface_distance), "max_landmark_surface_distance must be finite and >= 0");
+}
+
+FittingOptions
+loadFittingOptions (const LaunchConfig& config, FittingOptions options)
+{
+  const auto number = [&] (const char* key, double& field) {
+    if (const auto value = config.getDouble (std::string ("fit.") + key))
+      field = *value;
+  };
+  const auto integer = [&] (const char* key, int& field) {
+    if (const auto value = config.getInteger (std::string ("fit.") + key))
+      field = static_cast<int> (*value);
+  };
+  if (const auto solver = config.getString ("fit.solver")) {
+    try {
+      options.solver = parseFittingSolver (*solver);
+    }
+    catch (const InvalidInputError& error) {
+      throw FileError (config.source (), error.what ());
+    }
+  }
+  integer ("landmark_last_level", options.landmark_last_level);
+  integer ("landmark_passes", options.landmark_passes);
+  number ("landmark_smoothing_weight", options.landmark_smoothing_weight);
+  number ("landmark_box_half_width", options.landmark_box_half_width);
+  if (const auto passes = config.getStringList ("fit.surface_passes")) {
+    options.surface_passes.clear ();
+    for (const std::string& text : *passes) {
+      int value = 0;
+      const auto [end, error] = std::from_chars (text.data (), text.data () + text.size (), value);
+      if (error != std::errc () || end != text.data () + text.size ())
+        throw FileError (config.source (), "'fit.surface_passes' must be a list of integers, not '" + text + "'");
+      options.surface_passes.push_back (value);
+    }
+  }
+  number ("smoothing_weight", options.smoothing_weight);
+  number ("surface_box_half_width", options.surface_box_half_width);
+  number ("max_correspondence_distance", options.max_correspondence_distance);
+  number ("max_normal_angle_deg", options.max_normal_angle_deg);
+  integer ("vertex_sampling_levels", options.vertex_sampling_levels);
+  number ("landmark_weight", options.landmark_weight);
+  number ("temporal_weight", options.temporal_weight);
+  integer ("max_solver_iterations", options.max_solver_iterations);
+  integer ("max_linear_solver_iterations", options.max_linear_solver_iterations);
+  if (const auto threads = config.getInteger ("fit.threads")) {
+    if (*threads < 0)
+      throw FileError (config.source (), "'fit.threads' must be >= 0");
+    options.threads = static_cast<unsigned> (*threads);
+  }
+  integer ("min_landmarks", options.min_landmarks);
+  number ("max_landmark_surface_distance", options.max_landmark_surface_distance);
+  if (const auto value = config.getBool ("fit.correct_mirrored_landmarks"))
+    options.correct_mirrored_landmarks = *value;
+  for (const std::string& key : config.unusedKeys ())
+    if (key.rfind ("fit.", 0) == 0)
+      throw FileError (config.source (), "unknown fitting parameter '" + key + "'");
+  try {
+    options.validate ();
+  }
+  catch (const InvalidInputError& error) {
+    throw FileError (config.source (), error.what ());
+  }
+  return options;
+}
+
+} // namespace mlwave
+} // namespace pcl

@@ -1,0 +1,722 @@
+#include "../parallel_for.h"
+#include "bi_laplacian_smoothing_residual.h"
+#include "landmark_residual.h"
+#include "point_to_plane_residual.h"
+#include "temporal_residual.h"
+
+#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
+#include <pcl/mlwave/fitting/synthesised_point.h>
+
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+namespace pcl {
+namespace mlwave {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double
+secondsSince (Clock::time_point start)
+{
+  return std::chrono::duration<double> (Clock::now () - start).count ();
+}
+
+/** A coefficient range [begin, end) optimised by one problem. */
+struct FreeRange
+{
+  int begin = 0;
+  int end = 0;
+  bool contains (int c) const { return c >= begin && c < end; }
+};
+
+/** A cost function with its parameter blocks, built off the solver thread. */
+struct BuiltTerm
+{
+  std::unique_ptr<ceres::CostFunction> cost;
+  std::vector<double*> blocks;
+};
+
+/** The dense sum sum_k weights[k] * values.col (coefficients[k]) of a term's contributions. */
+Eigen::Vector3d
+combination (const std::vector<CoefficientContribution>& contributions, const Eigen::Matrix3Xd& values)
+{
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero ();
+  for (const CoefficientContribution& entry : contributions)
+    sum += entry.weight * values.col (entry.coefficient);
+  return sum;
+}
+
+} // namespace
+
+/** Stencil contributions of the smoothing term at every grid vertex (empty where the reference skips it),
+  * and for each coefficient the vertices whose stencil it enters (the per-coefficient scheme's index). */
+struct MultilinearWaveletFitter::Precomputed
+{
+  std::vector<std::vector<CoefficientContribution>> stencils;
+  std::vector<std::vector<int>> stencils_of_coefficient;
+};
+
+MultilinearWaveletFitter::MultilinearWaveletFitter (MultilinearWaveletModel::ConstPtr model)
+: model_ (std::move (model))
+{
+  if (!model_)
+    throw InvalidInputError ("multilinear wavelet fitter: no model");
+  map_ = VertexCoefficientMap (*model_);
+}
+
+MultilinearWaveletFitter::~MultilinearWaveletFitter () = default;
+
+void
+MultilinearWaveletFitter::setOptions (const FittingOptions& options)
+{
+  options.validate ();
+  options_ = options;
+}
+
+const MultilinearWaveletFitter::Precomputed&
+MultilinearWaveletFitter::smoothingTerms () const
+{
+  std::call_once (smoothing_once_, [this] {
+    auto pre = std::make_unique<Precomputed> ();
+    const FaceTemplate& face = model_->getFaceTemplate ();
+    const int vertices = static_cast<int> (face.numVertices ());
+    const int n = model_->numCoefficients ();
+    pre->stencils.resize (static_cast<std::size_t> (vertices));
+    // Dense accumulation per block of vertices: merging ~25 rows of ~90 contributions by sorting would
+    // dominate; a scratch array indexed by coefficient touches each entry once.
+    constexpr int kBlock = 512;
+    detail::parallelFor<int> ((vertices + kBlock - 1) / kBlock, options_.threads, [&] (int block) {
+      std::vector<double> sums (static_cast<std::size_t> (n), 0.0);
+      std::vector<std::uint8_t> seen (static_cast<std::size_t> (n), 0);
+      std::vector<int> touched;
+      for (int g = block * kBlock; g < std::min (vertices, (block + 1) * kBlock); ++g) {
+        const std::vector<GridWeight> stencil = biLaplacianStencil (face, g);
+        if (stencil.empty ())
+          continue;
+        touched.clear ();
+        for (const GridWeight& gw : stencil) {
+          const IndexSpan coefficients = map_.coefficients (gw.vertex);
+          const double* weights = map_.weights (gw.vertex);
+          for (std::size_t k = 0; k < coefficients.size (); ++k) {
+            const auto c = static_cast<std::size_t> (coefficients[k]);
+            if (!seen[c]) {
+              seen[c] = 1;
+              touched.push_back (coefficients[k]);
+            }
+            sums[c] += gw.weight * weights[k];
+          }
+        }
+        std::sort (touched.begin (), touched.end ());
+        double largest = 0.0;
+        for (int c : touched)
+          largest = std::max (largest, std::abs (sums[static_cast<std::size_t> (c)]));
+        std::vector<CoefficientContribution>& out = pre->stencils[static_cast<std::size_t> (g)];
+        for (int c : touched) {
+          const double w = sums[static_cast<std::size_t> (c)];
+          if (std::abs (w) > 1e-12 * largest)  // affine parts cancel to rounding
+            out.push_back ({c, w});
+          sums[static_cast<std::size_t> (c)] = 0.0;
+          seen[static_cast<std::size_t> (c)] = 0;
+        }
+      }
+    });
+    pre->stencils_of_coefficient.resize (static_cast<std::size_t> (n));
+    for (int g = 0; g < vertices; ++g)
+      for (const CoefficientContribution& entry : pre->stencils[static_cast<std::size_t> (g)])
+        pre->stencils_of_coefficient[static_cast<std::size_t> (entry.coefficient)].push_back (g);
+    smoothing_ = std::move (pre);
+  });
+  return *smoothing_;
+}
+
+LandmarkSet
+MultilinearWaveletFitter::modelLandmarks (const Eigen::Matrix3Xd& model_shape, const LandmarkSet& landmarks) const
+{
+  const FaceTemplate& face = model_->getFaceTemplate ();
+  LandmarkSet result;
+  for (const Landmark& landmark : landmarks)
+    if (const GridLandmark* grid = face.findLandmark (landmark.name))
+      result.add (landmark.name, face.landmarkPosition (*grid, model_shape));
+  return result;
+}
+
+/** One fit: the state (weights, coefficient values, similarity, correspondences) and the schedule. */
+class MultilinearWaveletFitter::Run
+{
+public:
+  Run (const MultilinearWaveletFitter& fitter, const FittingTarget& target, const LandmarkSet& landmarks,
+       const FittingStart& start)
+  : fitter_ (fitter), model_ (*fitter.model_), face_ (model_.getFaceTemplate ()), options_ (fitter.options_),
+    target_ (target), start_ (start)
+  {
+    const int n = model_.numCoefficients ();
+    const MultilinearWaveletModel::Coefficients& k = model_.getCoefficients ();
+    identity_ = start.identity_weights.size () ? start.identity_weights : k.identity_mean;
+    expression_ = start.expression_weights.size () ? start.expression_weights : k.expression_mean;
+    if (identity_.rows () != model_.identityRank () || identity_.cols () != n ||
+        expression_.rows () != model_.expressionRank () || expression_.cols () != n)
+      throw InvalidInputError ("fit start: weights must be " + std::to_string (model_.identityRank ()) + " x " +
+                               std::to_string (n) + " and " + std::to_string (model_.expressionRank ()) + " x " +
+                               std::to_string (n));
+    if (!identity_.allFinite () || !expression_.allFinite ())
+      throw InvalidInputError ("fit start: weights contain NaN or Inf");
+    if (start.previous_shape.size () && start.previous_shape.cols () != face_.numVertices ())
+      throw InvalidInputError ("fit start: the previous shape has " + std::to_string (start.previous_shape.cols ()) +
+                               " vertices, the template " + std::to_string (face_.numVertices ()));
+    values_.resize (3, n);
+    for (int c = 0; c < n; ++c)
+      updateValue (c);
+    unmasked_ = static_cast<int> (face_.numUnmasked ());
+    const SubdivisionHierarchy& hierarchy = model_.getHierarchy ();
+    vertex_level_.resize (static_cast<std::size_t> (face_.numVertices ()));
+    for (std::size_t g = 0; g < vertex_level_.size (); ++g)
+      vertex_level_[g] = hierarchy.coefficientLevel (model_.gridToHierarchy ()[g]);
+    prepareLandmarks (landmarks);
+  }
+
+  FitResult
+  execute ()
+  {
+    const auto start = Clock::now ();
+    const int levels = model_.getHierarchy ().numLevels ();
+    if (start_.run_initialisation) {
+      reference_identity_ = identity_;
+      reference_expression_ = expression_;
+      const int last = std::min (options_.landmark_last_level, levels - 1);
+      for (int level = 0; level <= last; ++level)
+        for (int pass = 0; pass < options_.landmark_passes; ++pass) {
+          solveSimilarity ();
+          runPass (FittingStage::Initialisation, level, pass);
+        }
+      solveSimilarity ();
+      report_.similarity_landmark_rms = similarity_rms_;
+    }
+    reference_identity_ = identity_;
+    reference_expression_ = expression_;
+    for (int level = 0; level < levels && level < static_cast<int> (options_.surface_passes.size ()); ++level)
+      for (int pass = 0; pass < options_.surface_passes[static_cast<std::size_t> (level)]; ++pass) {
+        const auto t = Clock::now ();
+        updateCorrespondences ();
+        report_.correspondence_seconds += secondsSince (t);
+        runPass (FittingStage::Surface, level, pass);
+      }
+    const auto t = Clock::now ();
+    updateCorrespondences ();
+    report_.correspondence_seconds += secondsSince (t);
+    report_.landmarks_used = static_cast<int> (landmarks_.size ());
+    report_.total_seconds = secondsSince (start);
+
+    FitResult result;
+    result.model_shape = shape ();
+    result.similarity = similarity_;
+    result.fitted_vertices = similarity_.apply (result.model_shape);
+    result.identity_weights = identity_;
+    result.expression_weights = expression_;
+    result.vertex_distances = distances_;
+    result.vertex_has_correspondence.resize (correspondence_.size ());
+    for (std::size_t g = 0; g < correspondence_.size (); ++g)
+      result.vertex_has_correspondence[g] = correspondence_[g] >= 0 ? 1 : 0;
+    result.report = std::move (report_);
+    return result;
+  }
+
+private:
+  /** A landmark term: the template landmark's coefficient combination and the data position. */
+  struct LandmarkTerm
+  {
+    std::string name;
+    std::vector<CoefficientContribution> contributions;
+    Eigen::Vector3d target;
+  };
+
+  void
+  updateValue (int c)
+  {
+    Eigen::Vector3d value;
+    model_.evaluateCoefficient (c, identity_.col (c), expression_.col (c), value);
+    values_.col (c) = value;
+  }
+
+  Eigen::Matrix3Xd
+  shape () const
+  {
+    return model_.synthesiseCoefficients (values_.transpose ());
+  }
+
+  void
+  prepareLandmarks (const LandmarkSet& given)
+  {
+    LandmarkSet data;
+    for (const Landmark& landmark : given)
+      if (face_.findLandmark (landmark.name))
+        data.add (landmark.name, landmark.position);
+    const bool need_landmarks = start_.run_initialisation || !start_.similarity;
+    if (need_landmarks && static_cast<int> (data.size ()) < options_.min_landmarks)
+      throw InvalidInputError ("fitting needs at least " + std::to_string (options_.min_landmarks) +
+                               " landmarks the template knows; " + std::to_string (data.size ()) + " of the " +
+                               std::to_string (given.size ()) + " given are template landmarks");
+    if (options_.max_landmark_surface_distance > 0.0) {
+      std::ostringstream far;
+      int count = 0;
+      for (const Landmark& landmark : data) {
+        const double distance = std::sqrt (target_.nearest (landmark.position).squared_distance);
+        if (distance > options_.max_landmark_surface_distance) {
+          far << (count++ ? ", " : "") << landmark.name << " (" << std::round (distance * 10.0) / 10.0 << " mm)";
+        }
+      }
+      if (count > 0)
+        throw InvalidInputError (std::to_string (count) + " landmark(s) lie farther than " +
+                                 std::to_string (options_.max_landmark_surface_distance).substr (0, 5) +
+                                 " mm from every scan point: " + far.str () +
+                                 " (wrong landmark file, or landmarks and scan in different units or frames?)");
+    }
+    if (options_.correct_mirrored_landmarks && data.size () >= 4) {
+      const MirroredLabellingResult mirror =
+        detectMirroredLabelling (fitter_.modelLandmarks (shape (), data), data, templateLeftRightSwaps ());
+      if (mirror.determined && mirror.mirrored) {
+        std::ostringstream warning;
+        warning << "the landmarks look mirrored (left and right swapped): the similarity fits with an RMS of "
+                << mirror.as_given.rms_error << " mm as labelled and " << mirror.swapped.rms_error
+                << " mm with left and right exchanged; using the exchanged labels";
+        report_.warnings.push_back (warning.str ());
+        report_.mirrored_landmarks_corrected = true;
+        data = swapLabels (data, templateLeftRightSwaps ());
+      }
+    }
+    for (const Landmark& landmark : data) {
+      const GridLandmark* grid = face_.findLandmark (landmark.name);
+      landmarks_.push_back ({landmark.name, fitter_.map_.contributions (grid->weights), landmark.position});
+    }
+    if (start_.similarity)
+      similarity_ = *start_.similarity;
+    else
+      solveSimilarity ();
+  }
+
+  /** The similarity model -> scan from the landmarks on the current shape (when there are enough). */
+  void
+  solveSimilarity ()
+  {
+    if (static_cast<int> (landmarks_.size ()) < 3)
+      return;
+    Eigen::Matrix3Xd source (3, static_cast<Eigen::Index> (landmarks_.size ()));
+    Eigen::Matrix3Xd destination (3, source.cols ());
+    for (std::size_t i = 0; i < landmarks_.size (); ++i) {
+      source.col (static_cast<Eigen::Index> (i)) = combination (landmarks_[i].contributions, values_);
+      destination.col (static_cast<Eigen::Index> (i)) = landmarks_[i].target;
+    }
+    const SimilarityFit fit = SimilarityEstimation::estimate (source, destination);
+    similarity_ = fit.transform;
+    similarity_rms_ = fit.rms_error;
+  }
+
+  double
+  landmarkRms () const
+  {
+    if (landmarks_.empty ())
+      return 0.0;
+    double sum = 0.0;
+    for (const LandmarkTerm& term : landmarks_)
+      sum += (similarity_.apply (combination (term.contributions, values_)) - term.target).squaredNorm ();
+    return std::sqrt (sum / static_cast<double> (landmarks_.size ()));
+  }
+
+  /** Nearest neighbours of every unmasked fitted vertex; beyond tau (or failing the normal test): none. */
+  void
+  updateCorrespondences ()
+  {
+    const Eigen::Matrix3Xd model_shape = shape ();
+    const Eigen::Matrix3Xd fitted = similarity_.apply (model_shape);
+    const std::vector<NearestTargetPoint> nearest = target_.nearest (fitted, options_.threads);
+    const double tau2 = options_.max_correspondence_distance * options_.max_correspondence_distance;
+    const bool check_normals = options_.max_normal_angle_deg < 180.0;
+    const double min_cos = std::cos (options_.max_normal_angle_deg * M_PI / 180.0);
+    const GridSize& grid = face_.grid ();
+    correspondence_.assign (static_cast<std::size_t> (fitted.cols ()), -1);
+    distances_.setConstant (fitted.cols (), std::numeric_limits<double>::quiet_NaN ());
+    for (Eigen::Index g = 0; g < fitted.cols (); ++g) {
+      if (face_.isMasked (g))
+        continue;
+      const NearestTargetPoint& p = nearest[static_cast<std::size_t> (g)];
+      distances_[g] = std::sqrt (p.squared_distance);
+      if (p.index < 0 || p.squared_distance > tau2)
+        continue;
+      if (check_normals && target_.hasNormal (p.index)) {
+        // Grid normal by central differences (one-sided at the border); orientation is not compared.
+        const int r = grid.rowOf (static_cast<int> (g)), c = grid.colOf (static_cast<int> (g));
+        const auto at = [&] (int rr, int cc) {
+          return fitted.col (grid.index (std::clamp (rr, 0, grid.rows - 1), std::clamp (cc, 0, grid.cols - 1)));
+        };
+        const Eigen::Vector3d normal = (at (r, c + 1) - at (r, c - 1)).cross (at (r + 1, c) - at (r - 1, c));
+        const double length = normal.norm ();
+        if (length > 0.0 && std::abs (normal.dot (target_.normals ().col (p.index))) < min_cos * length)
+          continue;
+      }
+      correspondence_[static_cast<std::size_t> (g)] = p.index;
+    }
+  }
+
+  /** The contributions of \a c / \a w (size \a n) inside \a range, and the value of the rest. */
+  std::vector<CoefficientContribution>
+  split (const int* coefficients, const double* weights, std::size_t n, const FreeRange& range,
+         Eigen::Vector3d& fixed) const
+  {
+    std::vector<CoefficientContribution> free;
+    fixed.setZero ();
+    for (std::size_t k = 0; k < n; ++k) {
+      if (range.contains (coefficients[k]))
+        free.push_back ({coefficients[k], weights[k]});
+      else
+        fixed += weights[k] * values_.col (coefficients[k]);
+    }
+    return free;
+  }
+
+  std::vector<CoefficientContribution>
+  split (const std::vector<CoefficientContribution>& all, const FreeRange& range, Eigen::Vector3d& fixed) const
+  {
+    std::vector<CoefficientContribution> free;
+    fixed.setZero ();
+    for (const CoefficientContribution& entry : all) {
+      if (range.contains (entry.coefficient))
+        free.push_back (entry);
+      else
+        fixed += entry.weight * values_.col (entry.coefficient);
+    }
+    return free;
+  }
+
+  BuiltTerm
+  finish (std::unique_ptr<fitting_detail::ProjectedSynthesisCost> cost)
+  {
+    BuiltTerm built;
+    built.blocks = cost->point ().parameterBlocks (identity_, expression_);
+    built.cost = std::move (cost);
+    return built;
+  }
+
+  /** The surface term of grid vertex \a g, or nothing when no free coefficient moves it. */
+  std::optional<BuiltTerm>
+  surfaceTerm (int g, const FreeRange& range)
+  {
+    const int p = correspondence_[static_cast<std::size_t> (g)];
+    const IndexSpan coefficients = fitter_.map_.coefficients (g);
+    Eigen::Vector3d fixed;
+    std::vector<CoefficientContribution> free =
+      split (coefficients.begin (), fitter_.map_.weights (g), coefficients.size (), range, fixed);
+    if (free.empty ())
+      return std::nullopt;
+    SynthesisedPoint point (model_, free);
+    // The fixed share moves the target: n . (sR (x_free + x_fixed) + t - p) = n . (sR x_free + t - (p - sR x_fixed)).
+    const Eigen::Vector3d target = target_.points ().col (p) - similarity_.linear () * fixed;
+    if (target_.hasNormal (p))
+      return finish (std::make_unique<PointToPlaneResidual> (std::move (point), similarity_, target,
+                                                             target_.normals ().col (p), term_scale_));
+    return finish (std::make_unique<PointToPointResidual> (std::move (point), similarity_, target, term_scale_));
+  }
+
+  std::optional<BuiltTerm>
+  temporalTerm (int g, const FreeRange& range)
+  {
+    const IndexSpan coefficients = fitter_.map_.coefficients (g);
+    Eigen::Vector3d fixed;
+    std::vector<CoefficientContribution> free =
+      split (coefficients.begin (), fitter_.map_.weights (g), coefficients.size (), range, fixed);
+    if (free.empty ())
+      return std::nullopt;
+    return finish (std::make_unique<TemporalResidual> (SynthesisedPoint (model_, free),
+                                                       Eigen::Vector3d (start_.previous_shape.col (g) - fixed),
+                                                       options_.temporal_weight * term_scale_));
+  }
+
+  std::optional<BuiltTerm>
+  smoothingTerm (const std::vector<CoefficientContribution>& stencil, const FreeRange& range, double weight)
+  {
+    Eigen::Vector3d fixed;
+    std::vector<CoefficientContribution> free = split (stencil, range, fixed);
+    if (free.empty ())
+      return std::nullopt;
+    return finish (std::make_unique<BiLaplacianSmoothingResidual> (SynthesisedPoint (model_, free), weight, fixed));
+  }
+
+  std::optional<BuiltTerm>
+  landmarkTerm (const LandmarkTerm& landmark, const FreeRange& range)
+  {
+    Eigen::Vector3d fixed;
+    std::vector<CoefficientContribution> free = split (landmark.contributions, range, fixed);
+    if (free.empty ())
+      return std::nullopt;
+    const double weight = options_.landmark_weight * unmasked_ / static_cast<double> (landmarks_.size ());
+    return finish (std::make_unique<LandmarkResidual> (SynthesisedPoint (model_, free), similarity_,
+                                                       landmark.target - similarity_.linear () * fixed, weight));
+  }
+
+  double
+  smoothingWeight (FittingStage stage) const
+  {
+    return stage == FittingStage::Initialisation ? options_.landmark_smoothing_weight : options_.smoothing_weight;
+  }
+
+  bool
+  temporalActive (FittingStage stage) const
+  {
+    return stage == FittingStage::Surface && options_.temporal_weight > 0.0 && start_.previous_shape.size () > 0;
+  }
+
+  /** Outcome of one Ceres solve. */
+  struct SolveOutcome
+  {
+    double initial_cost = 0.0;
+    double final_cost = 0.0;
+    int iterations = 0;
+    bool converged = true;
+  };
+
+  /** Adds \a terms to a problem over the coefficients of \a range, bounds them, solves. */
+  SolveOutcome
+  solve (std::vector<BuiltTerm>& terms, const FreeRange& range, FittingStage stage, unsigned threads)
+  {
+    SolveOutcome outcome;
+    if (terms.empty ())
+      return outcome;
+    ceres::Problem::Options problem_options;
+    problem_options.enable_fast_removal = false;
+    ceres::Problem problem (problem_options);
+    for (BuiltTerm& term : terms)
+      problem.AddResidualBlock (term.cost.release (), nullptr, term.blocks);
+    const double lambda =
+      stage == FittingStage::Initialisation ? options_.landmark_box_half_width : options_.surface_box_half_width;
+    const MultilinearWaveletModel::Coefficients& k = model_.getCoefficients ();
+    int free_parameters = 0;
+    const auto bound = [&] (Eigen::MatrixXd& weights, const Eigen::MatrixXd& reference, const Eigen::MatrixXd& mean,
+                            const Eigen::MatrixXd& stddev, bool fit, int c) {
+      double* block = weights.col (c).data ();
+      if (!problem.HasParameterBlock (block))
+        return;
+      if (!fit || !(stddev.col (c).maxCoeff () > 0.0)) {
+        problem.SetParameterBlockConstant (block);
+        return;
+      }
+      free_parameters += static_cast<int> (weights.rows ());
+      for (Eigen::Index j = 0; j < weights.rows (); ++j) {
+        // The box around the training mean, widened to hold the value the stage started from.
+        const double half = lambda * stddev (j, c), start = reference (j, c);
+        problem.SetParameterLowerBound (block, static_cast<int> (j), std::min (mean (j, c) - half, start));
+        problem.SetParameterUpperBound (block, static_cast<int> (j), std::max (mean (j, c) + half, start));
+      }
+    };
+    for (int c = range.begin; c < range.end; ++c) {
+      bound (identity_, reference_identity_, k.identity_mean, k.identity_stddev, start_.fit_identity, c);
+      bound (expression_, reference_expression_, k.expression_mean, k.expression_stddev, start_.fit_expression, c);
+    }
+    if (free_parameters == 0)
+      return outcome;
+    ceres::Solver::Options solver_options;
+    solver_options.minimizer_type = ceres::TRUST_REGION;
+    solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+    // A single coefficient (the paper scheme) is a tiny dense problem. A level couples thousands of blocks
+    // only through shared vertices: conjugate gradients on the normal equations with a block-Jacobi
+    // preconditioner never forms or factors J^T J (a sparse Cholesky took 10x longer on level 5).
+    if (free_parameters <= 12)
+      solver_options.linear_solver_type = ceres::DENSE_QR;
+    else {
+      solver_options.linear_solver_type = ceres::CGNR;
+      solver_options.preconditioner_type = ceres::JACOBI;
+      solver_options.max_linear_solver_iterations = options_.max_linear_solver_iterations;
+    }
+    solver_options.max_num_iterations = options_.max_solver_iterations;
+    solver_options.num_threads = static_cast<int> (threads);
+    solver_options.logging_type = ceres::SILENT;
+    solver_options.minimizer_progress_to_stdout = false;
+    ceres::Solver::Summary summary;
+    ceres::Solve (solver_options, &problem, &summary);
+    if (summary.termination_type == ceres::FAILURE)
+      throw MlwException ("fitting: the solver failed: " + summary.message);
+    outcome.initial_cost = summary.initial_cost;
+    outcome.final_cost = summary.final_cost;
+    outcome.iterations = static_cast<int> (summary.iterations.size ()) - 1;
+    outcome.converged = summary.termination_type == ceres::CONVERGENCE;
+    return outcome;
+  }
+
+  void
+  runPass (FittingStage stage, int level, int pass)
+  {
+    const auto start = Clock::now ();
+    level_ = level;
+    const std::vector<int>& counts = model_.getHierarchy ().vertexCounts ();
+    const FreeRange range {level == 0 ? 0 : counts[static_cast<std::size_t> (level - 1)],
+                           counts[static_cast<std::size_t> (level)]};
+    FitPassReport pass_report;
+    pass_report.stage = stage;
+    pass_report.level = level;
+    pass_report.pass = pass;
+    pass_report.free_coefficients = range.end - range.begin;
+    pass_report.landmark_terms = static_cast<int> (landmarks_.size ());
+    if (stage == FittingStage::Surface)
+      for (int p : correspondence_)
+        pass_report.surface_terms += p >= 0 ? 1 : 0;
+    const SolveOutcome outcome = options_.solver == FittingSolver::LevelProblem ? solveLevel (stage, range)
+                                                                                : solveEachCoefficient (stage, range);
+    pass_report.initial_cost = outcome.initial_cost;
+    pass_report.final_cost = outcome.final_cost;
+    pass_report.iterations = outcome.iterations;
+    pass_report.converged = outcome.converged;
+    pass_report.landmark_rms = landmarkRms ();
+    pass_report.seconds = secondsSince (start);
+    report_.solve_seconds += pass_report.seconds;
+    report_.passes.push_back (pass_report);
+  }
+
+  /** One problem over every coefficient of the level; terms are built on all cores. */
+  SolveOutcome
+  solveLevel (FittingStage stage, const FreeRange& range)
+  {
+    const int vertices = static_cast<int> (face_.numVertices ());
+    const double smoothing = smoothingWeight (stage);
+    const Precomputed* stencils = smoothing > 0.0 ? &fitter_.smoothingTerms () : nullptr;
+    const bool temporal = temporalActive (stage);
+    // Vertex terms at the vertices of level + vertex_sampling_levels only, weighted up by the sampling ratio.
+    const int finest = model_.getHierarchy ().finestLevel ();
+    const int sample_level = options_.vertex_sampling_levels < 0 ? finest
+                                                                   : std::min (finest, level_ + options_.vertex_sampling_levels);
+    const auto sampled = [&] (int g) { return vertex_level_[static_cast<std::size_t> (g)] <= sample_level; };
+    int sampled_unmasked = 0;
+    for (int g = 0; g < vertices; ++g)
+      sampled_unmasked += (sampled (g) && !face_.isMasked (g)) ? 1 : 0;
+    const double scale = sampled_unmasked > 0 ? static_cast<double> (unmasked_) / sampled_unmasked : 1.0;
+    term_scale_ = scale;
+    constexpr int kBlock = 1024;
+    const int blocks = (vertices + kBlock - 1) / kBlock;
+    std::vector<std::vector<BuiltTerm>> built (static_cast<std::size_t> (blocks));
+    detail::parallelFor<int> (blocks, options_.threads, [&] (int block) {
+      std::vector<BuiltTerm>& out = built[static_cast<std::size_t> (block)];
+      const auto keep = [&] (std::optional<BuiltTerm> term) {
+        if (term)
+          out.push_back (std::move (*term));
+      };
+      for (int g = block * kBlock; g < std::min (vertices, (block + 1) * kBlock); ++g) {
+        if (!sampled (g))
+          continue;
+        if (stage == FittingStage::Surface && correspondence_[static_cast<std::size_t> (g)] >= 0)
+          keep (surfaceTerm (g, range));
+        if (temporal && !face_.isMasked (g))
+          keep (temporalTerm (g, range));
+        if (stencils && !stencils->stencils[static_cast<std::size_t> (g)].empty ())
+          keep (smoothingTerm (stencils->stencils[static_cast<std::size_t> (g)], range, smoothing * scale));
+      }
+    });
+    std::vector<BuiltTerm> terms;
+    for (std::vector<BuiltTerm>& part : built)
+      for (BuiltTerm& term : part)
+        terms.push_back (std::move (term));
+    for (const LandmarkTerm& landmark : landmarks_)
+      if (std::optional<BuiltTerm> term = landmarkTerm (landmark, range))
+        terms.push_back (std::move (*term));
+    const SolveOutcome outcome = solve (terms, range, stage, detail::workerCount (options_.threads));
+    term_scale_ = 1.0;
+    for (int c = range.begin; c < range.end; ++c)
+      updateValue (c);
+    return outcome;
+  }
+
+  /** The authors' scheme: every coefficient of the level on its own, in order, each seeing the others'
+    * latest values (a Gauss-Seidel sweep). */
+  SolveOutcome
+  solveEachCoefficient (FittingStage stage, const FreeRange& range)
+  {
+    const double smoothing = smoothingWeight (stage);
+    const Precomputed* stencils = smoothing > 0.0 ? &fitter_.smoothingTerms () : nullptr;
+    const bool temporal = temporalActive (stage);
+    const SynthesisBasis& basis = model_.getSynthesisBasis ();
+    const std::vector<int>& grid_of = gridOfHierarchy ();
+    SolveOutcome total;
+    std::vector<BuiltTerm> terms;
+    for (int c = range.begin; c < range.end; ++c) {
+      const FreeRange single {c, c + 1};
+      terms.clear ();
+      const auto keep = [&] (std::optional<BuiltTerm> term) {
+        if (term)
+          terms.push_back (std::move (*term));
+      };
+      for (int h : basis.supportVertices (c)) {
+        const int g = grid_of[static_cast<std::size_t> (h)];
+        if (stage == FittingStage::Surface && correspondence_[static_cast<std::size_t> (g)] >= 0)
+          keep (surfaceTerm (g, single));
+        if (temporal && !face_.isMasked (g))
+          keep (temporalTerm (g, single));
+      }
+      if (stencils)
+        for (int g : stencils->stencils_of_coefficient[static_cast<std::size_t> (c)])
+          keep (smoothingTerm (stencils->stencils[static_cast<std::size_t> (g)], single, smoothing));
+      for (const LandmarkTerm& landmark : landmarks_)
+        keep (landmarkTerm (landmark, single));
+      const SolveOutcome outcome = solve (terms, single, stage, 1);
+      updateValue (c);
+      total.initial_cost += outcome.initial_cost;
+      total.final_cost += outcome.final_cost;
+      total.iterations += outcome.iterations;
+      total.converged = total.converged && outcome.converged;
+    }
+    return total;
+  }
+
+  const std::vector<int>&
+  gridOfHierarchy ()
+  {
+    if (grid_of_hierarchy_.empty ()) {
+      const std::vector<int>& to_hierarchy = model_.gridToHierarchy ();
+      grid_of_hierarchy_.resize (to_hierarchy.size ());
+      for (std::size_t g = 0; g < to_hierarchy.size (); ++g)
+        grid_of_hierarchy_[static_cast<std::size_t> (to_hierarchy[g])] = static_cast<int> (g);
+    }
+    return grid_of_hierarchy_;
+  }
+
+  const MultilinearWaveletFitter& fitter_;
+  const MultilinearWaveletModel& model_;
+  const FaceTemplate& face_;
+  const FittingOptions& options_;
+  const FittingTarget& target_;
+  const FittingStart& start_;
+
+  Eigen::MatrixXd identity_;    ///< m2 x n, Ceres optimises its columns in place
+  Eigen::MatrixXd expression_;  ///< m3 x n
+  Eigen::MatrixXd reference_identity_;    ///< values at the start of the stage (the box widens to hold them)
+  Eigen::MatrixXd reference_expression_;
+  Eigen::Matrix3Xd values_;     ///< 3 x n, s_c (w2_c, w3_c)
+  SimilarityTransform similarity_;
+  double similarity_rms_ = 0.0;
+  int unmasked_ = 0;
+  int level_ = 0;            ///< level of the pass being solved
+  double term_scale_ = 1.0;  ///< weight factor of sampled vertex terms in the problem being built
+  std::vector<LandmarkTerm> landmarks_;
+  std::vector<int> correspondence_;  ///< per grid vertex: target point, or -1
+  Eigen::VectorXd distances_;
+  std::vector<int> grid_of_hierarchy_;
+  std::vector<int> vertex_level_;  ///< per grid vertex: the level that introduces it
+  FitReport report_;
+};
+
+FitResult
+MultilinearWaveletFitter::fit (const FittingTarget& target, const LandmarkSet& landmarks, const FittingStart& start) const
+{
+  Run run (*this, target, landmarks, start);
+  return run.execute ();
+}
+
+bool
+FitReport::converged () const
+{
+  return std::all_of (passes.begin (), passes.end (), [] (const FitPassReport& pass) { return pass.converged; });
+}
+
+} // namespace mlwave
+} // namespace pcl
