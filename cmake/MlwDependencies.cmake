@@ -23,10 +23,12 @@ if(NOT nanoflann_FOUND)
   target_include_directories(nanoflann::nanoflann INTERFACE "${MLW_NANOFLANN_INCLUDE_DIR}")
 endif()
 if(MLW_BUILD_APPS)
-  # Charts for mlw_eval (apps/plot, one translation unit, linked to nothing else). Optional: without
-  # them the tools write their tables and say that plots were skipped.
+  # Charts for mlw_eval (apps/plot) and the viewer mlw_view (apps/view), each one VTK translation unit in a
+  # static library. Optional: without them mlw_eval writes its tables without plots and mlw_view says it
+  # cannot draw. The viewer's extra modules are optional components, so that their absence costs the charts nothing.
   find_package(VTK QUIET COMPONENTS ChartsCore ViewsContext2D RenderingContextOpenGL2 RenderingOpenGL2 IOImage
-    InteractionStyle RenderingFreeType)
+    InteractionStyle RenderingFreeType
+    OPTIONAL_COMPONENTS RenderingCore RenderingAnnotation InteractionWidgets FiltersCore FiltersSources)
   find_package(X11 QUIET)
 endif()
 if(MLW_BUILD_TESTS)

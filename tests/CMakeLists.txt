@@ -6,10 +6,18 @@ set(MLW_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 get_filename_component(MLW_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
 set(MLW_ICT_DIR "${MLW_SHARED_DIR}/data/ict-facekit" CACHE PATH "ICT-FaceKit checkout (optional)")
 
+# The viewer's tests (tests/view) link its libraries. Those named test_render_* draw: with Xvfb installed they run
+# on a private display of their own (tests/view/with_xvfb.sh, set as the executable's emulator, which
+# gtest_discover_tests uses for listing and running), otherwise they skip when no display opens.
+find_program(MLW_XVFB Xvfb)
+
 file(GLOB MLW_TEST_MODULES LIST_DIRECTORIES true RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}/*")
 foreach(module ${MLW_TEST_MODULES})
   if(NOT IS_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/${module}" OR module MATCHES "^(data|fuzz|consumer)$")
     continue()
+  endif()
+  if(module STREQUAL "view" AND NOT TARGET mlw_view_render)
+    continue()  # built with the apps
   endif()
   file(GLOB test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/test_*.cpp")
   foreach(source ${test_sources})
@@ -22,6 +30,15 @@ foreach(module ${MLW_TEST_MODULES})
     if(module STREQUAL "fitting")
       # The Ceres cost functions are internal (src/fitting) so that Ceres stays a private dependency.
       target_include_directories(${target} PRIVATE "${PROJECT_SOURCE_DIR}/pcl_mlwave/src")
+    endif()
+    if(module STREQUAL "view")
+      target_link_libraries(${target} PRIVATE mlw_view_render)
+      target_compile_definitions(${target} PRIVATE MLW_VIEW_EXECUTABLE="$<TARGET_FILE:mlw_view>")
+      add_dependencies(${target} mlw_view)
+      if(unit MATCHES "^render_" AND MLW_XVFB)
+        set_target_properties(${target} PROPERTIES
+          CROSSCOMPILING_EMULATOR "${CMAKE_CURRENT_SOURCE_DIR}/view/with_xvfb.sh;${MLW_XVFB}")
+      endif()
     endif()
     target_compile_definitions(${target} PRIVATE
       MLW_TEST_DATA_DIR="${MLW_TEST_DATA_DIR}"

@@ -1,0 +1,92 @@
+#pragma once
+// Sequence mode: a folder of per-frame meshes named by frame number (000.obj, 001.obj, ... or .ply) and an
+// optional frames.csv of per-frame results, as mlw_track writes them.
+
+#include "scene_source.h"
+
+#include <limits>
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace pcl {
+namespace mlwave {
+namespace view {
+
+/** \brief One row of frames.csv. */
+struct FrameRecord
+{
+  int frame = 0;
+  /** \brief The status column ("ok" when the file has none). A frame whose status is not "ok" was skipped. */
+  std::string status = "ok";
+  /** \brief The rms_mm column; NaN when absent or empty. */
+  double rms_mm = std::numeric_limits<double>::quiet_NaN ();
+
+  bool ok () const { return status == "ok"; }
+};
+
+/** \brief Parses frames.csv: a header row naming the columns (a `frame` column is required; `rms_mm` and
+  * `status` are read when present, any other column is ignored), then one row per frame. Throws FileError with
+  * the line for a missing frame column, a row with the wrong number of fields, a frame that is not a
+  * non-negative integer or appears twice, and an rms_mm that is not a number. */
+std::map<int, FrameRecord>
+parseFramesCsv (std::string_view text, const std::string& source);
+
+std::map<int, FrameRecord>
+loadFramesCsv (const std::string& path);
+
+/** \brief A frame's files in a sequence folder. */
+struct FrameFiles
+{
+  int frame = 0;
+  std::string mesh;
+  std::string landmarks;  ///< NNN.landmarks.txt beside the mesh, or empty
+};
+
+/** \brief The frame meshes of \a directory (names that are a frame number and a mesh extension: 7.obj,
+  * 012.ply, 013.obj.gz), in numeric order (2 before 10). Throws FileError when \a directory is not a folder, holds
+  * no frame mesh, or holds two meshes for one frame. */
+std::vector<FrameFiles>
+listFrameFiles (const std::string& directory);
+
+/** \brief Plays a sequence folder: space plays and pauses, the arrows step, frames the tracker skipped (status
+  * other than ok in frames.csv) are left out. The caption shows the frame number and its residual. */
+class SequenceSource : public SceneSource
+{
+public:
+  /** \brief Lists \a directory and loads its first frame; throws FileError as listFrameFiles and
+    * loadFramesCsv do, and when every frame was skipped. */
+  explicit SequenceSource (const std::string& directory);
+
+  const Scene& scene () const override { return scene_; }
+  std::vector<KeyBinding> keyBindings () const override;
+  bool handleKey (const std::string& keysym) override;
+  bool playing () const override { return playing_; }
+  bool advance () override;
+  void pause () override { playing_ = false; }
+
+  /** \brief The frame numbers that are played, in order. */
+  std::vector<int> frames () const;
+  int currentFrame () const { return frames_[current_].frame; }
+  /** \brief Shows frame number \a frame; throws InvalidInputError naming the frames there are when it is not
+    * one of them (or was skipped by the tracker). */
+  void selectFrame (int frame);
+  /** \brief The csv record of \a frame, or nullptr. */
+  const FrameRecord* record (int frame) const;
+
+private:
+  void load (std::size_t index);
+
+  std::string directory_;
+  std::vector<FrameFiles> frames_;  ///< the played ones
+  std::map<int, FrameRecord> records_;
+  std::size_t skipped_ = 0;
+  std::size_t current_ = 0;
+  bool playing_ = false;
+  Scene scene_;
+};
+
+} // namespace view
+} // namespace mlwave
+} // namespace pcl
