@@ -106,8 +106,11 @@ makeSource (const Flags& flags, std::string& title)
     model = std::make_shared<const MultilinearWaveletModel> (loadModel (flags.model));
 
   if (!flags.sequence.empty ()) {
-    if (!flags.files.fit.empty () || !flags.files.scan.empty () || !flags.files.ground_truth.empty ())
-      throw InvalidInputError ("--sequence shows a folder of frames on its own: leave out --scan, --fit and --ground-truth");
+    const view::SceneFiles& f = flags.files;
+    if (!f.fit.empty () || !f.scan.empty () || !f.ground_truth.empty () || !f.landmarks.empty () ||
+        !f.fit_landmarks.empty ())
+      throw InvalidInputError ("--sequence shows a folder of frames on its own (with NNN.landmarks.txt beside them): "
+                               "leave out --scan, --fit, --ground-truth and the landmark files");
     auto sequence = std::make_unique<view::SequenceSource> (flags.sequence);
     if (flags.frame_given)
       sequence->selectFrame (flags.frame);
@@ -115,6 +118,9 @@ makeSource (const Flags& flags, std::string& title)
     return sequence;
   }
   if (explorer) {
+    if (!flags.files.landmarks.empty () || !flags.files.ground_truth.empty () || !flags.files.fit_landmarks.empty ())
+      throw InvalidInputError ("the explorer shows the model alone: --landmarks, --fit-landmarks and --ground-truth "
+                               "need a --fit");
     auto explorer_source =
         std::make_unique<view::ShapeExplorer> (model, std::filesystem::path (flags.model).filename ().string ());
     if (flags.identity_given)
