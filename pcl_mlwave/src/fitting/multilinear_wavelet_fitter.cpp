@@ -507,9 +507,16 @@ private:
       free_parameters += static_cast<int> (weights.rows ());
       for (Eigen::Index j = 0; j < weights.rows (); ++j) {
         // The box around the training mean, widened to hold the value the stage started from.
-        const double half = lambda * stddev (j, c), start = reference (j, c);
-        problem.SetParameterLowerBound (block, static_cast<int> (j), std::min (mean (j, c) - half, start));
-        problem.SetParameterUpperBound (block, static_cast<int> (j), std::max (mean (j, c) + half, start));
+        const double half = lambda * stddev (j, c), start = reference (j, c), value = weights (j, c);
+        double lower = std::min (mean (j, c) - half, start), upper = std::max (mean (j, c) + half, start);
+        if (!(upper > lower)) {
+          // A component the training never moved: held (Ceres wants lower < upper).
+          const double epsilon = 1e-12 * std::max (1.0, std::abs (value));
+          lower = value - epsilon;
+          upper = value + epsilon;
+        }
+        problem.SetParameterLowerBound (block, static_cast<int> (j), std::min (lower, value));
+        problem.SetParameterUpperBound (block, static_cast<int> (j), std::max (upper, value));
       }
     };
     for (int c = range.begin; c < range.end; ++c) {

@@ -1,0 +1,110 @@
+#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/fitting/fitting_target.h>
+#include <pcl/mlwave/fitting/unit_check.h>
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace {
+
+using namespace pcl::mlwave;
+
+Eigen::Matrix3Xd
+randomCloud (int n, unsigned seed)
+{
+  std::mt19937 rng (seed);
+  std::uniform_real_distribution<double> u (-50.0, 50.0);
+  Eigen::Matrix3Xd points (3, n);
+  for (int i = 0; i < n; ++i)
+    points.col (i) << u (rng), u (rng), u (rng);
+  return points;
+}
+
+TEST (FittingTarget, NearestNeighboursMatchABruteForceSearch)
+{
+  const Eigen::Matrix3Xd points = randomCloud (2000, 1);
+  const FittingTarget target (points);
+  const Eigen::Matrix3Xd queries = randomCloud (300, 2);
+  const std::vector<NearestTargetPoint> nearest = target.nearest (queries, 2);
+  for (Eigen::Index q = 0; q < queries.cols (); ++q) {
+    Eigen::Index best = 0;
+    const double squared = (points.colwise () - queries.col (q)).colwise ().squaredNorm ().minCoeff (&best);
+    EXPECT_EQ (nearest[static_cast<std::size_t> (q)].index, best);
+    EXPECT_DOUBLE_EQ (nearest[static_cast<std::size_t> (q)].squared_distance, squared);
+  }
+  // The kd-tree survives a move of the target (it reads the points through a pointer).
+  FittingTarget moved (std::move (const_cast<FittingTarget&> (target)));
+  EXPECT_EQ (moved.nearest (Eigen::Vector3d (queries.col (0))).index, nearest[0].index);
+  const std::vector<NearestTargetPoint> five = moved.nearestK (Eigen::Vector3d (queries.col (0)), 5);
+  ASSERT_EQ (five.size (), 5u);
+  for (std::size_t i = 1; i < five.size (); ++i)
+    EXPECT_LE (five[i - 1].squared_distance, five[i].squared_distance);
+}
+
+/** A tilted plane z = 0.5 x - 0.25 y sampled on a grid, as a mesh of quads or as a cloud. */
+Mesh
+tiltedPlane (bool with_faces)
+{
+  Mesh mesh;
+  const int n = 20;
+  mesh.vertices.resize (3, n * n);
+  for (int r = 0; r < n; ++r)
+    for (int c = 0; c < n; ++c)
+      mesh.vertices.col (r * n + c) << c * 2.0, r * 2.0, 0.5 * c * 2.0 - 0.25 * r * 2.0;
+  if (with_faces)
+    for (int r = 0; r + 1 < n; ++r)
+      for (int c = 0; c + 1 < n; ++c)
+        mesh.faces.add ({r * n + c, r * n + c + 1, (r + 1) * n + c + 1, (r + 1) * n + c});
+  return mesh;
+}
+
+TEST (FittingTarget, MeshesGetAreaWeightedNormalsAndCloudsEstimatedOnes)
+{
+  const Eigen::Vector3d expected = Eigen::Vector3d (-0.5, 0.25, 1.0).normalized ();
+  for (bool faces : {true, false}) {
+    const FittingTarget target = FittingTarget::fromMesh (tiltedPlane (faces));
+    ASSERT_EQ (target.normals ().cols (), 400);
+    for (Eigen::Index i = 0; i < 400; ++i) {
+      ASSERT_TRUE (target.hasNormal (i));
+      EXPECT_NEAR (std::abs (target.normals ().col (i).dot (expected)), 1.0, 1e-9) << (faces ? "mesh " : "cloud ") << i;
+    }
+  }
+}
+
+TEST (FittingTarget, CollinearNeighbourhoodsAndMaskedPointsGetNoNormal)
+{
+  Mesh line;
+  line.vertices.resize (3, 30);
+  for (int i = 0; i < 30; ++i)
+    line.vertices.col (i) << i, 2.0 * i, 0.0;
+  const FittingTarget target = FittingTarget::fromMesh (line);
+  for (Eigen::Index i = 0; i < target.size (); ++i)
+    EXPECT_FALSE (target.hasNormal (i));
+
+  Mesh plane = tiltedPlane (true);
+  plane.mask.assign (400, 0);
+  plane.mask[7] = 1;
+  plane.vertices (0, 9) = std::numeric_limits<double>::quiet_NaN ();
+  EXPECT_EQ (FittingTarget::fromMesh (plane).size (), 398);
+}
+
+TEST (UnitCheck, CentimetreAndMetreScansAreRecognisedFromTheLandmarkSpread)
+{
+  LandmarkSet model, data_mm, data_cm, data_m;
+  const Eigen::Matrix3Xd points = randomCloud (6, 3);
+  for (int i = 0; i < 6; ++i) {
+    const std::string name = "p" + std::to_string (i);
+    model.add (name, points.col (i));
+    data_mm.add (name, 1.2 * points.col (i) + Eigen::Vector3d (100, 0, 0));
+    data_cm.add (name, 0.1 * points.col (i));
+    data_m.add (name, 0.001 * points.col (i));
+  }
+  EXPECT_FALSE (checkLandmarkUnits (model, data_mm).likely_unit);
+  EXPECT_NEAR (checkLandmarkUnits (model, data_mm).spread_ratio, 1.2, 1e-12);
+  EXPECT_EQ (checkLandmarkUnits (model, data_cm).likely_unit, LengthUnit::Centimetre);
+  EXPECT_EQ (checkLandmarkUnits (model, data_m).likely_unit, LengthUnit::Metre);
+  EXPECT_EQ (checkLandmarkUnits (model, LandmarkSet ()).spread_ratio, 0.0);
+}
+
+} // namespace

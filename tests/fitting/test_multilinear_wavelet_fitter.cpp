@@ -1,0 +1,276 @@
+#include "fitting/small_model.h"
+
+#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
+#include <pcl/mlwave/launch_config.h>
+
+#include <Eigen/Geometry>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+using namespace pcl::mlwave;
+using fitting_test::cleanScan;
+using fitting_test::knownSimilarity;
+using fitting_test::landmarkedModel;
+using fitting_test::landmarksOn;
+using fitting_test::randomWeights;
+using fitting_test::smallTemplate;
+
+FittingOptions
+smallModelOptions (FittingSolver solver = FittingSolver::LevelProblem)
+{
+  FittingOptions options;
+  options.solver = solver;
+  options.vertex_sampling_levels = -1;
+  options.max_correspondence_distance = 15.0;
+  options.landmark_smoothing_weight = 0.0;
+  options.threads = 2;
+  return options;
+}
+
+struct Truth
+{
+  Eigen::MatrixXd identity, expression;
+  Eigen::Matrix3Xd shape;
+};
+
+Truth
+truthOf (const MultilinearWaveletModel& model, double spread, unsigned seed)
+{
+  Truth truth;
+  randomWeights (model, spread, seed, truth.identity, truth.expression);
+  truth.shape = model.synthesise (truth.identity, truth.expression);
+  return truth;
+}
+
+double
+maxVertexError (const Eigen::Matrix3Xd& a, const Eigen::Matrix3Xd& b)
+{
+  return (a - b).colwise ().norm ().maxCoeff ();
+}
+
+double
+rmsVertexError (const Eigen::Matrix3Xd& a, const Eigen::Matrix3Xd& b)
+{
+  return std::sqrt ((a - b).colwise ().squaredNorm ().mean ());
+}
+
+TEST (MultilinearWaveletFitter, RecoversAKnownSimilarityAndShapeFromACleanScan)
+{
+  const auto model = landmarkedModel ();
+  const Truth truth = truthOf (*model, 0.3, 11);
+  const SimilarityTransform similarity = knownSimilarity ();
+  const FittingTarget target = cleanScan (model->getFaceTemplate (), truth.shape, similarity);
+  MultilinearWaveletFitter fitter (model);
+  fitter.setOptions (smallModelOptions ());
+  const FitResult fit = fitter.fit (target, landmarksOn (model->getFaceTemplate (), truth.shape, similarity));
+
+  // The mean face lies several mm from the truth; the fit must close that to well under a millimetre.
+  const Eigen::Matrix3Xd expected = similarity.apply (truth.shape);
+  const double start_rms = rmsVertexError (similarity.apply (model->meanShape ()), expected);
+  EXPECT_GT (start_rms, 0.5);
+  EXPECT_LT (rmsVertexError (fit.fitted_vertices, expected), std::min (0.15, 0.25 * start_rms)) << "start " << start_rms << " mm";
+  EXPECT_LT (maxVertexError (fit.fitted_vertices, expected), 0.8);
+  // The similarity is recovered (weights are not: w2 -> a w2, w3 -> w3 / a is the same face).
+  EXPECT_NEAR (fit.similarity.scale, similarity.scale, 0.01);
+  EXPECT_LT (Eigen::AngleAxisd (fit.similarity.rotation.transpose () * similarity.rotation).angle (), 0.01);
+  EXPECT_LT ((fit.similarity.translation - similarity.translation).norm (), 0.6);
+  EXPECT_LT (fit.report.similarity_landmark_rms, 1.0);
+  // Every unmasked vertex found its surface, and the distances are those of the final fit.
+  for (std::size_t g = 0; g < fit.vertex_has_correspondence.size (); ++g)
+    EXPECT_EQ (fit.vertex_has_correspondence[g], 1);
+  EXPECT_LT (fit.vertex_distances.maxCoeff (), 6.0);
+  EXPECT_EQ (fit.report.landmarks_used, 8);
+}
+
+TEST (MultilinearWaveletFitter, ThePaperSchemeReachesTheSameFace)
+{
+  const auto model = landmarkedModel ();
+  const Truth truth = truthOf (*model, 0.3, 12);
+  const SimilarityTransform similarity = knownSimilarity ();
+  const FittingTarget target = cleanScan (model->getFaceTemplate (), truth.shape, similarity);
+  const LandmarkSet landmarks = landmarksOn (model->getFaceTemplate (), truth.shape, similarity);
+  MultilinearWaveletFitter fitter (model);
+  fitter.setOptions (smallModelOptions (FittingSolver::PerCoefficient));
+  const FitResult paper = fitter.fit (target, landmarks);
+  EXPECT_LT (rmsVertexError (paper.fitted_vertices, similarity.apply (truth.shape)), 0.3);
+  fitter.setOptions (smallModelOptions (FittingSolver::LevelProblem));
+  const FitResult level = fitter.fit (target, landmarks);
+  EXPECT_LT (rmsVertexError (paper.fitted_vertices, level.fitted_vertices), 0.3);
+}
+
+TEST (MultilinearWaveletFitter, WeightsStayInsideTheBoxWhenTheScanLiesOutsideIt)
+{
+  const auto model = landmarkedModel ();
+  const Truth truth = truthOf (*model, 4.0, 13);  // far outside +/- 1 standard deviation
+  const SimilarityTransform similarity = knownSimilarity ();
+  MultilinearWaveletFitter fitter (model);
+  FittingOptions options = smallModelOptions ();
+  options.smoothing_weight = 10.0;
+  fitter.setOptions (options);
+  const FitResult fit = fitter.fit (cleanScan (model->getFaceTemplate (), truth.shape, similarity),
+                                    landmarksOn (model->getFaceTemplate (), truth.shape, similarity));
+  const MultilinearWaveletModel::Coefficients& k = model->getCoefficients ();
+  // Initialisation allows lambda = 1, surface fitting 0.5 widened to what initialisation reached: never
+  // beyond one standard deviation, and the box is active somewhere.
+  double largest = 0.0;
+  const auto check = [&] (const Eigen::MatrixXd& w, const Eigen::MatrixXd& mean, const Eigen::MatrixXd& stddev) {
+    for (Eigen::Index i = 0; i < w.size (); ++i) {
+      if (stddev.data ()[i] < 1e-9)
+        continue;  // components the training never moved (rounding-level spreads)
+      const double z = std::abs (w.data ()[i] - mean.data ()[i]) / stddev.data ()[i];
+      EXPECT_LE (z, 1.0 + 1e-9) << "entry " << i << " w " << w.data ()[i] << " mean " << mean.data ()[i] << " sd " << stddev.data ()[i];
+      largest = std::max (largest, z);
+    }
+  };
+  check (fit.identity_weights, k.identity_mean, k.identity_stddev);
+  check (fit.expression_weights, k.expression_mean, k.expression_stddev);
+  EXPECT_GT (largest, 0.99);
+}
+
+TEST (MultilinearWaveletFitter, CorrectsAMirroredLabellingWithAWarning)
+{
+  const auto model = landmarkedModel ();
+  const Truth truth = truthOf (*model, 0.3, 14);
+  const SimilarityTransform similarity = knownSimilarity ();
+  const FittingTarget target = cleanScan (model->getFaceTemplate (), truth.shape, similarity);
+  const LandmarkSet landmarks = landmarksOn (model->getFaceTemplate (), truth.shape, similarity);
+  MultilinearWaveletFitter fitter (model);
+  fitter.setOptions (smallModelOptions ());
+  const FitResult fit = fitter.fit (target, swapLabels (landmarks, templateLeftRightSwaps ()));
+  EXPECT_TRUE (fit.report.mirrored_landmarks_corrected);
+  ASSERT_EQ (fit.report.warnings.size (), 1u);
+  EXPECT_NE (fit.report.warnings[0].find ("mirrored"), std::string::npos);
+  EXPECT_LT (rmsVertexError (fit.fitted_vertices, similarity.apply (truth.shape)), 0.15);
+
+  const FitResult plain = fitter.fit (target, landmarks);
+  EXPECT_FALSE (plain.report.mirrored_landmarks_corrected);
+  EXPECT_TRUE (plain.report.warnings.empty ());
+}
+
+TEST (MultilinearWaveletFitter, TrackingStartHoldsTheIdentityAndUsesThePreviousFrame)
+{
+  const auto model = landmarkedModel ();
+  const Truth truth = truthOf (*model, 0.3, 15);
+  const SimilarityTransform similarity = knownSimilarity ();
+  const FittingTarget target = cleanScan (model->getFaceTemplate (), truth.shape, similarity);
+  MultilinearWaveletFitter fitter (model);
+  FittingOptions options = smallModelOptions ();
+  options.temporal_weight = 1.0;
+  fitter.setOptions (options);
+  FittingStart start;
+  start.identity_weights = model->getCoefficients ().identity_mean;
+  start.similarity = similarity;
+  start.run_initialisation = false;
+  start.fit_identity = false;
+  start.previous_shape = model->meanShape ();
+  const FitResult fit = fitter.fit (target, LandmarkSet (), start);
+  EXPECT_EQ (fit.identity_weights, start.identity_weights);
+  EXPECT_EQ (fit.similarity.matrix (), similarity.matrix ());
+  EXPECT_NE (fit.expression_weights, model->getCoefficients ().expression_mean);
+}
+
+TEST (MultilinearWaveletFitter, RejectsTooFewLandmarksNamingTheCounts)
+{
+  const auto model = landmarkedModel ();
+  const Truth truth = truthOf (*model, 0.3, 16);
+  const FittingTarget target = cleanScan (model->getFaceTemplate (), truth.shape, SimilarityTransform ());
+  LandmarkSet few;
+  few.add ("nose_tip", model->getFaceTemplate ().landmarkPosition ("nose_tip", truth.shape));
+  few.add ("chin_middle", model->getFaceTemplate ().landmarkPosition ("chin_middle", truth.shape));
+  few.add ("unknown_point", Eigen::Vector3d::Zero ());
+  MultilinearWaveletFitter fitter (model);
+  fitter.setOptions (smallModelOptions ());
+  try {
+    fitter.fit (target, few);
+    FAIL () << "too few landmarks accepted";
+  }
+  catch (const InvalidInputError& error) {
+    EXPECT_NE (std::string (error.what ()).find ("at least 4 landmarks"), std::string::npos) << error.what ();
+    EXPECT_NE (std::string (error.what ()).find ("2 of the 3"), std::string::npos) << error.what ();
+  }
+}
+
+TEST (MultilinearWaveletFitter, RejectsLandmarksFarFromTheScanNamingThem)
+{
+  const auto model = landmarkedModel ();
+  const Truth truth = truthOf (*model, 0.3, 17);
+  const FittingTarget target = cleanScan (model->getFaceTemplate (), truth.shape, SimilarityTransform ());
+  LandmarkSet landmarks = landmarksOn (model->getFaceTemplate (), truth.shape, SimilarityTransform ());
+  LandmarkSet moved;
+  for (const Landmark& landmark : landmarks)
+    moved.add (landmark.name, landmark.position + (landmark.name == "nose_tip" ? Eigen::Vector3d (0, 0, 60) : Eigen::Vector3d::Zero ()));
+  MultilinearWaveletFitter fitter (model);
+  fitter.setOptions (smallModelOptions ());
+  try {
+    fitter.fit (target, moved);
+    FAIL () << "a landmark 60 mm off the scan was accepted";
+  }
+  catch (const InvalidInputError& error) {
+    EXPECT_NE (std::string (error.what ()).find ("nose_tip"), std::string::npos) << error.what ();
+    EXPECT_EQ (std::string (error.what ()).find ("chin_middle"), std::string::npos) << error.what ();
+  }
+}
+
+TEST (MultilinearWaveletFitter, RejectsBadStartsOptionsAndTargets)
+{
+  const auto model = landmarkedModel ();
+  MultilinearWaveletFitter fitter (model);
+  FittingOptions options;
+  options.max_correspondence_distance = -1.0;
+  EXPECT_THROW (fitter.setOptions (options), InvalidInputError);
+  options = FittingOptions ();
+  options.min_landmarks = 2;
+  EXPECT_THROW (fitter.setOptions (options), InvalidInputError);
+  EXPECT_THROW (MultilinearWaveletFitter (nullptr), InvalidInputError);
+  EXPECT_THROW (FittingTarget (Eigen::Matrix3Xd ()), InvalidInputError);
+  EXPECT_THROW (FittingTarget::fromMesh (Mesh ()), InvalidInputError);
+
+  const Truth truth = truthOf (*model, 0.3, 18);
+  const FittingTarget target = cleanScan (model->getFaceTemplate (), truth.shape, SimilarityTransform ());
+  FittingStart start;
+  start.identity_weights = Eigen::MatrixXd::Zero (2, 5);
+  fitter.setOptions (smallModelOptions ());
+  EXPECT_THROW (fitter.fit (target, landmarksOn (model->getFaceTemplate (), truth.shape, SimilarityTransform ()), start),
+                InvalidInputError);
+}
+
+TEST (FittingOptions, LaunchConfigKeysOverrideDefaultsAndUnknownKeysAreErrors)
+{
+  const LaunchConfig config = LaunchConfig::parse (
+    "fit:\n  solver: paper\n  smoothing_weight: 100\n  surface_passes: [3, 2, 1]\n  threads: 2\n", "fit.yaml");
+  const FittingOptions options = loadFittingOptions (config);
+  EXPECT_EQ (options.solver, FittingSolver::PerCoefficient);
+  EXPECT_EQ (options.smoothing_weight, 100.0);
+  EXPECT_EQ (options.surface_passes, (std::vector<int> {3, 2, 1}));
+  EXPECT_EQ (options.threads, 2u);
+  EXPECT_EQ (options.landmark_passes, 4);  // untouched default
+
+  try {
+    loadFittingOptions (LaunchConfig::parse ("fit:\n  smoothing_wieght: 100\n", "typo.yaml"));
+    FAIL ();
+  }
+  catch (const FileError& error) {
+    EXPECT_NE (std::string (error.what ()).find ("typo.yaml"), std::string::npos);
+    EXPECT_NE (std::string (error.what ()).find ("fit.smoothing_wieght"), std::string::npos);
+  }
+  EXPECT_THROW (loadFittingOptions (LaunchConfig::parse ("fit:\n  solver: fast\n", "s.yaml")), FileError);
+  EXPECT_THROW (loadFittingOptions (LaunchConfig::parse ("fit:\n  surface_passes: [1, x]\n", "p.yaml")), FileError);
+  EXPECT_THROW (loadFittingOptions (LaunchConfig::parse ("fit:\n  max_correspondence_distance: 0\n", "t.yaml")), FileError);
+}
+
+TEST (FittingOptions, TheShippedLaunchConfigsLoad)
+{
+  const FittingOptions fit_static = loadFittingOptions (LaunchConfig::load (MLW_SOURCE_DIR "/launch_configs/fit_static.yaml"));
+  const FittingOptions fit_smooth = loadFittingOptions (LaunchConfig::load (MLW_SOURCE_DIR "/launch_configs/fit_smooth.yaml"));
+  EXPECT_EQ (fit_static.smoothing_weight, 0.0);
+  EXPECT_EQ (fit_smooth.smoothing_weight, 100.0);
+  EXPECT_EQ (fit_static.surface_passes, (std::vector<int> {6, 5, 4, 3, 2, 1}));
+  EXPECT_EQ (fit_static.max_correspondence_distance, 10.0);
+  EXPECT_EQ (fit_static.surface_box_half_width, 0.5);
+  EXPECT_EQ (fit_static.landmark_box_half_width, 1.0);
+}
+
+} // namespace

@@ -1,0 +1,93 @@
+#include "fitting/small_model.h"
+
+#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/multilinear_wavelet_registration.h>
+
+#include <pcl/point_types.h>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+using namespace pcl::mlwave;
+
+template <typename PointT> typename pcl::PointCloud<PointT>::Ptr
+cloudOf (const FittingTarget& target)
+{
+  auto cloud = std::make_shared<pcl::PointCloud<PointT>> ();
+  for (Eigen::Index i = 0; i < target.size (); ++i) {
+    PointT point;
+    point.getVector3fMap () = target.points ().col (i).cast<float> ();
+    cloud->push_back (point);
+  }
+  return cloud;
+}
+
+TEST (MultilinearWaveletRegistration, AlignsInAPclPipelineAndReportsTheSimilarity)
+{
+  const auto model = fitting_test::landmarkedModel ();
+  Eigen::MatrixXd identity, expression;
+  fitting_test::randomWeights (*model, 0.3, 21, identity, expression);
+  const Eigen::Matrix3Xd shape = model->synthesise (identity, expression);
+  const SimilarityTransform similarity = fitting_test::knownSimilarity ();
+  const FittingTarget target = fitting_test::cleanScan (model->getFaceTemplate (), shape, similarity);
+
+  // PointXYZ has no normals: the registration estimates them.
+  MultilinearWaveletRegistration<pcl::PointXYZ> registration;
+  registration.setModel (model);
+  FittingOptions options;
+  options.vertex_sampling_levels = -1;
+  options.max_correspondence_distance = 15.0;
+  options.landmark_smoothing_weight = 0.0;
+  registration.setFittingOptions (options);
+  registration.setInputTarget (cloudOf<pcl::PointXYZ> (target));
+  registration.setTargetLandmarks (fitting_test::landmarksOn (model->getFaceTemplate (), shape, similarity));
+  pcl::PointCloud<pcl::PointXYZ> output;
+  registration.align (output);
+
+  EXPECT_TRUE (registration.hasConverged ());
+  const Eigen::Matrix4f expected = similarity.matrix ().cast<float> ();
+  EXPECT_LT ((registration.getFinalTransformation () - expected).cwiseAbs ().maxCoeff (), 0.6f)
+    << registration.getFinalTransformation ();
+  const Eigen::Matrix3f linear = registration.getFinalTransformation ().topLeftCorner<3, 3> ();
+  EXPECT_NEAR (linear.determinant (), std::pow (1.08, 3), 0.03);
+  ASSERT_EQ (output.size (), static_cast<std::size_t> (model->getFaceTemplate ().numUnmasked ()));
+  const Eigen::Matrix3Xd truth = similarity.apply (shape);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < output.size (); ++i)
+    worst = std::max (worst, (output[i].getVector3fMap ().cast<double> () - truth.col (static_cast<Eigen::Index> (i))).norm ());
+  EXPECT_LT (worst, 0.8);
+
+  const Mesh mesh = registration.getFittedMesh ();
+  EXPECT_EQ (mesh.faces, model->getFaceTemplate ().faces ());
+  pcl::PolygonMesh polygon_mesh;
+  registration.getFittedPolygonMesh (polygon_mesh);
+  EXPECT_EQ (polygon_mesh.polygons.size (), mesh.faces.size ());
+  EXPECT_EQ (registration.getVertexResiduals ().size (), model->getFaceTemplate ().numVertices ());
+  EXPECT_EQ (registration.getIdentityWeights ().cols (), model->numCoefficients ());
+  EXPECT_FALSE (registration.getConvergenceReport ().passes.empty ());
+}
+
+TEST (MultilinearWaveletRegistration, WithoutLandmarksTheGuessIsTheSimilarity)
+{
+  const auto model = fitting_test::landmarkedModel ();
+  const Eigen::Matrix3Xd shape = model->meanShape ();
+  const SimilarityTransform similarity = fitting_test::knownSimilarity ();
+  const FittingTarget target = fitting_test::cleanScan (model->getFaceTemplate (), shape, similarity);
+  MultilinearWaveletRegistration<pcl::PointNormal> registration;
+  registration.setModel (model);
+  registration.setInputTarget (cloudOf<pcl::PointNormal> (target));  // zero normals: estimated instead
+  pcl::PointCloud<pcl::PointNormal> output;
+  registration.align (output, similarity.matrix ().cast<float> ());
+  EXPECT_LT ((registration.getFinalTransformation () - similarity.matrix ().cast<float> ()).cwiseAbs ().maxCoeff (), 1e-4f);
+  EXPECT_THROW (registration.align (output, Eigen::Matrix4f::Zero ()), pcl::mlwave::InvalidInputError);
+}
+
+TEST (MultilinearWaveletRegistration, AlignWithoutAModelIsAnError)
+{
+  MultilinearWaveletRegistration<pcl::PointXYZ> registration;
+  EXPECT_THROW (registration.setModel (nullptr), pcl::mlwave::InvalidInputError);
+  EXPECT_THROW (registration.getFittedMesh (), pcl::mlwave::InvalidInputError);
+}
+
+} // namespace
