@@ -31,6 +31,11 @@ foreach(module ${MLW_TEST_MODULES})
       # The Ceres cost functions are internal (src/fitting) so that Ceres stays a private dependency.
       target_include_directories(${target} PRIVATE "${PROJECT_SOURCE_DIR}/pcl_mlwave/src")
     endif()
+    if(module STREQUAL "apps")
+      # Tests of the command-line tools run the built executables.
+      target_compile_definitions(${target} PRIVATE MLW_APPS_DIR="$<TARGET_FILE_DIR:mlw_fit>")
+      add_dependencies(${target} mlw_fit mlw_pcl_pipeline)
+    endif()
     if(module STREQUAL "view")
       target_link_libraries(${target} PRIVATE mlw_view_render)
       target_compile_definitions(${target} PRIVATE MLW_VIEW_EXECUTABLE="$<TARGET_FILE:mlw_view>")

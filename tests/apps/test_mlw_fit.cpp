@@ -1,0 +1,130 @@
+// mlw_fit end to end on the shipped sample scan, and its exit codes for bad input.
+#include "test_support.h"
+
+#include <pcl/mlwave/io/fit_result_io.h>
+#include <pcl/mlwave/io/mesh_io.h>
+#include <pcl/mlwave/triangle_mesh_search.h>
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <sys/wait.h>
+
+namespace {
+
+using namespace pcl::mlwave;
+using pcl::mlwave::test::ScratchDir;
+using pcl::mlwave::test::readAll;
+
+const std::string kSample = MLW_SOURCE_DIR "/data/sample/bs000_E_HAPPY_0";
+
+/** Runs a shell command; returns its exit status, with stderr captured in \a err_path. */
+int
+runTool (const std::string& command, const std::string& err_path)
+{
+  const int status = std::system ((command + " > /dev/null 2> " + err_path).c_str ());
+  return WIFEXITED (status) ? WEXITSTATUS (status) : -1;
+}
+
+std::string
+fitCommand (const std::string& scan, const std::string& landmarks, const std::string& output)
+{
+  return std::string (MLW_APPS_DIR) + "/mlw_fit --scan " + scan + " --landmarks " + landmarks + " --output " + output;
+}
+
+TEST (MlwFit, FitsTheShippedSampleCloseToItsGroundTruthAndWritesEveryOutput)
+{
+  ScratchDir dir;
+  const std::string output = dir.file ("fit.obj");
+  ASSERT_EQ (runTool (fitCommand (kSample + ".bnt.gz", kSample + ".lm3", output), dir.file ("err.txt")), 0)
+    << readAll (dir.file ("err.txt"));
+  const Mesh fit = loadMesh (output);
+  EXPECT_EQ (fit.vertices.cols (), 129 * 193);
+  EXPECT_GT (fit.faces.size (), 15000u);
+
+  // Distance from the fitted face (vertices used by faces) to the ground-truth surface, in mm.
+  std::vector<char> used (static_cast<std::size_t> (fit.vertices.cols ()), 0);
+  for (int index : fit.faces.indices ())
+    used[static_cast<std::size_t> (index)] = 1;
+  Eigen::Matrix3Xd queries (3, std::count (used.begin (), used.end (), 1));
+  Eigen::Index k = 0;
+  for (Eigen::Index i = 0; i < fit.vertices.cols (); ++i)
+    if (used[static_cast<std::size_t> (i)])
+      queries.col (k++) = fit.vertices.col (i);
+  const Eigen::VectorXd errors = TriangleMeshSearch (loadMesh (kSample + "_gt.obj.gz")).distances (queries);
+  std::vector<double> sorted (errors.data (), errors.data () + errors.size ());
+  std::sort (sorted.begin (), sorted.end ());
+  EXPECT_LT (sorted[sorted.size () / 2], 1.2) << "median error to the ground truth, mm";
+  EXPECT_LT (sorted[sorted.size () * 9 / 10], 5.0) << "90th percentile, mm";
+
+  const FitWeights weights = loadFitWeights (dir.file ("fit.weights.txt"));
+  EXPECT_EQ (weights.identity.cols (), 129 * 193);
+  const SimilarityTransform similarity = loadSimilarity (dir.file ("fit.transform.txt"));
+  EXPECT_NEAR (similarity.scale, 1.0, 0.15);
+  const std::string distances = readAll (dir.file ("fit.distances.csv"));
+  EXPECT_EQ (distances.rfind ("vertex,row,col,distance_mm,correspondence\n0,0,0,", 0), 0u);
+  EXPECT_EQ (std::count (distances.begin (), distances.end (), '\n'), 129 * 193 + 1);
+  EXPECT_EQ (loadLandmarks (dir.file ("fit.landmarks.txt")).size (), 22u);
+  const std::string report = readAll (dir.file ("fit.report.yaml"));
+  EXPECT_NE (report.find ("landmarks_used: 22"), std::string::npos);
+  EXPECT_NE (report.find ("passes:\n  - {stage: initialisation, level: 0"), std::string::npos);
+  // Nothing half-written is left behind.
+  for (const auto& entry : std::filesystem::directory_iterator (dir.path ()))
+    EXPECT_EQ (entry.path ().filename ().string ().find (".tmp"), std::string::npos) << entry.path ();
+}
+
+TEST (MlwFit, BadInputGivesAClearErrorAndExitCodeAndNoOutput)
+{
+  ScratchDir dir;
+  const std::string output = dir.file ("fit.obj");
+  const std::string err = dir.file ("err.txt");
+  // A missing scan: exit 2, naming the file.
+  EXPECT_EQ (runTool (fitCommand (dir.file ("missing.bnt"), kSample + ".lm3", output), err), 2);
+  EXPECT_NE (readAll (err).find ("missing.bnt"), std::string::npos) << readAll (err);
+  // An empty scan file: exit 2.
+  const std::string empty = dir.write ("empty.ply", "");
+  EXPECT_EQ (runTool (fitCommand (empty, kSample + ".lm3", output), err), 2);
+  EXPECT_NE (readAll (err).find ("empty.ply"), std::string::npos) << readAll (err);
+  // Too few landmarks: exit 3, saying how many are needed.
+  const std::string few = dir.write ("few.txt", "nose_tip 0 0 0\nchin_middle 0 -60 0\n");
+  EXPECT_EQ (runTool (fitCommand (kSample + ".bnt.gz", few, output), err), 3);
+  EXPECT_NE (readAll (err).find ("at least 4 landmarks"), std::string::npos) << readAll (err);
+  // Landmarks of another scan, far from this surface: exit 3, naming them.
+  const std::string far = dir.write ("far.txt", "nose_tip 500 0 0\nchin_middle 500 -60 0\neye_left_outer_corner 545 40 -20\n"
+                                                "eye_right_outer_corner 455 40 -20\nmouth_left_corner 525 -35 -10\n");
+  EXPECT_EQ (runTool (fitCommand (kSample + ".bnt.gz", far, output), err), 3);
+  EXPECT_NE (readAll (err).find ("nose_tip"), std::string::npos) << readAll (err);
+  EXPECT_NE (readAll (err).find ("from every scan point"), std::string::npos) << readAll (err);
+  // A config with an unknown key: exit 2, naming the key.
+  const std::string config = dir.write ("bad.yaml", "fit:\n  rho_s: 100\n");
+  EXPECT_EQ (runTool (fitCommand (kSample + ".bnt.gz", kSample + ".lm3", output) + " --config " + config, err), 2);
+  EXPECT_NE (readAll (err).find ("fit.rho_s"), std::string::npos) << readAll (err);
+  EXPECT_FALSE (std::filesystem::exists (output));
+}
+
+TEST (MlwFit, ACentimetreScanIsRecognisedAndConvertedWithUnitAuto)
+{
+  ScratchDir dir;
+  Mesh scan = loadMesh (kSample + ".bnt.gz");
+  scan.vertices /= 10.0;
+  saveMesh (dir.file ("cm.ply"), scan);
+  LandmarkSet landmarks;
+  for (const Landmark& landmark : loadLandmarks (kSample + ".lm3"))
+    landmarks.add (landmark.name, landmark.position / 10.0);
+  saveLandmarks (dir.file ("cm.lm3"), landmarks);
+  const std::string quick = dir.write ("quick.yaml", "fit:\n  landmark_passes: 1\n  surface_passes: [1, 1, 1, 1, 1, 1]\n");
+  const std::string err = dir.file ("err.txt");
+  ASSERT_EQ (runTool (fitCommand (dir.file ("cm.ply"), dir.file ("cm.lm3"), dir.file ("fit.ply")) + " --unit auto --config " + quick,
+                      err), 0) << readAll (err);
+  EXPECT_NE (readAll (err).find ("look like cm"), std::string::npos) << readAll (err);
+  EXPECT_NE (readAll (err).find ("converted"), std::string::npos) << readAll (err);
+  // The output is in mm, over the scan converted to mm: a face about 10 cm wide and more.
+  const Mesh fit = loadMesh (dir.file ("fit.ply"));
+  const double width = fit.vertices.row (0).maxCoeff () - fit.vertices.row (0).minCoeff ();
+  EXPECT_GT (width, 100.0);
+  EXPECT_LT (width, 400.0);
+  EXPECT_NEAR (loadSimilarity (dir.file ("fit.transform.txt")).scale, 1.0, 0.15);
+}
+
+} // namespace
