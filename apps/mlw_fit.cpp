@@ -57,6 +57,9 @@ main (int argc, char** argv)
     const Eigen::Matrix3Xd& vertices = frame == "model" ? result.model_shape : result.fitted_vertices;
     Mesh mesh = model->getFaceTemplate ().mesh (vertices);
     mesh.unit = LengthUnit::Millimetre;
+    const std::filesystem::path parent = std::filesystem::path (output).parent_path ();
+    if (!parent.empty ())
+      std::filesystem::create_directories (parent);
     const std::string base = mlw_app::outputBase (output);
     // Sidecars first and the mesh last: a mesh on disk means the whole fit was written.
     saveFitWeights (base + ".weights.txt", {result.identity_weights, result.expression_weights});

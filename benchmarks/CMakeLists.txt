@@ -5,7 +5,7 @@ foreach(source ${bench_sources})
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE pcl_mlwave benchmark::benchmark Threads::Threads)
   get_filename_component(shared_dir "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
-  target_compile_definitions(${name} PRIVATE MLW_ICT_DIR="${shared_dir}/data/ict-facekit")
+  target_compile_definitions(${name} PRIVATE MLW_ICT_DIR="${shared_dir}/data/ict-facekit" MLW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
 
 # Evidence for the wavelet's decorrelation and energy compaction (prints a report, not a benchmark).

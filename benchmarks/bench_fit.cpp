@@ -1,0 +1,80 @@
+// Fitting a ~35k-point scan (the shipped sample) with the shipped default model (paper section 6.1: 5.37 s
+// with rho_S = 0 and 14.76 s with rho_S = 100, single-threaded). The "paper" schedule (every coefficient
+// optimised on its own) runs in the same process, so that the ratio of the two holds on a noisy machine.
+//   build/benchmarks/bench_fit --benchmark_repetitions=3
+#include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
+#include <pcl/mlwave/io/mesh_io.h>
+#include <pcl/mlwave/io/model_io.h>
+#include <pcl/mlwave/landmark_mapping.h>
+#include <pcl/mlwave/launch_config.h>
+
+#include <benchmark/benchmark.h>
+
+#include <memory>
+
+namespace {
+
+using namespace pcl::mlwave;
+
+struct Sample
+{
+  std::shared_ptr<const MultilinearWaveletModel> model;
+  std::unique_ptr<FittingTarget> target;
+  LandmarkSet landmarks;
+  std::unique_ptr<MultilinearWaveletFitter> fitter;
+};
+
+Sample&
+sample ()
+{
+  static Sample s = [] {
+    Sample loaded;
+    loaded.model = std::make_shared<const MultilinearWaveletModel> (loadModel (MLW_SOURCE_DIR "/models/default.mlw.gz"));
+    const Mesh scan = loadMesh (MLW_SOURCE_DIR "/data/sample/bs000_E_HAPPY_0.bnt.gz");
+    loaded.target = std::make_unique<FittingTarget> (FittingTarget::fromMesh (scan));
+    loaded.landmarks = loadLandmarkMapping (MLW_SOURCE_DIR "/launch_configs/landmarks/bosphorus.yaml")
+                         .apply (loadLandmarks (MLW_SOURCE_DIR "/data/sample/bs000_E_HAPPY_0.lm3"));
+    loaded.fitter = std::make_unique<MultilinearWaveletFitter> (loaded.model);
+    return loaded;
+  }();
+  return s;
+}
+
+/** One fit with the shipped launch config \a config, the solver and thread count given. */
+void
+fitSample (benchmark::State& state, const char* config, FittingSolver solver)
+{
+  Sample& s = sample ();
+  FittingOptions options = loadFittingOptions (LaunchConfig::load (std::string (MLW_SOURCE_DIR "/launch_configs/") + config));
+  options.solver = solver;
+  options.threads = static_cast<unsigned> (state.range (0));
+  s.fitter->setOptions (options);
+  s.fitter->fit (*s.target, s.landmarks);  // warms the smoothing-stencil cache, once per fitter
+  double median = 0.0;
+  for (auto _ : state) {
+    const FitResult result = s.fitter->fit (*s.target, s.landmarks);
+    std::vector<double> d;
+    for (Eigen::Index g = 0; g < result.vertex_distances.size (); ++g)
+      if (result.vertex_has_correspondence[static_cast<std::size_t> (g)])
+        d.push_back (result.vertex_distances[g]);
+    std::nth_element (d.begin (), d.begin () + static_cast<long> (d.size () / 2), d.end ());
+    median = d[d.size () / 2];
+    state.counters["nn_s"] = result.report.correspondence_seconds;
+    state.counters["solve_s"] = result.report.solve_seconds;
+  }
+  state.counters["median_mm"] = median;
+  state.counters["points"] = static_cast<double> (s.target->size ());
+}
+
+void BM_FitLevelStatic (benchmark::State& state) { fitSample (state, "fit_static.yaml", FittingSolver::LevelProblem); }
+void BM_FitLevelSmooth (benchmark::State& state) { fitSample (state, "fit_smooth.yaml", FittingSolver::LevelProblem); }
+void BM_FitPaperStatic (benchmark::State& state) { fitSample (state, "fit_static.yaml", FittingSolver::PerCoefficient); }
+void BM_FitPaperSmooth (benchmark::State& state) { fitSample (state, "fit_smooth.yaml", FittingSolver::PerCoefficient); }
+
+} // namespace
+
+BENCHMARK (BM_FitLevelStatic)->Arg (2)->Arg (1)->Unit (benchmark::kSecond)->Iterations (1)->UseRealTime ();
+BENCHMARK (BM_FitLevelSmooth)->Arg (2)->Unit (benchmark::kSecond)->Iterations (1)->UseRealTime ();
+BENCHMARK (BM_FitPaperStatic)->Arg (1)->Unit (benchmark::kSecond)->Iterations (1)->UseRealTime ();
+BENCHMARK (BM_FitPaperSmooth)->Arg (1)->Unit (benchmark::kSecond)->Iterations (1)->UseRealTime ();
+BENCHMARK_MAIN ();
