@@ -202,7 +202,7 @@ saveFitReport (const std::string& path, const ScanFlags& scan, const std::string
     out << "  - {stage: " << (pass.stage == FittingStage::Initialisation ? "initialisation" : "surface")
         << ", level: " << pass.level << ", pass: " << pass.pass << ", coefficients: " << pass.free_coefficients
         << ", surface_terms: " << pass.surface_terms << ", initial_cost: " << pass.initial_cost
-        << ", final_cost: " << pass.final_cost << ", iterations: " << pass.iterations
+        << ", final_cost: " << pass.final_cost << ", iterations: " << pass.iterations << ", rejected_steps: " << pass.unsuccessful_steps
         << ", converged: " << (pass.converged ? "true" : "false") << ", landmark_rms_mm: " << pass.landmark_rms
         << ", seconds: " << pass.seconds << "}\n";
   writeFileAtomically (path, out.str ());

@@ -61,6 +61,10 @@ FittingOptions::validate () const
   require (nonNegative (landmark_weight), "landmark_weight must be finite and >= 0");
   require (nonNegative (temporal_weight), "temporal_weight must be finite and >= 0");
   require (max_solver_iterations >= 1, "max_solver_iterations must be >= 1");
+  require (solver_function_tolerance > 0.0 && solver_function_tolerance < 1.0,
+           "solver_function_tolerance must be in (0, 1)");
+  require (initial_trust_region_radius > 0.0 && std::isfinite (initial_trust_region_radius),
+           "initial_trust_region_radius must be finite and > 0");
   require (max_linear_solver_iterations >= 1, "max_linear_solver_iterations must be >= 1");
   require (min_landmarks >= 3, "min_landmarks must be >= 3 (a similarity needs 3 points)");
   require (nonNegative (max_landmark_surface_distance), "max_landmark_surface_distance must be finite and >= 0");
@@ -108,6 +112,8 @@ loadFittingOptions (const LaunchConfig& config, FittingOptions options)
   number ("temporal_weight", options.temporal_weight);
   integer ("max_solver_iterations", options.max_solver_iterations);
   integer ("max_linear_solver_iterations", options.max_linear_solver_iterations);
+  number ("solver_function_tolerance", options.solver_function_tolerance);
+  number ("initial_trust_region_radius", options.initial_trust_region_radius);
   if (const auto threads = config.getInteger ("fit.threads")) {
     if (*threads < 0)
       throw FileError (config.source (), "'fit.threads' must be >= 0");

@@ -476,6 +476,7 @@ private:
     double initial_cost = 0.0;
     double final_cost = 0.0;
     int iterations = 0;
+    int unsuccessful_steps = 0;
     bool converged = true;
   };
 
@@ -539,6 +540,8 @@ private:
       solver_options.max_linear_solver_iterations = options_.max_linear_solver_iterations;
     }
     solver_options.max_num_iterations = options_.max_solver_iterations;
+    solver_options.function_tolerance = options_.solver_function_tolerance;
+    solver_options.initial_trust_region_radius = options_.initial_trust_region_radius;
     solver_options.num_threads = static_cast<int> (threads);
     solver_options.logging_type = ceres::SILENT;
     solver_options.minimizer_progress_to_stdout = false;
@@ -549,6 +552,7 @@ private:
     outcome.initial_cost = summary.initial_cost;
     outcome.final_cost = summary.final_cost;
     outcome.iterations = static_cast<int> (summary.iterations.size ()) - 1;
+    outcome.unsuccessful_steps = summary.num_unsuccessful_steps;
     outcome.converged = summary.termination_type == ceres::CONVERGENCE;
     return outcome;
   }
@@ -575,6 +579,7 @@ private:
     pass_report.initial_cost = outcome.initial_cost;
     pass_report.final_cost = outcome.final_cost;
     pass_report.iterations = outcome.iterations;
+    pass_report.unsuccessful_steps = outcome.unsuccessful_steps;
     pass_report.converged = outcome.converged;
     pass_report.landmark_rms = landmarkRms ();
     pass_report.seconds = secondsSince (start);
@@ -670,6 +675,7 @@ private:
       total.initial_cost += outcome.initial_cost;
       total.final_cost += outcome.final_cost;
       total.iterations += outcome.iterations;
+      total.unsuccessful_steps += outcome.unsuccessful_steps;
       total.converged = total.converged && outcome.converged;
     }
     return total;

@@ -30,6 +30,7 @@ struct FitPassReport
   double initial_cost = 0.0;     ///< Ceres cost 1/2 |r|^2 before and after (sums over problems for "paper")
   double final_cost = 0.0;
   int iterations = 0;            ///< Levenberg-Marquardt iterations (summed over problems for "paper")
+  int unsuccessful_steps = 0;    ///< of those, steps the trust region rejected
   bool converged = true;         ///< every solve ended by a convergence test, not the iteration cap
   double landmark_rms = 0.0;     ///< RMS landmark error after the pass (mm, scan frame)
   double seconds = 0.0;

@@ -71,7 +71,14 @@ struct FittingOptions
   /** rho_T of the temporal term (tracking; 0 = off). */
   double temporal_weight = 0.0;
   /** Levenberg-Marquardt iterations per Ceres solve (each pass repeats the solve). */
-  int max_solver_iterations = 10;
+  int max_solver_iterations = 5;
+  /** A solve stops when an iteration lowers the cost by less than this fraction (Ceres' function tolerance):
+    * passes repeat, so polishing one pass's correspondences far is wasted. */
+  double solver_function_tolerance = 1e-6;
+  /** Levenberg-Marquardt's first trust region (Ceres' default is 1e4). Small: with the box bounds, large
+    * steps are projected onto the box and rejected, which on the sample scan cost half of all iterations;
+    * 0.1 left one rejection in 330 and gave the best fit. */
+  double initial_trust_region_radius = 0.1;
   /** Conjugate-gradient iterations per Levenberg-Marquardt step of a level problem. */
   int max_linear_solver_iterations = 20;
   /** Worker threads (nearest neighbours, Ceres); 0 = all cores. */
