@@ -43,7 +43,11 @@ struct Fixture
 void
 expectJacobiansMatchNumericDifferences (const ceres::CostFunction& cost, const SynthesisedPoint& point, Fixture& f)
 {
-  const std::vector<double*> blocks = point.parameterBlocks (f.identity, f.expression);
+  Eigen::MatrixXd joint (f.identity.rows () + f.expression.rows (), f.identity.cols ());
+  joint << f.identity, f.expression;
+  const std::vector<double*> blocks = point.layout () == SynthesisedPoint::BlockLayout::Joint
+                                        ? point.parameterBlocks (joint)
+                                        : point.parameterBlocks (f.identity, f.expression);
   ceres::NumericDiffOptions options;
   options.relative_step_size = 1e-6;
   const std::vector<const ceres::Manifold*>* euclidean = nullptr;
@@ -158,6 +162,26 @@ TEST (PointToPlaneResidual, MeasuresAlongTheNormalOnlyAndJacobiansMatch)
   EXPECT_NEAR (evaluate (PointToPlaneResidual (vertex, f.similarity, y + Eigen::Vector3d (0, 0, 1.5), normal, 9.0), vertex, f)[0], -4.5, 1e-10);
   expectJacobiansMatchNumericDifferences (PointToPlaneResidual (vertex, f.similarity, y + Eigen::Vector3d (1, 1, 1), Eigen::Vector3d (1, -2, 3)), vertex, f);
   EXPECT_THROW (PointToPlaneResidual (vertex, f.similarity, y, Eigen::Vector3d::Zero ()), InvalidInputError);
+}
+
+TEST (SynthesisedPoint, TheJointBlockLayoutGivesTheSameValueAndMatchingJacobians)
+{
+  Fixture f;
+  const std::vector<CoefficientContribution> contributions = f.map.contributions ({{60, 0.7}, {61, 0.3}});
+  const SynthesisedPoint separate (f.model, contributions);
+  const SynthesisedPoint joint (f.model, contributions, SynthesisedPoint::BlockLayout::Joint);
+  EXPECT_EQ (joint.parameterBlockSizes (), std::vector<int> (contributions.size (), 6));
+  Eigen::MatrixXd weights (6, f.identity.cols ());
+  weights << f.identity, f.expression;
+  const std::vector<double*> blocks = joint.parameterBlocks (weights);
+  const Eigen::Matrix<double, Eigen::Dynamic, 3> none (0, 3);
+  EXPECT_LT ((joint.evaluate (blocks.data (), none, nullptr) - separate.value (f.identity, f.expression)).norm (), 1e-12);
+  EXPECT_THROW (joint.parameterBlocks (f.identity, f.expression), InvalidInputError);
+  EXPECT_THROW (separate.parameterBlocks (weights), InvalidInputError);
+  const Eigen::Vector3d y = f.similarity.apply (separate.value (f.identity, f.expression));
+  expectJacobiansMatchNumericDifferences (PointToPlaneResidual (joint, f.similarity, y + Eigen::Vector3d (1, 1, 1),
+                                                                Eigen::Vector3d (1, -2, 3)), joint, f);
+  expectJacobiansMatchNumericDifferences (LandmarkResidual (joint, f.similarity, y), joint, f);
 }
 
 TEST (PointToPointResidual, ValueAndJacobiansMatch)

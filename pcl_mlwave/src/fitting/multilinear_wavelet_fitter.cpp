@@ -158,15 +158,24 @@ public:
   {
     const int n = model_.numCoefficients ();
     const MultilinearWaveletModel::Coefficients& k = model_.getCoefficients ();
-    identity_ = start.identity_weights.size () ? start.identity_weights : k.identity_mean;
-    expression_ = start.expression_weights.size () ? start.expression_weights : k.expression_mean;
-    if (identity_.rows () != model_.identityRank () || identity_.cols () != n ||
-        expression_.rows () != model_.expressionRank () || expression_.cols () != n)
+    const Eigen::MatrixXd& identity = start.identity_weights.size () ? start.identity_weights : k.identity_mean;
+    const Eigen::MatrixXd& expression = start.expression_weights.size () ? start.expression_weights : k.expression_mean;
+    m2_ = model_.identityRank ();
+    m3_ = model_.expressionRank ();
+    if (identity.rows () != m2_ || identity.cols () != n || expression.rows () != m3_ || expression.cols () != n)
       throw InvalidInputError ("fit start: weights must be " + std::to_string (model_.identityRank ()) + " x " +
                                std::to_string (n) + " and " + std::to_string (model_.expressionRank ()) + " x " +
                                std::to_string (n));
-    if (!identity_.allFinite () || !expression_.allFinite ())
+    if (!identity.allFinite () || !expression.allFinite ())
       throw InvalidInputError ("fit start: weights contain NaN or Inf");
+    weights_.resize (m2_ + m3_, n);
+    weights_.topRows (m2_) = identity;
+    weights_.bottomRows (m3_) = expression;
+    // The box per weight component, in the joint [w2; w3] layout of the parameter blocks.
+    box_mean_.resize (m2_ + m3_, n);
+    box_mean_ << k.identity_mean, k.expression_mean;
+    box_stddev_.resize (m2_ + m3_, n);
+    box_stddev_ << k.identity_stddev, k.expression_stddev;
     if (start.previous_shape.size () && start.previous_shape.cols () != face_.numVertices ())
       throw InvalidInputError ("fit start: the previous shape has " + std::to_string (start.previous_shape.cols ()) +
                                " vertices, the template " + std::to_string (face_.numVertices ()));
@@ -187,8 +196,7 @@ public:
     const auto start = Clock::now ();
     const int levels = model_.getHierarchy ().numLevels ();
     if (start_.run_initialisation) {
-      reference_identity_ = identity_;
-      reference_expression_ = expression_;
+      reference_weights_ = weights_;
       const int last = std::min (options_.landmark_last_level, levels - 1);
       for (int level = 0; level <= last; ++level)
         for (int pass = 0; pass < options_.landmark_passes; ++pass) {
@@ -198,8 +206,7 @@ public:
       solveSimilarity ();
       report_.similarity_landmark_rms = similarity_rms_;
     }
-    reference_identity_ = identity_;
-    reference_expression_ = expression_;
+    reference_weights_ = weights_;
     for (int level = 0; level < levels && level < static_cast<int> (options_.surface_passes.size ()); ++level)
       for (int pass = 0; pass < options_.surface_passes[static_cast<std::size_t> (level)]; ++pass) {
         const auto t = Clock::now ();
@@ -217,8 +224,8 @@ public:
     result.model_shape = shape ();
     result.similarity = similarity_;
     result.fitted_vertices = similarity_.apply (result.model_shape);
-    result.identity_weights = identity_;
-    result.expression_weights = expression_;
+    result.identity_weights = weights_.topRows (m2_);
+    result.expression_weights = weights_.bottomRows (m3_);
     result.vertex_distances = distances_;
     result.vertex_has_correspondence.resize (correspondence_.size ());
     for (std::size_t g = 0; g < correspondence_.size (); ++g)
@@ -240,7 +247,7 @@ private:
   updateValue (int c)
   {
     Eigen::Vector3d value;
-    model_.evaluateCoefficient (c, identity_.col (c), expression_.col (c), value);
+    model_.evaluateCoefficient (c, weights_.col (c).head (m2_), weights_.col (c).tail (m3_), value);
     values_.col (c) = value;
   }
 
@@ -397,7 +404,7 @@ private:
   finish (std::unique_ptr<fitting_detail::ProjectedSynthesisCost> cost)
   {
     BuiltTerm built;
-    built.blocks = cost->point ().parameterBlocks (identity_, expression_);
+    built.blocks = cost->point ().parameterBlocks (weights_);
     built.cost = std::move (cost);
     return built;
   }
@@ -413,7 +420,7 @@ private:
       split (coefficients.begin (), fitter_.map_.weights (g), coefficients.size (), range, fixed);
     if (free.empty ())
       return std::nullopt;
-    SynthesisedPoint point (model_, free);
+    SynthesisedPoint point (model_, free, kLayout);
     // The fixed share moves the target: n . (sR (x_free + x_fixed) + t - p) = n . (sR x_free + t - (p - sR x_fixed)).
     const Eigen::Vector3d target = target_.points ().col (p) - similarity_.linear () * fixed;
     if (target_.hasNormal (p))
@@ -431,7 +438,7 @@ private:
       split (coefficients.begin (), fitter_.map_.weights (g), coefficients.size (), range, fixed);
     if (free.empty ())
       return std::nullopt;
-    return finish (std::make_unique<TemporalResidual> (SynthesisedPoint (model_, free),
+    return finish (std::make_unique<TemporalResidual> (SynthesisedPoint (model_, free, kLayout),
                                                        Eigen::Vector3d (start_.previous_shape.col (g) - fixed),
                                                        options_.temporal_weight * term_scale_));
   }
@@ -443,7 +450,7 @@ private:
     std::vector<CoefficientContribution> free = split (stencil, range, fixed);
     if (free.empty ())
       return std::nullopt;
-    return finish (std::make_unique<BiLaplacianSmoothingResidual> (SynthesisedPoint (model_, free), weight, fixed));
+    return finish (std::make_unique<BiLaplacianSmoothingResidual> (SynthesisedPoint (model_, free, kLayout), weight, fixed));
   }
 
   std::optional<BuiltTerm>
@@ -454,7 +461,7 @@ private:
     if (free.empty ())
       return std::nullopt;
     const double weight = options_.landmark_weight * unmasked_ / static_cast<double> (landmarks_.size ());
-    return finish (std::make_unique<LandmarkResidual> (SynthesisedPoint (model_, free), similarity_,
+    return finish (std::make_unique<LandmarkResidual> (SynthesisedPoint (model_, free, kLayout), similarity_,
                                                        landmark.target - similarity_.linear () * fixed, weight));
   }
 
@@ -494,36 +501,40 @@ private:
       problem.AddResidualBlock (term.cost.release (), nullptr, term.blocks);
     const double lambda =
       stage == FittingStage::Initialisation ? options_.landmark_box_half_width : options_.surface_box_half_width;
-    const MultilinearWaveletModel::Coefficients& k = model_.getCoefficients ();
     int free_parameters = 0;
-    const auto bound = [&] (Eigen::MatrixXd& weights, const Eigen::MatrixXd& reference, const Eigen::MatrixXd& mean,
-                            const Eigen::MatrixXd& stddev, bool fit, int c) {
-      double* block = weights.col (c).data ();
+    std::vector<std::pair<double*, int>> held;  // components kept at their value (restored after the solve)
+    std::vector<double> held_values;
+    for (int c = range.begin; c < range.end; ++c) {
+      double* block = weights_.col (c).data ();
       if (!problem.HasParameterBlock (block))
-        return;
-      if (!fit || !(stddev.col (c).maxCoeff () > 0.0)) {
-        problem.SetParameterBlockConstant (block);
-        return;
-      }
-      free_parameters += static_cast<int> (weights.rows ());
-      for (Eigen::Index j = 0; j < weights.rows (); ++j) {
+        continue;
+      int free_components = 0;
+      for (int j = 0; j < m2_ + m3_; ++j) {
+        const bool fit = j < m2_ ? start_.fit_identity : start_.fit_expression;
+        const double half = lambda * box_stddev_ (j, c), start = reference_weights_ (j, c), value = weights_ (j, c);
         // The box around the training mean, widened to hold the value the stage started from.
-        const double half = lambda * stddev (j, c), start = reference (j, c), value = weights (j, c);
-        double lower = std::min (mean (j, c) - half, start), upper = std::max (mean (j, c) + half, start);
-        if (!(upper > lower)) {
-          // A component the training never moved: held (Ceres wants lower < upper).
+        double lower = std::min (box_mean_ (j, c) - half, start), upper = std::max (box_mean_ (j, c) + half, start);
+        if (!fit || !(upper > lower)) {
+          // Held: not fitted (tracking's identity) or never moved by the training. Ceres wants lower < upper.
           const double epsilon = 1e-12 * std::max (1.0, std::abs (value));
           lower = value - epsilon;
           upper = value + epsilon;
+          held.emplace_back (block, j);
+          held_values.push_back (value);
         }
-        problem.SetParameterLowerBound (block, static_cast<int> (j), std::min (lower, value));
-        problem.SetParameterUpperBound (block, static_cast<int> (j), std::max (upper, value));
+        else
+          ++free_components;
+        problem.SetParameterLowerBound (block, j, std::min (lower, value));
+        problem.SetParameterUpperBound (block, j, std::max (upper, value));
       }
-    };
-    for (int c = range.begin; c < range.end; ++c) {
-      bound (identity_, reference_identity_, k.identity_mean, k.identity_stddev, start_.fit_identity, c);
-      bound (expression_, reference_expression_, k.expression_mean, k.expression_stddev, start_.fit_expression, c);
+      if (free_components == 0)
+        problem.SetParameterBlockConstant (block);
+      free_parameters += free_components;
     }
+    const auto restore_held = [&] {
+      for (std::size_t i = 0; i < held.size (); ++i)
+        held[i].first[held[i].second] = held_values[i];
+    };
     if (free_parameters == 0)
       return outcome;
     ceres::Solver::Options solver_options;
@@ -547,6 +558,7 @@ private:
     solver_options.minimizer_progress_to_stdout = false;
     ceres::Solver::Summary summary;
     ceres::Solve (solver_options, &problem, &summary);
+    restore_held ();
     if (summary.termination_type == ceres::FAILURE)
       throw MlwException ("fitting: the solver failed: " + summary.message);
     outcome.initial_cost = summary.initial_cost;
@@ -700,10 +712,14 @@ private:
   const FittingTarget& target_;
   const FittingStart& start_;
 
-  Eigen::MatrixXd identity_;    ///< m2 x n, Ceres optimises its columns in place
-  Eigen::MatrixXd expression_;  ///< m3 x n
-  Eigen::MatrixXd reference_identity_;    ///< values at the start of the stage (the box widens to hold them)
-  Eigen::MatrixXd reference_expression_;
+  static constexpr SynthesisedPoint::BlockLayout kLayout = SynthesisedPoint::BlockLayout::Joint;
+
+  int m2_ = 0;
+  int m3_ = 0;
+  Eigen::MatrixXd weights_;            ///< (m2 + m3) x n, column c = [w2_c; w3_c]; Ceres optimises columns in place
+  Eigen::MatrixXd reference_weights_;  ///< values at the start of the stage (the box widens to hold them)
+  Eigen::MatrixXd box_mean_;           ///< (m2 + m3) x n: the training means, the box centres
+  Eigen::MatrixXd box_stddev_;         ///< (m2 + m3) x n: the training spreads
   Eigen::Matrix3Xd values_;     ///< 3 x n, s_c (w2_c, w3_c)
   SimilarityTransform similarity_;
   double similarity_rms_ = 0.0;

@@ -10,8 +10,8 @@ namespace pcl {
 namespace mlwave {
 
 SynthesisedPoint::SynthesisedPoint (const MultilinearWaveletModel& model,
-                                    const std::vector<CoefficientContribution>& contributions)
-: m2_ (model.identityRank ()), m3_ (model.expressionRank ())
+                                    const std::vector<CoefficientContribution>& contributions, BlockLayout layout)
+: m2_ (model.identityRank ()), m3_ (model.expressionRank ()), layout_ (layout)
 {
   if (contributions.empty ())
     throw InvalidInputError ("synthesised point: no coefficient contributes");
@@ -42,15 +42,35 @@ SynthesisedPoint::parameterBlockSizes () const
 {
   std::vector<int> sizes;
   for (std::size_t k = 0; k < coefficients_.size (); ++k) {
-    sizes.push_back (m2_);
-    sizes.push_back (m3_);
+    if (layout_ == BlockLayout::Joint)
+      sizes.push_back (m2_ + m3_);
+    else {
+      sizes.push_back (m2_);
+      sizes.push_back (m3_);
+    }
   }
   return sizes;
 }
 
 std::vector<double*>
+SynthesisedPoint::parameterBlocks (Eigen::MatrixXd& joint_weights) const
+{
+  if (layout_ != BlockLayout::Joint)
+    throw InvalidInputError ("synthesised point: one weight matrix needs the joint block layout");
+  std::vector<double*> blocks;
+  for (int c : coefficients_) {
+    if (joint_weights.rows () != m2_ + m3_ || c >= joint_weights.cols ())
+      throw InvalidInputError ("synthesised point: joint weights must be " + std::to_string (m2_ + m3_) + " x n");
+    blocks.push_back (joint_weights.col (c).data ());
+  }
+  return blocks;
+}
+
+std::vector<double*>
 SynthesisedPoint::parameterBlocks (Eigen::MatrixXd& identity, Eigen::MatrixXd& expression) const
 {
+  if (layout_ != BlockLayout::Separate)
+    throw InvalidInputError ("synthesised point: two weight matrices need the separate block layout");
   std::vector<double*> blocks;
   for (int c : coefficients_) {
     if (identity.rows () != m2_ || expression.rows () != m3_ || c >= identity.cols () || c >= expression.cols ())
@@ -66,7 +86,7 @@ namespace {
 
 /** evaluate () for compile-time ranks and residual rows: the fitting hot path (m2 = m3 = 3 in every model
   * the paper trains), free of heap temporaries. */
-template <int M2, int M3, int Rows> Eigen::Vector3d
+template <int M2, int M3, int Rows, bool Joint> Eigen::Vector3d
 evaluateFixed (const std::vector<double>& alphas, const Eigen::Matrix3Xd& means, const Eigen::MatrixXd& cores,
                double const* const* parameters, const Eigen::Matrix<double, Eigen::Dynamic, 3>& projection_dynamic,
                double** jacobians)
@@ -75,8 +95,8 @@ evaluateFixed (const std::vector<double>& alphas, const Eigen::Matrix3Xd& means,
   const Eigen::Matrix<double, Rows, 3> projection = projection_dynamic;
   Eigen::Vector3d x = Eigen::Vector3d::Zero ();
   for (std::size_t k = 0; k < alphas.size (); ++k) {
-    const Eigen::Map<const Eigen::Matrix<double, M2, 1>> w2 (parameters[2 * k]);
-    const Eigen::Map<const Eigen::Matrix<double, M3, 1>> w3 (parameters[2 * k + 1]);
+    const Eigen::Map<const Eigen::Matrix<double, M2, 1>> w2 (Joint ? parameters[k] : parameters[2 * k]);
+    const Eigen::Map<const Eigen::Matrix<double, M3, 1>> w3 (Joint ? parameters[k] + M2 : parameters[2 * k + 1]);
     const Eigen::Map<const Core> core (cores.col (static_cast<Eigen::Index> (k)).data ());
     Eigen::Matrix<double, 3, M2> j2;
     for (int a = 0; a < M2; ++a)
@@ -85,15 +105,26 @@ evaluateFixed (const std::vector<double>& alphas, const Eigen::Matrix3Xd& means,
     x += alpha * (means.col (static_cast<Eigen::Index> (k)) + j2 * w2);
     if (!jacobians)
       continue;
-    if (jacobians[2 * k])
-      Eigen::Map<Eigen::Matrix<double, Rows, M2, Eigen::RowMajor>> (jacobians[2 * k]).noalias () =
-        alpha * (projection * j2);
-    if (jacobians[2 * k + 1]) {
-      Eigen::Matrix<double, 3, M3> j3 = w2[0] * core.template middleCols<M3> (0);
+    const auto j3 = [&] {
+      Eigen::Matrix<double, 3, M3> d = w2[0] * core.template middleCols<M3> (0);
       for (int a = 1; a < M2; ++a)
-        j3.noalias () += w2[a] * core.template middleCols<M3> (a * M3);
-      Eigen::Map<Eigen::Matrix<double, Rows, M3, Eigen::RowMajor>> (jacobians[2 * k + 1]).noalias () =
-        alpha * (projection * j3);
+        d.noalias () += w2[a] * core.template middleCols<M3> (a * M3);
+      return d;
+    };
+    if constexpr (Joint) {
+      if (jacobians[k]) {
+        Eigen::Map<Eigen::Matrix<double, Rows, M2 + M3, Eigen::RowMajor>> jacobian (jacobians[k]);
+        jacobian.template leftCols<M2> ().noalias () = alpha * (projection * j2);
+        jacobian.template rightCols<M3> ().noalias () = alpha * (projection * j3 ());
+      }
+    }
+    else {
+      if (jacobians[2 * k])
+        Eigen::Map<Eigen::Matrix<double, Rows, M2, Eigen::RowMajor>> (jacobians[2 * k]).noalias () =
+          alpha * (projection * j2);
+      if (jacobians[2 * k + 1])
+        Eigen::Map<Eigen::Matrix<double, Rows, M3, Eigen::RowMajor>> (jacobians[2 * k + 1]).noalias () =
+          alpha * (projection * j3 ());
     }
   }
   return x;
@@ -106,17 +137,23 @@ SynthesisedPoint::evaluate (double const* const* parameters, const Eigen::Matrix
                             double** jacobians) const
 {
   if (m2_ == 3 && m3_ == 3 && (projection.rows () == 1 || projection.rows () == 3 || !jacobians)) {
+    const Eigen::Matrix<double, Eigen::Dynamic, 3> zero = Eigen::Matrix<double, Eigen::Dynamic, 3>::Zero (3, 3);
+    const bool joint = layout_ == BlockLayout::Joint;
     if (projection.rows () == 1)
-      return evaluateFixed<3, 3, 1> (weights_, means_, cores_, parameters, projection, jacobians);
-    return evaluateFixed<3, 3, 3> (weights_, means_, cores_, parameters,
-                                   jacobians ? projection : Eigen::Matrix<double, Eigen::Dynamic, 3>::Zero (3, 3), jacobians);
+      return joint ? evaluateFixed<3, 3, 1, true> (weights_, means_, cores_, parameters, projection, jacobians)
+                   : evaluateFixed<3, 3, 1, false> (weights_, means_, cores_, parameters, projection, jacobians);
+    const auto& p = jacobians ? projection : zero;
+    return joint ? evaluateFixed<3, 3, 3, true> (weights_, means_, cores_, parameters, p, jacobians)
+                 : evaluateFixed<3, 3, 3, false> (weights_, means_, cores_, parameters, p, jacobians);
   }
   using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   const Eigen::Index rows = projection.rows ();
   Eigen::Vector3d x = Eigen::Vector3d::Zero ();
   Eigen::Matrix3Xd j2 (3, m2_), j3 (3, m3_);
+  const bool joint = layout_ == BlockLayout::Joint;
   for (std::size_t k = 0; k < coefficients_.size (); ++k) {
-    const Eigen::Map<const Eigen::VectorXd> w2 (parameters[2 * k], m2_), w3 (parameters[2 * k + 1], m3_);
+    const Eigen::Map<const Eigen::VectorXd> w2 (joint ? parameters[k] : parameters[2 * k], m2_);
+    const Eigen::Map<const Eigen::VectorXd> w3 (joint ? parameters[k] + m2_ : parameters[2 * k + 1], m3_);
     const Eigen::Map<const Eigen::Matrix3Xd> core (cores_.col (static_cast<Eigen::Index> (k)).data (), 3, m2_ * m3_);
     for (int a = 0; a < m2_; ++a)
       j2.col (a).noalias () = core.middleCols (a * m3_, m3_) * w3;
@@ -124,14 +161,21 @@ SynthesisedPoint::evaluate (double const* const* parameters, const Eigen::Matrix
     x += alpha * (means_.col (static_cast<Eigen::Index> (k)) + j2 * w2);
     if (!jacobians)
       continue;
+    j3.setZero ();
+    for (int a = 0; a < m2_; ++a)
+      j3 += w2[a] * core.middleCols (a * m3_, m3_);
+    if (joint) {
+      if (jacobians[k]) {
+        Eigen::Map<RowMajor> jacobian (jacobians[k], rows, m2_ + m3_);
+        jacobian.leftCols (m2_).noalias () = alpha * projection * j2;
+        jacobian.rightCols (m3_).noalias () = alpha * projection * j3;
+      }
+      continue;
+    }
     if (jacobians[2 * k])
       Eigen::Map<RowMajor> (jacobians[2 * k], rows, m2_).noalias () = alpha * projection * j2;
-    if (jacobians[2 * k + 1]) {
-      j3.setZero ();
-      for (int a = 0; a < m2_; ++a)
-        j3 += w2[a] * core.middleCols (a * m3_, m3_);
+    if (jacobians[2 * k + 1])
       Eigen::Map<RowMajor> (jacobians[2 * k + 1], rows, m3_).noalias () = alpha * projection * j3;
-    }
   }
   return x;
 }
@@ -139,14 +183,19 @@ SynthesisedPoint::evaluate (double const* const* parameters, const Eigen::Matrix
 Eigen::Vector3d
 SynthesisedPoint::value (const Eigen::MatrixXd& identity, const Eigen::MatrixXd& expression) const
 {
-  std::vector<const double*> blocks;
-  for (int c : coefficients_) {
+  Eigen::Vector3d x = Eigen::Vector3d::Zero ();
+  Eigen::Vector3d value;
+  for (std::size_t k = 0; k < coefficients_.size (); ++k) {
+    const int c = coefficients_[k];
     if (identity.rows () != m2_ || expression.rows () != m3_ || c >= identity.cols () || c >= expression.cols ())
       throw InvalidInputError ("synthesised point: weight matrices have the wrong size");
-    blocks.push_back (identity.col (c).data ());
-    blocks.push_back (expression.col (c).data ());
+    const Eigen::Map<const Eigen::Matrix3Xd> core (cores_.col (static_cast<Eigen::Index> (k)).data (), 3, m2_ * m3_);
+    value = means_.col (static_cast<Eigen::Index> (k));
+    for (int a = 0; a < m2_; ++a)
+      value += identity (a, c) * (core.middleCols (a * m3_, m3_) * expression.col (c));
+    x += weights_[k] * value;
   }
-  return evaluate (blocks.data (), Eigen::Matrix<double, 0, 3> (), nullptr);
+  return x;
 }
 
 namespace {

@@ -24,13 +24,26 @@ class MultilinearWaveletModel;
 class SynthesisedPoint
 {
 public:
+  /** \brief How a coefficient's weights map to Ceres parameter blocks. */
+  enum class BlockLayout
+  {
+    /** Two blocks per coefficient: identity (m2), then expression (m3). */
+    Separate,
+    /** One block per coefficient, [w2; w3] (m2 + m3): half the blocks per residual, and the block-Jacobi
+      * preconditioner sees the identity-expression coupling. What the fitter uses. */
+    Joint
+  };
+
   /** \brief The point sum_k contributions[k].weight * s_{contributions[k].coefficient}; throws
     * InvalidInputError for a coefficient out of range, a repeated coefficient or no contribution. */
-  SynthesisedPoint (const MultilinearWaveletModel& model, const std::vector<CoefficientContribution>& contributions);
+  SynthesisedPoint (const MultilinearWaveletModel& model, const std::vector<CoefficientContribution>& contributions,
+                    BlockLayout layout = BlockLayout::Separate);
 
   /** \brief The point sum_i w_i x(g_i) of grid vertices, through \a map. */
   SynthesisedPoint (const MultilinearWaveletModel& model, const VertexCoefficientMap& map,
                     const std::vector<GridWeight>& vertices);
+
+  BlockLayout layout () const { return layout_; }
 
   int numContributions () const { return static_cast<int> (coefficients_.size ()); }
   int identityRank () const { return m2_; }
@@ -39,16 +52,20 @@ public:
   const std::vector<int>& coefficients () const { return coefficients_; }
   const std::vector<double>& weights () const { return weights_; }
 
-  /** \brief The block sizes in Ceres order: m2, m3, m2, m3, ... */
+  /** \brief The block sizes in Ceres order: m2, m3, m2, m3, ... (Separate) or m2 + m3, ... (Joint). */
   std::vector<int> parameterBlockSizes () const;
 
   /** \brief Pointers to the parameter blocks inside per-coefficient weight matrices (m2 x n and m3 x n, one
-    * column per coefficient), in Ceres order; the matrices must outlive their use. */
+    * column per coefficient), in Ceres order; the matrices must outlive their use. Separate layout only. */
   std::vector<double*> parameterBlocks (Eigen::MatrixXd& identity, Eigen::MatrixXd& expression) const;
+
+  /** \brief Pointers into one (m2 + m3) x n matrix whose column c is [w2_c; w3_c]. Joint layout only. */
+  std::vector<double*> parameterBlocks (Eigen::MatrixXd& joint_weights) const;
 
   /** \brief x for the blocks \a parameters (Ceres order). When \a jacobians is not null, every non-null
     * jacobians[2k] receives projection * alpha_k * ds/dw2 (projection.rows () x m2, row-major, as Ceres wants
-    * it) and jacobians[2k+1] likewise for w3: the Jacobian of projection * x. */
+    * it) and jacobians[2k+1] likewise for w3: the Jacobian of projection * x. In the joint layout block k is
+    * [w2; w3] and jacobians[k] is projection.rows () x (m2 + m3), [d/dw2 | d/dw3]. */
   Eigen::Vector3d
   evaluate (double const* const* parameters, const Eigen::Matrix<double, Eigen::Dynamic, 3>& projection,
             double** jacobians) const;
@@ -59,6 +76,7 @@ public:
 private:
   int m2_ = 0;
   int m3_ = 0;
+  BlockLayout layout_ = BlockLayout::Separate;
   std::vector<int> coefficients_;
   std::vector<double> weights_;
   Eigen::Matrix3Xd means_;  ///< 3 x K
