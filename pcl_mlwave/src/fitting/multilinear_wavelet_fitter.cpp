@@ -370,14 +370,15 @@ private:
     }
   }
 
-  /** The contributions of \a c / \a w (size \a n) inside \a range, and the value of the rest. */
+  /** The contributions moving grid vertex \a g inside \a range, and the value of the rest. */
   std::vector<CoefficientContribution>
-  split (const int* coefficients, const double* weights, std::size_t n, const FreeRange& range,
-         Eigen::Vector3d& fixed) const
+  splitVertex (int g, const FreeRange& range, Eigen::Vector3d& fixed) const
   {
+    const IndexSpan coefficients = fitter_.map_.coefficients (g);
+    const double* weights = fitter_.map_.weights (g);
     std::vector<CoefficientContribution> free;
     fixed.setZero ();
-    for (std::size_t k = 0; k < n; ++k) {
+    for (std::size_t k = 0; k < coefficients.size (); ++k) {
       if (range.contains (coefficients[k]))
         free.push_back ({coefficients[k], weights[k]});
       else
@@ -414,10 +415,8 @@ private:
   surfaceTerm (int g, const FreeRange& range)
   {
     const int p = correspondence_[static_cast<std::size_t> (g)];
-    const IndexSpan coefficients = fitter_.map_.coefficients (g);
     Eigen::Vector3d fixed;
-    std::vector<CoefficientContribution> free =
-      split (coefficients.begin (), fitter_.map_.weights (g), coefficients.size (), range, fixed);
+    std::vector<CoefficientContribution> free = splitVertex (g, range, fixed);
     if (free.empty ())
       return std::nullopt;
     SynthesisedPoint point (model_, free, kLayout);
@@ -432,10 +431,8 @@ private:
   std::optional<BuiltTerm>
   temporalTerm (int g, const FreeRange& range)
   {
-    const IndexSpan coefficients = fitter_.map_.coefficients (g);
     Eigen::Vector3d fixed;
-    std::vector<CoefficientContribution> free =
-      split (coefficients.begin (), fitter_.map_.weights (g), coefficients.size (), range, fixed);
+    std::vector<CoefficientContribution> free = splitVertex (g, range, fixed);
     if (free.empty ())
       return std::nullopt;
     return finish (std::make_unique<TemporalResidual> (SynthesisedPoint (model_, free, kLayout),

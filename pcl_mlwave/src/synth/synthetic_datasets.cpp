@@ -1,3 +1,5 @@
+#include "../parallel_for.h"
+
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/ict_face_template.h>
 #include <pcl/mlwave/io/bnd_io.h>
@@ -108,39 +110,6 @@ private:
   std::atomic<std::size_t> files_ {0};
   std::atomic<std::size_t> bytes_ {0};
 };
-
-/** Runs work (item) for items [0, count) on \a threads threads; rethrows the first failure after all stop. */
-template <typename Work> void
-parallelFor (std::size_t count, int threads, Work work)
-{
-  const unsigned workers =
-    threads > 0 ? static_cast<unsigned> (threads) : std::max (1u, std::thread::hardware_concurrency ());
-  std::atomic<std::size_t> next (0);
-  std::atomic<bool> failed (false);
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  const auto run = [&] {
-    for (std::size_t item = next++; item < count && !failed; item = next++) {
-      try {
-        work (item);
-      }
-      catch (...) {
-        std::lock_guard<std::mutex> lock (failure_mutex);
-        if (!failure)
-          failure = std::current_exception ();
-        failed = true;
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned w = 1; w < std::min<std::size_t> (workers, std::max<std::size_t> (count, 1)); ++w)
-    pool.emplace_back (run);
-  run ();
-  for (std::thread& thread : pool)
-    thread.join ();
-  if (failure)
-    std::rethrow_exception (failure);
-}
 
 void
 checkRunOptions (const SyntheticRunOptions& options, const char* what)
@@ -298,7 +267,7 @@ generateDatabase (const SyntheticFaceSource& source, const DatabaseOptions& opti
   }
   OutputWriter out (options.out_dir);
   ProgressBar bar ("database", identities * labels.size (), "faces", options.progress);
-  parallelFor (identities, options.threads, [&] (std::size_t i) {
+  detail::parallelFor<std::size_t> (identities, static_cast<unsigned> (std::max (0, options.threads)), [&] (std::size_t i) {
     const Eigen::VectorXd coefficients = syntheticIdentityCoefficients (options.seed, indices[i], modes);
     for (const std::string& label : labels) {
       const auto [code, fraction] = source.recipes.parseLabel (label);
@@ -438,7 +407,7 @@ generateScans (const SyntheticFaceSource& source, const ScanSetOptions& options)
   OutputWriter out (options.out_dir);
   std::vector<ScanRecord> records (subjects * per_subject);
   ProgressBar bar (noisy ? "noisy scans" : "occluded scans", records.size (), "scans", options.progress);
-  parallelFor (records.size (), options.threads, [&] (std::size_t item) {
+  detail::parallelFor<std::size_t> (records.size (), static_cast<unsigned> (std::max (0, options.threads)), [&] (std::size_t item) {
     const std::size_t s = item / per_subject, k = item % per_subject;
     SeededRandom random = SeededRandom::stream (scan_seed, static_cast<std::uint64_t> (indices[s]) * 1024 + k);
     ScanRecord& record = records[item];
@@ -601,7 +570,7 @@ generateSequences (const SyntheticFaceSource& source, const SequenceOptions& opt
   std::vector<FrameRecord> records (plans.size () * frames);
   OutputWriter out (options.out_dir);
   ProgressBar bar ("sequences", records.size (), "frames", options.progress);
-  parallelFor (records.size (), options.threads, [&] (std::size_t item) {
+  detail::parallelFor<std::size_t> (records.size (), static_cast<unsigned> (std::max (0, options.threads)), [&] (std::size_t item) {
     const SequencePlan& plan = plans[item / frames];
     const int f = static_cast<int> (item % frames);
     FrameRecord& record = records[item];
