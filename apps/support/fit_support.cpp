@@ -189,7 +189,8 @@ saveFitReport (const std::string& path, const ScanFlags& scan, const std::string
       << "mirrored_landmarks_corrected: " << (report.mirrored_landmarks_corrected ? "true" : "false") << "\n"
       << "similarity:\n  scale: " << result.similarity.scale << "\n  landmark_rms_mm: " << report.similarity_landmark_rms
       << "\n"
-      << "distance_to_data:\n  vertices: " << distances.count << "\n  median_mm: " << distances.median
+      << "# distance from each fitted vertex with a correspondence to its nearest scan point (not the surface)\n"
+      << "nearest_scan_point_distance:\n  vertices: " << distances.count << "\n  median_mm: " << distances.median
       << "\n  mean_mm: " << distances.mean << "\n  below_1mm: " << distances.below_1mm << "\n"
       << "converged: " << (report.converged () ? "true" : "false") << "\n"
       << "seconds:\n  total: " << report.total_seconds << "\n  nearest_neighbours: " << report.correspondence_seconds
@@ -214,7 +215,7 @@ printFitSummary (std::ostream& out, const std::string& output, const FitResult& 
   const DistanceSummary distances = summariseDistances (result);
   out << "mlw_fit: wrote " << output << " in " << std::fixed << std::setprecision (2) << result.report.total_seconds
       << " s; similarity scale " << std::setprecision (4) << result.similarity.scale << ", landmark RMS "
-      << std::setprecision (2) << result.report.similarity_landmark_rms << " mm; distance to data: median "
+      << std::setprecision (2) << result.report.similarity_landmark_rms << " mm; distance to the nearest scan point: median "
       << distances.median << " mm, " << std::setprecision (1) << 100.0 * distances.below_1mm << " % under 1 mm ("
       << distances.count << " vertices)\n";
 }
