@@ -40,6 +40,12 @@ foreach(module ${MLW_TEST_MODULES})
           CROSSCOMPILING_EMULATOR "${CMAKE_CURRENT_SOURCE_DIR}/view/with_xvfb.sh;${MLW_XVFB}")
       endif()
     endif()
+    if(module STREQUAL "tracking")
+      # End-to-end tests of mlw_track on sequences that mlw_synth generates.
+      target_compile_definitions(${target} PRIVATE MLW_TRACK_EXECUTABLE="$<TARGET_FILE:mlw_track>"
+        MLW_SYNTH_EXECUTABLE="$<TARGET_FILE:mlw_synth>")
+      add_dependencies(${target} mlw_track mlw_synth)
+    endif()
     target_compile_definitions(${target} PRIVATE
       MLW_TEST_DATA_DIR="${MLW_TEST_DATA_DIR}"
       MLW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

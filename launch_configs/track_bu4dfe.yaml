@@ -1,0 +1,32 @@
+# mlw_track parameters: BU-4DFE-style motion sequences (paper sections 5.3 and 6.4).
+#   build/apps/mlw_track --input SEQUENCES --output tracked --config launch_configs/track_bu4dfe.yaml
+# The first frame is a full static fit; every later frame starts from the previous one with identity fixed and
+# the temporal term rho_T |X - X_prev|^2 / |X| on. Unknown keys are errors.
+fit:
+  solver: level                   # level: one Ceres problem per level; paper: each coefficient on its own
+  # Initialisation (frames with landmarks): landmarks + prior + smoothing on levels 0..2, similarity re-solved.
+  landmark_last_level: 2
+  landmark_passes: 4
+  landmark_smoothing_weight: 1000
+  landmark_box_half_width: 1.0    # lambda, in training standard deviations (paper: 1)
+  # Surface fitting: similarity fixed, nearest neighbours recomputed every pass; level j gets 6 - j passes.
+  surface_passes: [6, 5, 4, 3, 2, 1]
+  smoothing_weight: 0             # rho_S (the paper's tracking uses the static fit's 0)
+  surface_box_half_width: 0.5     # lambda (paper: 0.5)
+  max_correspondence_distance: 10 # tau, mm
+  max_normal_angle_deg: 180
+  vertex_sampling_levels: 2
+  landmark_weight: 1.0            # rho_L
+  temporal_weight: 1.0            # rho_T (paper: 1); 0 fits every frame on its own from the previous one
+  max_solver_iterations: 10
+  max_linear_solver_iterations: 20
+  threads: 0                      # all cores; a fixed count gives reproducible (resumable) results
+  min_landmarks: 4
+  max_landmark_surface_distance: 15   # mm; a frame whose landmarks fail this is tracked without them
+  correct_mirrored_landmarks: true
+track:
+  # K: identity fitted on frames 0..K-1 and then fixed to the mean of their identity weights (the paper's
+  # suggested extension); 1: identity from the first frame only, as in the paper.
+  identity_frames: 1
+  # Landmark name table; auto: by format (.bnd -> landmarks/bu3dfe_bnd.yaml, .lm3 -> bosphorus.yaml, text: template names).
+  landmark_mapping: auto

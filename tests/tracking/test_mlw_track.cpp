@@ -1,0 +1,249 @@
+// mlw_track end to end on a short synthetic BU-4DFE-style sequence (mlw_synth sequences): the error against the
+// ground truth, a restart after a kill equal to an uninterrupted run, and a corrupt frame that is skipped.
+#include "test_support.h"
+
+#include <pcl/mlwave/io/fit_result_io.h>
+#include <pcl/mlwave/io/mesh_io.h>
+
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cmath>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace pcl::mlwave;
+namespace fs = std::filesystem;
+
+namespace {
+
+/** A fast schedule: accuracy of a few mm is all the tests need, and every fit is a few seconds. */
+const char* kFastConfig = R"(fit:
+  landmark_passes: 1
+  surface_passes: [1, 1, 1, 1, 1, 1]
+  vertex_sampling_levels: 2
+  temporal_weight: 1
+  threads: 1
+track:
+  identity_frames: 1
+)";
+
+const int kFrames = 3;
+
+int
+runCommand (const std::string& command)
+{
+  const int status = std::system (command.c_str ());
+  if (WIFSIGNALED (status))
+    return 128 + WTERMSIG (status);
+  return WIFEXITED (status) ? WEXITSTATUS (status) : -1;
+}
+
+/** A frames.csv row whose status (third field, quoted or not) says the frame was skipped. */
+bool
+isSkipped (const std::string& row)
+{
+  return row.find (",skipped: ") != std::string::npos || row.find (",\"skipped: ") != std::string::npos;
+}
+
+/** The number after the first "key: " in \a yaml (NaN when absent). */
+double
+yamlNumber (const std::string& yaml, const std::string& key)
+{
+  const std::size_t at = yaml.find (key + ": ");
+  return at == std::string::npos ? std::nan ("") : std::stod (yaml.substr (at + key.size () + 2));
+}
+
+std::string
+shellQuoted (const fs::path& path)
+{
+  return "'" + path.string () + "'";
+}
+
+std::vector<std::string>
+lines (const std::string& text)
+{
+  std::vector<std::string> result;
+  std::istringstream in (text);
+  for (std::string line; std::getline (in, line);)
+    result.push_back (line);
+  return result;
+}
+
+std::string
+field (const std::string& row, int column)
+{
+  std::istringstream in (row);
+  std::string value;
+  for (int c = 0; c <= column; ++c)
+    std::getline (in, value, ',');
+  return value;
+}
+
+/** One synthetic sequence of kFrames frames and one uninterrupted tracking run of it, shared by the tests. */
+class MlwTrackTest : public ::testing::Test
+{
+protected:
+  static void
+  SetUpTestSuite ()
+  {
+    if (!fs::is_directory (MLW_ICT_DIR))
+      return;
+    scratch_ = new test::ScratchDir ();
+    data_ = scratch_->path () / "sequences";
+    const std::string synth = std::string (MLW_SYNTH_EXECUTABLE) + " sequences --out " + shellQuoted (data_) +
+                              " --count 1 --frames 8 --expressions HA --threads 2 --ict " + shellQuoted (MLW_ICT_DIR) +
+                              " > /dev/null";
+    ASSERT_EQ (runCommand (synth), 0) << synth;
+    // Keep the first kFrames frames of the sequence, landmarks and ground truth.
+    for (const char* tree : {"F001/Happy", "landmarks/F001/Happy", "ground_truth/F001/Happy"})
+      for (const fs::directory_entry& entry : fs::directory_iterator (data_ / tree)) {
+        const std::string name = entry.path ().filename ().string ();
+        if (std::isdigit (static_cast<unsigned char> (name[0])) && std::stoi (name) >= kFrames)
+          fs::remove (entry.path ());
+      }
+    config_ = scratch_->write ("fast.yaml", kFastConfig);
+    reference_ = scratch_->path () / "reference";
+    ASSERT_EQ (track (data_, reference_), 0);
+  }
+
+  static void
+  TearDownTestSuite ()
+  {
+    delete scratch_;
+    scratch_ = nullptr;
+  }
+
+  void
+  SetUp () override
+  {
+    if (!scratch_)
+      GTEST_SKIP () << "ICT-FaceKit not found at " << MLW_ICT_DIR;
+  }
+
+  static int
+  track (const fs::path& input, const fs::path& output, const std::string& extra = "")
+  {
+    const std::string command = std::string (MLW_TRACK_EXECUTABLE) + " --input " + shellQuoted (input) + " --output " +
+                                shellQuoted (output) + " --config " + shellQuoted (config_) + " --quiet " + extra + " 2> " +
+                                shellQuoted (output.string () + ".stderr");
+    fs::create_directories (output.parent_path ());
+    return runCommand (command);
+  }
+
+  static inline test::ScratchDir* scratch_ = nullptr;
+  static inline fs::path data_;
+  static inline fs::path reference_;
+  static inline std::string config_;
+};
+
+TEST_F (MlwTrackTest, TracksEveryFrameWithinAFewMillimetresOfTheGroundTruth)
+{
+  const fs::path sequence = reference_ / "F001" / "Happy";
+  const std::vector<std::string> rows = lines (test::readAll ((sequence / "frames.csv").string ()));
+  ASSERT_EQ (rows.size (), kFrames + 1u);
+  EXPECT_EQ (rows[0], "frame,file,status,rms_mm,median_mm,below_1mm,landmarks,seconds,converged");
+  for (int f = 0; f < kFrames; ++f) {
+    const std::string row = rows[static_cast<std::size_t> (f + 1)];
+    EXPECT_EQ (field (row, 0), std::to_string (f));
+    EXPECT_EQ (field (row, 2), "ok") << row;
+    // Median distance of the fitted surface to the scan: the fast schedule leaves 1.5 to 2.5 mm near the apex.
+    EXPECT_LT (std::stod (field (row, 4)), 3.0) << row;
+    char stem[8];
+    std::snprintf (stem, sizeof stem, "%03d", f);
+    const Mesh fitted = loadMesh ((sequence / (std::string (stem) + ".obj")).string ());
+    EXPECT_GT (fitted.faces.size (), 1000u);
+    const FitWeights weights = loadFitWeights ((sequence / (std::string (stem) + ".weights.txt.gz")).string ());
+    EXPECT_GT (weights.identity.cols (), 0);
+    EXPECT_NO_THROW (loadSimilarity ((sequence / (std::string (stem) + ".transform.txt")).string ()));
+  }
+  // Identity is fitted on frame 0 only: every later frame keeps exactly its weights.
+  const FitWeights first = loadFitWeights ((sequence / "000.weights.txt.gz").string ());
+  const FitWeights last = loadFitWeights ((sequence / "002.weights.txt.gz").string ());
+  EXPECT_EQ (first.identity, last.identity);
+  EXPECT_NE (first.expression, last.expression);
+
+  // The summary measures against ground_truth/ (found beside the input): the fitted vertices to the true surface.
+  const std::string summary = test::readAll ((reference_ / "summary.yaml").string ());
+  const double gt_rms = yamlNumber (summary, "rms_mm_mean");
+  EXPECT_GT (gt_rms, 0.0) << summary;
+  EXPECT_LT (gt_rms, 3.0) << summary;  // about 2 mm; a lost track is centimetres off
+  EXPECT_LT (yamlNumber (summary, "median_mm_mean"), 2.0) << summary;
+  EXPECT_NE (summary.find ("fitted: 3"), std::string::npos) << summary;
+  EXPECT_LT (yamlNumber (summary, "identity_drift_rms_mm"), 1e-9) << summary;
+  EXPECT_GT (yamlNumber (summary, "jitter_mm"), 0.0) << summary;
+}
+
+TEST_F (MlwTrackTest, RestartAfterAKillEqualsAnUninterruptedRun)
+{
+  const fs::path output = scratch_->path () / "resumed";
+  // Killed (SIGKILL) after its first frame.
+  EXPECT_EQ (track (data_, output, "--stop-after 1"), 128 + SIGKILL);
+  const fs::path sequence = output / "F001" / "Happy";
+  EXPECT_EQ (lines (test::readAll ((sequence / "frames.csv").string ())).size (), 2u);
+  EXPECT_FALSE (fs::exists (sequence / "001.obj"));
+  ASSERT_EQ (track (data_, output), 0);
+
+  const fs::path reference = reference_ / "F001" / "Happy";
+  for (const char* name : {"000.obj", "001.obj", "002.obj", "001.weights.txt.gz", "002.weights.txt.gz",
+                           "001.transform.txt", "002.transform.txt", "002.landmarks.txt"}) {
+    const std::string expected = test::readAll ((reference / name).string ());
+    ASSERT_FALSE (expected.empty ()) << name;
+    EXPECT_TRUE (test::readAll ((sequence / name).string ()) == expected) << name << " differs after the restart";
+  }
+  // Rows equal but for the fit time.
+  const std::vector<std::string> resumed = lines (test::readAll ((sequence / "frames.csv").string ()));
+  const std::vector<std::string> uninterrupted = lines (test::readAll ((reference / "frames.csv").string ()));
+  ASSERT_EQ (resumed.size (), uninterrupted.size ());
+  for (std::size_t r = 1; r < resumed.size (); ++r)
+    for (int column : {0, 1, 2, 3, 4, 5, 6, 8})
+      EXPECT_EQ (field (resumed[r], column), field (uninterrupted[r], column)) << "row " << r << " column " << column;
+}
+
+TEST_F (MlwTrackTest, CorruptFrameIsSkippedAndListedAndTheOthersAreFitted)
+{
+  const fs::path copy = scratch_->path () / "corrupt_input";
+  fs::copy (data_, copy, fs::copy_options::recursive);
+  const fs::path broken = copy / "F001" / "Happy" / "001.wrl";
+  const std::string bytes = test::readAll (broken.string ());
+  fs::resize_file (broken, bytes.size () / 3);
+
+  const fs::path output = scratch_->path () / "corrupt_output";
+  ASSERT_EQ (track (copy, output), 0);
+  const std::vector<std::string> rows = lines (test::readAll ((output / "F001" / "Happy" / "frames.csv").string ()));
+  ASSERT_EQ (rows.size (), kFrames + 1u);
+  EXPECT_EQ (field (rows[1], 2), "ok");
+  EXPECT_EQ (rows[2].rfind ("1,001.wrl,", 0), 0u) << rows[2];
+  EXPECT_TRUE (isSkipped (rows[2])) << rows[2];
+  EXPECT_EQ (field (rows[3], 2), "ok");
+  EXPECT_FALSE (fs::exists (output / "F001" / "Happy" / "001.obj"));
+  EXPECT_TRUE (fs::exists (output / "F001" / "Happy" / "002.obj"));
+  const std::string stderr_text = test::readAll (output.string () + ".stderr");
+  EXPECT_NE (stderr_text.find ("001.wrl: frame skipped"), std::string::npos) << stderr_text;
+  const std::string summary = test::readAll ((output / "summary.yaml").string ());
+  EXPECT_NE (summary.find ("fitted: 2"), std::string::npos) << summary;
+  EXPECT_NE (summary.find ("- {frame: 1, status: \"skipped: "), std::string::npos) << summary;
+}
+
+TEST_F (MlwTrackTest, SequenceWithoutAFittedFrameExitsWithThree)
+{
+  const fs::path copy = scratch_->path () / "empty_input" / "S1";
+  fs::create_directories (copy);
+  std::ofstream (copy / "000.wrl") << "#VRML V2.0 utf8\nShape {";
+  std::ofstream (copy / "001.wrl") << "";
+  const fs::path output = scratch_->path () / "empty_output";
+  EXPECT_EQ (track (copy, output), 3);
+  const std::vector<std::string> rows = lines (test::readAll ((output / "frames.csv").string ()));
+  ASSERT_EQ (rows.size (), 3u);
+  EXPECT_TRUE (isSkipped (rows[1])) << rows[1];
+  EXPECT_EQ (rows[2].rfind ("1,001.wrl,", 0), 0u) << rows[2];
+  EXPECT_TRUE (isSkipped (rows[2])) << rows[2];
+}
+
+} // namespace

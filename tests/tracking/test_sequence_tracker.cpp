@@ -1,0 +1,96 @@
+// SequenceTracker on the small fitting-test model: where each frame starts (the state restored from saved weights),
+// and identity averaging over K frames. Fitting whole frames is tested end to end in test_mlw_track.
+#include "fitting/small_model.h"
+
+#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/fitting/fitting_target.h>
+#include <pcl/mlwave/tracking/sequence_tracker.h>
+
+#include <gtest/gtest.h>
+
+using namespace pcl::mlwave;
+
+namespace {
+
+class SequenceTrackerTest : public ::testing::Test
+{
+protected:
+  void
+  SetUp () override
+  {
+    model_ = std::make_shared<const MultilinearWaveletModel> (fitting_test::smallModel ());
+    fitter_ = std::make_unique<MultilinearWaveletFitter> (model_);
+    FittingOptions options;
+    options.temporal_weight = 1.0;
+    options.threads = 1;
+    options.min_landmarks = 3;
+    fitter_->setOptions (options);
+    fitting_test::randomWeights (*model_, 0.5, 7, identity_, expression_);
+  }
+
+  MultilinearWaveletModel::ConstPtr model_;
+  std::unique_ptr<MultilinearWaveletFitter> fitter_;
+  Eigen::MatrixXd identity_, expression_;
+};
+
+TEST_F (SequenceTrackerTest, FirstFrameWithoutLandmarksIsRejectedAndLeavesTheStateEmpty)
+{
+  SequenceTracker tracker (*fitter_);
+  EXPECT_THROW (tracker.track (FittingTarget (model_->synthesise (identity_, expression_)), LandmarkSet ()), InvalidInputError);
+  EXPECT_TRUE (tracker.state ().empty ());
+  const FittingStart start = tracker.nextStart (true);
+  EXPECT_TRUE (start.fit_identity);
+  EXPECT_TRUE (start.run_initialisation);
+  EXPECT_EQ (start.identity_weights.size (), 0);
+  EXPECT_EQ (start.previous_shape.cols (), 0);
+  EXPECT_FALSE (start.similarity.has_value ());
+}
+
+TEST_F (SequenceTrackerTest, LaterFramesStartFromThePreviousFrameWithIdentityFixed)
+{
+  SequenceTracker tracker (*fitter_);
+  SimilarityTransform similarity;
+  similarity.scale = 1.02;
+  similarity.translation = Eigen::Vector3d (1.0, -2.0, 3.0);
+  tracker.restore (SequenceTracker::stateAfter ({{identity_, expression_}}, similarity, TrackingOptions ()));
+
+  const FittingStart without = tracker.nextStart (false);
+  EXPECT_FALSE (without.fit_identity);
+  EXPECT_TRUE (without.fit_expression);
+  EXPECT_FALSE (without.run_initialisation);
+  ASSERT_TRUE (without.similarity.has_value ());
+  EXPECT_EQ (without.similarity->scale, 1.02);
+  EXPECT_EQ (without.similarity->translation, similarity.translation);
+  EXPECT_EQ (without.identity_weights, identity_);
+  EXPECT_EQ (without.expression_weights, expression_);
+  EXPECT_EQ (without.previous_shape, model_->synthesise (identity_, expression_));
+  EXPECT_TRUE (tracker.nextStart (true).run_initialisation);
+}
+
+TEST_F (SequenceTrackerTest, IdentityIsFixedToTheMeanOfTheFirstKFrames)
+{
+  TrackingOptions options;
+  options.identity_frames = 2;
+  const Eigen::MatrixXd a = identity_, b = identity_ * 1.5, c = identity_ * 3.0;
+  const SimilarityTransform none;
+  const TrackingState one = SequenceTracker::stateAfter ({{a, expression_}}, none, options);
+  EXPECT_EQ (one.identity_weights, a);
+  const TrackingState three =
+    SequenceTracker::stateAfter ({{a, expression_}, {b, expression_}, {c, 2.0 * expression_}}, none, options);
+  EXPECT_EQ (three.frames_tracked, 3);
+  ASSERT_EQ (three.identity_history.size (), 2u);
+  EXPECT_TRUE (three.identity_weights.isApprox (1.25 * identity_, 1e-14));
+  EXPECT_EQ (three.expression_weights, 2.0 * expression_);
+
+  SequenceTracker tracker (*fitter_, options);
+  tracker.restore (SequenceTracker::stateAfter ({{a, expression_}}, none, options));
+  EXPECT_TRUE (tracker.nextStart (false).fit_identity);  // frame 1 < K still fits identity
+  tracker.restore (three);
+  EXPECT_FALSE (tracker.nextStart (false).fit_identity);
+
+  TrackingOptions invalid;
+  invalid.identity_frames = 0;
+  EXPECT_THROW (SequenceTracker (*fitter_, invalid), InvalidInputError);
+}
+
+} // namespace
