@@ -396,6 +396,15 @@ struct TrackSettings
   int stop_after = 0;  ///< testing: SIGKILL itself after this many frames of this run (0: never)
 };
 
+std::string
+yamlString (const std::string& text)
+{
+  std::string quoted = "\"";
+  for (char c : text)
+    quoted += c == '"' || c == '\\' ? std::string ("\\") + c : std::string (1, c);
+  return quoted + "\"";
+}
+
 /** The fit of one frame written: mesh last, so that a mesh on disk means the frame's files are complete. */
 void
 saveFrame (const fs::path& out_dir, const FrameFile& frame, const MultilinearWaveletFitter& fitter,
@@ -411,7 +420,7 @@ saveFrame (const fs::path& out_dir, const FrameFile& frame, const MultilinearWav
   saveMesh (base + ".obj", mesh);
 }
 
-int frames_killed_after = 0;  // frames fitted in this run, for --stop-after
+int frames_this_process = 0;  // frames fitted in this run, for --stop-after
 
 SequenceSummary
 trackSequence (const SequenceInput& sequence, const fs::path& input_root, const fs::path& output_root,
@@ -428,7 +437,18 @@ trackSequence (const SequenceInput& sequence, const fs::path& input_root, const 
   SequenceTracker tracker (fitter, settings.track);
   std::vector<FrameRow> rows;
   std::size_t next = 0;
-  if (settings.resume && fs::is_regular_file (csv_path)) {
+  // What the results depend on besides the frames; a restart with other settings is allowed but not equal.
+  std::ostringstream settings_text;
+  settings_text << std::setprecision (17) << "model: " << yamlString (settings.model_path)
+                << "\nconfig: " << yamlString (settings.config_path) << "\ntemporal_weight: " << settings.fit.temporal_weight
+                << "\nidentity_frames: " << settings.track.identity_frames << "\nthreads: " << settings.fit.threads << "\n";
+  const std::string settings_path = (out_dir / "tracking.yaml").string ();
+  const bool resuming = settings.resume && fs::is_regular_file (csv_path);
+  if (resuming && fs::is_regular_file (settings_path) && readFileBytes (settings_path) != settings_text.str ())
+    std::cerr << kTool << ": warning: " << summary.name << ": resuming with other settings than " << settings_path
+              << " records; the frames fitted from now on will differ from an uninterrupted run\n";
+  writeFileAtomically (settings_path, settings_text.str ());
+  if (resuming) {
     rows = loadFrameRows (csv_path);
     // Rows are a prefix of the frame list; the state is rebuilt from the fitted frames' saved files.
     std::vector<std::pair<Eigen::MatrixXd, Eigen::MatrixXd>> weights;
@@ -517,7 +537,7 @@ trackSequence (const SequenceInput& sequence, const fs::path& input_root, const 
       saveFrameRows (csv_path, rows);
       ++summary.frames_this_run;
       progress.advance ();
-      if (settings.stop_after > 0 && ++frames_killed_after >= settings.stop_after)
+      if (settings.stop_after > 0 && ++frames_this_process >= settings.stop_after)
         std::raise (SIGKILL);  // testing the restart: dies as a killed process would
     }
   }
@@ -540,15 +560,6 @@ trackSequence (const SequenceInput& sequence, const fs::path& input_root, const 
     gt_dir = gt_root / sequence.relative;
   measureSequence (summary, fitter.getModel (), out_dir, sequence.frames, rows, gt_dir);
   return summary;
-}
-
-std::string
-yamlString (const std::string& text)
-{
-  std::string quoted = "\"";
-  for (char c : text)
-    quoted += c == '"' || c == '\\' ? std::string ("\\") + c : std::string (1, c);
-  return quoted + "\"";
 }
 
 std::string
