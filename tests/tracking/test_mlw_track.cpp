@@ -93,24 +93,43 @@ protected:
   static void
   SetUpTestSuite ()
   {
-    if (!fs::is_directory (MLW_ICT_DIR))
-      return;
     scratch_ = new test::ScratchDir ();
-    data_ = scratch_->path () / "sequences";
-    const std::string synth = std::string (MLW_SYNTH_EXECUTABLE) + " sequences --out " + shellQuoted (data_) +
+    config_ = scratch_->write ("fast.yaml", kFastConfig);
+  }
+
+  /** Generates the sequence once per process (ctest runs each test in a process of its own). */
+  static void
+  ensureData ()
+  {
+    if (!fs::is_directory (MLW_ICT_DIR))
+      GTEST_SKIP () << "ICT-FaceKit not found at " << MLW_ICT_DIR;
+    if (!data_.empty ())
+      return;
+    const fs::path data = scratch_->path () / "sequences";
+    const std::string synth = std::string (MLW_SYNTH_EXECUTABLE) + " sequences --out " + shellQuoted (data) +
                               " --count 1 --frames 8 --expressions HA --threads 2 --ict " + shellQuoted (MLW_ICT_DIR) +
                               " > /dev/null";
     ASSERT_EQ (runCommand (synth), 0) << synth;
     // Keep the first kFrames frames of the sequence, landmarks and ground truth.
     for (const char* tree : {"F001/Happy", "landmarks/F001/Happy", "ground_truth/F001/Happy"})
-      for (const fs::directory_entry& entry : fs::directory_iterator (data_ / tree)) {
+      for (const fs::directory_entry& entry : fs::directory_iterator (data / tree)) {
         const std::string name = entry.path ().filename ().string ();
         if (std::isdigit (static_cast<unsigned char> (name[0])) && std::stoi (name) >= kFrames)
           fs::remove (entry.path ());
       }
-    config_ = scratch_->write ("fast.yaml", kFastConfig);
-    reference_ = scratch_->path () / "reference";
-    ASSERT_EQ (track (data_, reference_), 0);
+    data_ = data;
+  }
+
+  /** One uninterrupted run over the sequence, once per process. */
+  static void
+  ensureReference ()
+  {
+    ensureData ();
+    if (data_.empty () || !reference_.empty ())
+      return;
+    const fs::path reference = scratch_->path () / "reference";
+    ASSERT_EQ (track (data_, reference), 0);
+    reference_ = reference;
   }
 
   static void
@@ -118,13 +137,6 @@ protected:
   {
     delete scratch_;
     scratch_ = nullptr;
-  }
-
-  void
-  SetUp () override
-  {
-    if (!scratch_)
-      GTEST_SKIP () << "ICT-FaceKit not found at " << MLW_ICT_DIR;
   }
 
   static int
@@ -145,6 +157,9 @@ protected:
 
 TEST_F (MlwTrackTest, TracksEveryFrameWithinAFewMillimetresOfTheGroundTruth)
 {
+  ensureReference ();
+  if (IsSkipped () || HasFatalFailure ())
+    return;
   const fs::path sequence = reference_ / "F001" / "Happy";
   const std::vector<std::string> rows = lines (test::readAll ((sequence / "frames.csv").string ()));
   ASSERT_EQ (rows.size (), kFrames + 1u);
@@ -182,6 +197,9 @@ TEST_F (MlwTrackTest, TracksEveryFrameWithinAFewMillimetresOfTheGroundTruth)
 
 TEST_F (MlwTrackTest, RestartAfterAKillEqualsAnUninterruptedRun)
 {
+  ensureReference ();
+  if (IsSkipped () || HasFatalFailure ())
+    return;
   const fs::path output = scratch_->path () / "resumed";
   // Killed (SIGKILL) after its first frame.
   EXPECT_EQ (track (data_, output, "--stop-after 1"), 128 + SIGKILL);
@@ -208,6 +226,9 @@ TEST_F (MlwTrackTest, RestartAfterAKillEqualsAnUninterruptedRun)
 
 TEST_F (MlwTrackTest, CorruptFrameIsSkippedAndListedAndTheOthersAreFitted)
 {
+  ensureData ();
+  if (IsSkipped () || HasFatalFailure ())
+    return;
   const fs::path copy = scratch_->path () / "corrupt_input";
   fs::copy (data_, copy, fs::copy_options::recursive);
   const fs::path broken = copy / "F001" / "Happy" / "001.wrl";
