@@ -1,6 +1,7 @@
 // mlw_eval: evaluation tools. `mlw_eval quality` trains the multilinear wavelet model and the two baselines
 // of the paper (global multilinear, local wavelet PCA) on one synthetic ICT database and writes their
-// compactness, generalization and specificity as Markdown, CSV and PNG charts.
+// compactness, generalization and specificity as Markdown, CSV and PNG charts. `mlw_eval fit` fits the MLW model
+// (one run per launch config) and both baselines to synthetic test scans and tabulates their accuracy.
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/ict_face_template.h>
 #include <pcl/mlwave/io/file_bytes.h>
@@ -12,6 +13,7 @@
 #include <pcl/mlwave/synth/training_database.h>
 
 #include "chart_png.h"
+#include "fit_evaluation_run.h"
 
 #include <CLI/CLI.hpp>
 
@@ -21,6 +23,7 @@
 #include <iomanip>
 #include <iostream>
 #include <limits>
+#include <sstream>
 
 using namespace pcl::mlwave;
 
@@ -168,6 +171,58 @@ runQuality (QualityArguments& arguments)
   return 0;
 }
 
+/** Cumulative error curves per set: whole face and detail region. */
+void
+writeFitPlots (const mlw_app::FitEvaluationOutcome& outcome, const std::filesystem::path& output)
+{
+  std::string reason;
+  if (!plot::chartsAvailable (reason)) {
+    std::cerr << "mlw_eval: plots skipped: " << reason << "\n";
+    return;
+  }
+  for (const std::string& set : outcome.sets)
+    for (const bool detail : {false, true}) {
+      std::vector<plot::LineSeries> lines;
+      for (const mlw_app::ErrorCurve& curve : outcome.curves)
+        if (curve.set == set && curve.detail == detail)
+          lines.push_back ({curve.method, curve.thresholds, [&] {
+                              std::vector<double> percent;
+                              for (double f : curve.fractions)
+                                percent.push_back (100.0 * f);
+                              return percent;
+                            }()});
+      const std::filesystem::path path = output / (set + (detail ? "_cumulative_detail.png" : "_cumulative.png"));
+      std::string error;
+      if (plot::writeLineChart (path.string (),
+                                set + (detail ? ": characteristic detail region" : ": whole face"),
+                                "error to ground truth (mm)", "vertices below (%)", lines, error))
+        std::cout << "wrote " << path.string () << "\n";
+      else
+        std::cerr << "mlw_eval: " << error << "\n";
+    }
+}
+
+int
+runFit (const mlw_app::FitEvaluationArguments& arguments, const std::string& configs, bool plots)
+{
+  mlw_app::FitEvaluationArguments run = arguments;
+  run.configs.clear ();
+  std::stringstream list (configs);
+  for (std::string item; std::getline (list, item, ',');)
+    if (!item.empty ())
+      run.configs.push_back (item);
+  const auto start = std::chrono::steady_clock::now ();
+  const auto log = [&] (const std::string& line) {
+    std::cerr << "[" << std::fixed << std::setprecision (1) << secondsSince (start) << " s] " << line << std::endl;
+  };
+  const mlw_app::FitEvaluationOutcome outcome = mlw_app::runFitEvaluation (run, log);
+  std::cout << outcome.markdown << "\nwrote " << (std::filesystem::path (run.output) / "fit_summary.md").string ()
+            << ", fit_summary.csv, fit_scans.csv\n";
+  if (plots)
+    writeFitPlots (outcome, run.output);
+  return 0;
+}
+
 } // namespace
 
 int
@@ -227,10 +282,39 @@ main (int argc, char** argv)
                              "save the global and local PCA models into the output directory");
   quality_command->add_flag ("!--no-plots", quality.plots, "write no PNG charts");
 
+  mlw_app::FitEvaluationArguments fit;
+  std::string fit_configs = "fit_static.yaml,fit_smooth.yaml";
+  bool fit_plots = true;
+  CLI::App* fit_command = app.add_subcommand (
+    "fit", "fit the MLW model (one run per launch config), the global multilinear and the local wavelet PCA baselines "
+           "to `mlw_synth scans` test sets; error to ground truth and to the data (Markdown, CSV, PNG into --out)");
+  fit_command->add_option ("--set", fit.sets, "test set directory (manifest.csv inside); repeatable")->required ();
+  fit_command->add_option ("--out,-o", fit.output, "output directory (baselines are cached here)")->required ();
+  fit_command->add_option ("--model,-m", fit.model, "MLW model (default models/default.mlw.gz)");
+  fit_command->add_option ("--global", fit.global_model,
+                           "global multilinear model (default: OUT/global_multilinear.mlwg, trained when missing)");
+  fit_command->add_option ("--local-pca", fit.local_pca,
+                           "local wavelet PCA (default: OUT/local_wavelet_pca.mlwl, trained when missing)");
+  fit_command->add_option ("--configs", fit_configs, "MLW launch configs, comma separated (launch_configs/ unless a path)")
+    ->capture_default_str ();
+  fit_command->add_option ("--methods", fit.methods,
+                           "only these methods (mlw_<config stem>, global, local_pca); default all");
+  fit_command->add_option ("--train-config", fit.train_config, "training database of the baselines")->capture_default_str ();
+  fit_command->add_option ("--ict", fit.ict_dir, "ICT-FaceKit checkout (baseline training)");
+  fit_command->add_option ("--count", fit.count, "scans per set (0: all)")->check (CLI::NonNegativeNumber);
+  fit_command->add_option ("--threads", fit.threads, "worker threads (0: all cores)");
+  fit_command->add_option ("--global-normal-angle", fit.global_normal_angle_deg,
+                           "normal test of the global fitter in degrees (the authors: 45; 180: off)")
+    ->capture_default_str ();
+  fit_command->add_flag ("!--no-vertex-files", fit.vertex_files, "write no per-vertex CSV files");
+  fit_command->add_flag ("!--no-plots", fit_plots, "write no PNG charts");
+
   CLI11_PARSE (app, argc, argv);
   try {
     if (quality_command->parsed ())
       return runQuality (quality);
+    if (fit_command->parsed ())
+      return runFit (fit, fit_configs, fit_plots);
   }
   catch (const MlwException& error) {
     std::cerr << "mlw_eval: " << error.what () << "\n";

@@ -508,8 +508,16 @@ private:
       for (Eigen::Index j = 0; j < weights.rows (); ++j) {
         // The box around the training mean, widened to hold the value the stage started from.
         const double half = lambda * stddev (j, c), start = reference (j, c);
-        problem.SetParameterLowerBound (block, static_cast<int> (j), std::min (mean (j, c) - half, start));
-        problem.SetParameterUpperBound (block, static_cast<int> (j), std::max (mean (j, c) + half, start));
+        double lower = std::min (mean (j, c) - half, start), upper = std::max (mean (j, c) + half, start);
+        if (!(lower < upper)) {
+          // A weight without spread in a block with spread (e.g. a local PCA component without variance):
+          // Ceres refuses equal bounds, so hold it in a box of rounding width.
+          const double eps = 1e-12 * std::max (1.0, std::abs (start));
+          lower = start - eps;
+          upper = start + eps;
+        }
+        problem.SetParameterLowerBound (block, static_cast<int> (j), lower);
+        problem.SetParameterUpperBound (block, static_cast<int> (j), upper);
       }
     };
     for (int c = range.begin; c < range.end; ++c) {

@@ -1,0 +1,129 @@
+#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/fitting/fit_evaluation.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace pcl {
+namespace mlwave {
+
+FitErrors
+measureFitErrors (const FaceTemplate& face, const FitResult& fit, const TriangleMeshSearch& ground_truth,
+                  const TriangleMeshSearch& scan, const std::vector<std::uint8_t>& region)
+{
+  const Eigen::Index n = face.numVertices ();
+  if (fit.fitted_vertices.cols () != n || fit.vertex_has_correspondence.size () != static_cast<std::size_t> (n))
+    throw InvalidInputError ("fit evaluation: the fit has " + std::to_string (fit.fitted_vertices.cols ()) +
+                             " vertices, the template " + std::to_string (n));
+  if (!region.empty () && region.size () != static_cast<std::size_t> (n))
+    throw InvalidInputError ("fit evaluation: the region has " + std::to_string (region.size ()) + " flags for " +
+                             std::to_string (n) + " vertices");
+  FitErrors errors;
+  errors.evaluated.assign (static_cast<std::size_t> (n), 0);
+  errors.evaluated_all.assign (static_cast<std::size_t> (n), 0);
+  errors.detail = face.findRegion (FaceTemplate::kCharacteristicDetailRegion)
+                    ? face.regionMask (FaceTemplate::kCharacteristicDetailRegion)
+                    : std::vector<std::uint8_t> (static_cast<std::size_t> (n), 0);
+  std::vector<Eigen::Index> chosen;
+  for (Eigen::Index g = 0; g < n; ++g) {
+    const auto k = static_cast<std::size_t> (g);
+    if (face.isMasked (g) || (!region.empty () && !region[k]))
+      continue;
+    errors.evaluated_all[k] = 1;
+    errors.evaluated[k] = fit.vertex_has_correspondence[k] ? 1 : 0;
+    chosen.push_back (g);
+  }
+  Eigen::Matrix3Xd queries (3, static_cast<Eigen::Index> (chosen.size ()));
+  for (std::size_t i = 0; i < chosen.size (); ++i)
+    queries.col (static_cast<Eigen::Index> (i)) = fit.fitted_vertices.col (chosen[i]);
+  const Eigen::VectorXd to_truth = ground_truth.distances (queries);
+  const Eigen::VectorXd to_scan = scan.distances (queries);
+  const double nan = std::numeric_limits<double>::quiet_NaN ();
+  errors.ground_truth_error.setConstant (n, nan);
+  errors.data_distance.setConstant (n, nan);
+  for (std::size_t i = 0; i < chosen.size (); ++i) {
+    errors.ground_truth_error[chosen[i]] = to_truth[static_cast<Eigen::Index> (i)];
+    if (errors.evaluated[static_cast<std::size_t> (chosen[i])])
+      errors.data_distance[chosen[i]] = to_scan[static_cast<Eigen::Index> (i)];
+  }
+  return errors;
+}
+
+ErrorSummary
+summariseErrors (std::vector<double> values)
+{
+  values.erase (std::remove_if (values.begin (), values.end (), [] (double v) { return std::isnan (v); }), values.end ());
+  ErrorSummary summary;
+  summary.count = static_cast<int> (values.size ());
+  if (values.empty ()) {
+    summary.median = summary.mean = summary.below_1mm = std::numeric_limits<double>::quiet_NaN ();
+    return summary;
+  }
+  std::sort (values.begin (), values.end ());
+  const std::size_t half = values.size () / 2;
+  summary.median = values.size () % 2 ? values[half] : 0.5 * (values[half - 1] + values[half]);
+  double sum = 0.0;
+  int below = 0;
+  for (double v : values) {
+    sum += v;
+    below += v < 1.0 ? 1 : 0;
+  }
+  summary.mean = sum / static_cast<double> (values.size ());
+  summary.below_1mm = static_cast<double> (below) / static_cast<double> (values.size ());
+  return summary;
+}
+
+std::vector<double>
+selectErrors (const Eigen::VectorXd& values, const std::vector<std::uint8_t>& selection, const std::vector<std::uint8_t>* also)
+{
+  if (selection.size () != static_cast<std::size_t> (values.size ()) || (also && also->size () != selection.size ()))
+    throw InvalidInputError ("selectErrors: sizes disagree");
+  std::vector<double> out;
+  for (std::size_t g = 0; g < selection.size (); ++g)
+    if (selection[g] && (!also || (*also)[g]))
+      out.push_back (values[static_cast<Eigen::Index> (g)]);
+  return out;
+}
+
+std::vector<double>
+cumulativeErrorCurve (const std::vector<double>& values, const std::vector<double>& thresholds)
+{
+  std::vector<double> sorted;
+  for (double v : values)
+    if (!std::isnan (v))
+      sorted.push_back (v);
+  std::sort (sorted.begin (), sorted.end ());
+  std::vector<double> curve;
+  for (double x : thresholds) {
+    const auto below = std::lower_bound (sorted.begin (), sorted.end (), x) - sorted.begin ();
+    curve.push_back (sorted.empty () ? 0.0 : static_cast<double> (below) / static_cast<double> (sorted.size ()));
+  }
+  return curve;
+}
+
+std::string
+formatFitErrorsCsv (const FitErrors& errors)
+{
+  std::ostringstream out;
+  out.precision (9);
+  out << "vertex,evaluated,evaluated_all,detail,ground_truth_mm,data_mm\n";
+  const auto field = [&] (double v) {
+    if (!std::isnan (v))
+      out << v;
+  };
+  for (Eigen::Index g = 0; g < errors.ground_truth_error.size (); ++g) {
+    const auto k = static_cast<std::size_t> (g);
+    out << g << ',' << int (errors.evaluated[k]) << ',' << int (errors.evaluated_all[k]) << ',' << int (errors.detail[k])
+        << ',';
+    field (errors.ground_truth_error[g]);
+    out << ',';
+    field (errors.data_distance[g]);
+    out << '\n';
+  }
+  return out.str ();
+}
+
+} // namespace mlwave
+} // namespace pcl
