@@ -319,7 +319,7 @@ runFitEvaluation (const FitEvaluationArguments& arguments, const std::function<v
                "truth_below_1mm,truth_detail_below_1mm,truth_all_vertices,truth_all_median_mm,truth_all_below_1mm,"
                "data_median_mm,data_below_1mm,error\n";
   summary_csv << "set,method,scans,failures,truth_vertices,truth_median_mm,truth_mean_mm,truth_below_1mm,"
-                 "truth_detail_below_1mm,truth_all_below_1mm,data_median_mm,data_below_1mm,mean_seconds\n";
+                 "truth_detail_below_1mm,truth_all_below_1mm,data_median_mm,data_below_1mm,median_seconds\n";
   markdown << "# Fitting accuracy (paper sections 6.2 and 6.3)\n\n"
            << "Paper (Bosphorus, all vertices with a correspondence): 72.4 % (MLW, rho_S = 0) / 71.6 % (MLW, rho_S = 100) "
               "of the vertices under 1 mm, local wavelet PCA 63.2 %, global multilinear 62.0 %.\n\n"
@@ -408,15 +408,14 @@ runFitEvaluation (const FitEvaluationArguments& arguments, const std::function<v
 
     markdown << "## " << set_name << " (" << entries.size () << " scans, " << set_dir << ")\n\n"
              << "| method | % < 1 mm (ground truth) | % < 1 mm, detail region | % < 1 mm, all unmasked | median (mm) | "
-                "mean (mm) | distance to data: median (mm) | % < 1 mm to data | fit time (s) | failed |\n"
+                "mean (mm) | distance to data: median (mm) | % < 1 mm to data | median fit time (s) | failed |\n"
              << "|---|---|---|---|---|---|---|---|---|---|\n";
     for (const Method& method : methods) {
       const Pool& pool = pools[method.name];
       const ErrorSummary a = summariseErrors (pool.truth), d = summariseErrors (pool.truth_detail),
                          all = summariseErrors (pool.truth_all), b = summariseErrors (pool.data);
-      double mean_seconds = 0.0;
-      for (double v : pool.seconds)
-        mean_seconds += v / static_cast<double> (pool.seconds.size ());
+      // The median: the first fit of a fitter also builds its one-time tables (smoothing stencils).
+      const double mean_seconds = summariseErrors (pool.seconds).median;
       summary_csv << set_name << ',' << method.name << ',' << pool.scans << ',' << pool.failures << ',' << a.count << ','
                   << a.median << ',' << a.mean << ',' << a.below_1mm << ',' << d.below_1mm << ',' << all.below_1mm << ','
                   << b.median << ',' << b.below_1mm << ',' << mean_seconds << '\n';
@@ -432,7 +431,7 @@ runFitEvaluation (const FitEvaluationArguments& arguments, const std::function<v
   }
   markdown << "Local wavelet PCA: given the scan's expression, mapped to the nearest training label (NE00 for the "
               "neutral or an apex fraction under 1/8, else CODE0k with k = round (4 fraction), clamped to 1..4). "
-              "Global multilinear: normal test " << arguments.global_normal_angle_deg
+              "Global multilinear: normal test " << millimetres (arguments.global_normal_angle_deg).substr (0, millimetres (arguments.global_normal_angle_deg).find ('.'))
            << " degrees (the authors' fitter); the local PCA uses the first launch config's options.\n";
   outcome.markdown = markdown.str ();
   writeFileAtomically ((output / "fit_scans.csv").string (), scans_csv.str ());
