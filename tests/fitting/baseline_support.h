@@ -25,7 +25,7 @@ landmarkedTemplate ()
 }
 
 inline SimilarityTransform
-knownSimilarity ()
+baselineSimilarity ()
 {
   SimilarityTransform similarity;
   similarity.scale = 1.1;

@@ -30,7 +30,7 @@ struct TinyScan
     model = std::make_shared<const MultilinearWaveletModel> (smallModel (face));
     Eigen::MatrixXd identity, expression;
     randomWeights (*model, 0.5, 5, identity, expression);
-    const Eigen::Matrix3Xd clean = knownSimilarity ().apply (model->synthesise (identity, expression));
+    const Eigen::Matrix3Xd clean = baselineSimilarity ().apply (model->synthesise (identity, expression));
     truth = face->mesh (clean);
     std::mt19937 rng (3);
     std::normal_distribution<double> noise (0.0, 0.8);

@@ -80,7 +80,7 @@ TEST (GlobalMultilinearFitter, RecoversKnownWeightsAndSimilarityFromACleanTarget
     GlobalFixture::weightsAt (f.model->getIdentityStatistics (), Eigen::Vector3d (0.3, -0.4, 0.2));
   const Eigen::VectorXd expression =
     GlobalFixture::weightsAt (f.model->getExpressionStatistics (), Eigen::Vector2d (-0.3, 0.25));
-  const SimilarityTransform similarity = knownSimilarity ();
+  const SimilarityTransform similarity = baselineSimilarity ();
   const Eigen::Matrix3Xd scan = similarity.apply (f.model->evaluate (identity, expression));
   const FittingTarget target = FittingTarget::fromMesh (f.face->mesh (scan));
 

@@ -65,7 +65,7 @@ TEST (LocalPcaAdapter, TheMultilinearWaveletFitterRecoversAFaceOfTheLocalPca)
   const int e = 2;
   const auto model = std::make_shared<const MultilinearWaveletModel> (localPcaAsMultilinearWavelet (f.pca, e));
   const Eigen::Matrix3Xd truth = f.pca.synthesise (e, f.randomWeights (e, 0.3, 21));
-  const SimilarityTransform similarity = knownSimilarity ();
+  const SimilarityTransform similarity = baselineSimilarity ();
   const Eigen::Matrix3Xd scan = similarity.apply (truth);
   const FittingTarget target = FittingTarget::fromMesh (f.face->mesh (scan));
 
