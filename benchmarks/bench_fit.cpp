@@ -35,6 +35,8 @@ sample ()
     loaded.landmarks = loadLandmarkMapping (MLW_SOURCE_DIR "/launch_configs/landmarks/bosphorus.yaml")
                          .apply (loadLandmarks (MLW_SOURCE_DIR "/data/sample/bs000_E_HAPPY_0.lm3"));
     loaded.fitter = std::make_unique<MultilinearWaveletFitter> (loaded.model);
+    // One untimed fit builds the fitter's smoothing-stencil cache (once per fitter, shared by every fit).
+    loaded.fitter->fit (*loaded.target, loaded.landmarks);
     return loaded;
   }();
   return s;
@@ -49,7 +51,6 @@ fitSample (benchmark::State& state, const char* config, FittingSolver solver)
   options.solver = solver;
   options.threads = static_cast<unsigned> (state.range (0));
   s.fitter->setOptions (options);
-  s.fitter->fit (*s.target, s.landmarks);  // warms the smoothing-stencil cache, once per fitter
   double median = 0.0;
   for (auto _ : state) {
     const FitResult result = s.fitter->fit (*s.target, s.landmarks);

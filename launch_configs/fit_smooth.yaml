@@ -17,7 +17,7 @@ fit:
   max_normal_angle_deg: 180       # 180: no normal test (the reference MLW fitter has none)
   vertex_sampling_levels: 2       # level-l problems use the vertices of level l+2 (-1: all, the reference)
   landmark_weight: 1.0            # rho_L
-  max_solver_iterations: 5       # Levenberg-Marquardt iterations per solve (passes repeat)
+  max_solver_iterations: 10      # Levenberg-Marquardt iterations per solve
   max_linear_solver_iterations: 20  # conjugate-gradient steps per iteration (level problems)
   initial_trust_region_radius: 0.1  # small: large steps projected onto the box bounds get rejected
   threads: 0                      # all cores

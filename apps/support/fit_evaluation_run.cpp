@@ -181,6 +181,12 @@ nearestTrainingLabel (const std::string& code, double fraction)
   return code + "0" + std::to_string (level);
 }
 
+std::string
+apexTrainingLabel (const std::string& code)
+{
+  return code == "NE" ? "NE00" : code + "04";
+}
+
 FitEvaluationOutcome
 runFitEvaluation (const FitEvaluationArguments& arguments, const std::function<void (const std::string&)>& log)
 {
@@ -363,7 +369,9 @@ runFitEvaluation (const FitEvaluationArguments& arguments, const std::function<v
           if (method.name == "global")
             result = global_fitter->fit (target, input.landmarks);
           else if (method.name == "local_pca") {
-            model_expression = nearestTrainingLabel (entry.expression, entry.fraction);
+            model_expression = arguments.local_pca_expression == "intensity"
+                                 ? nearestTrainingLabel (entry.expression, entry.fraction)
+                                 : apexTrainingLabel (entry.expression);
             result = localFitter (local->expressionIndex (model_expression)).fit (target, input.landmarks);
           }
           else
@@ -429,9 +437,14 @@ runFitEvaluation (const FitEvaluationArguments& arguments, const std::function<v
     }
     markdown << "\n";
   }
-  markdown << "Local wavelet PCA: given the scan's expression, mapped to the nearest training label (NE00 for the "
-              "neutral or an apex fraction under 1/8, else CODE0k with k = round (4 fraction), clamped to 1..4). "
-              "Global multilinear: normal test " << millimetres (arguments.global_normal_angle_deg).substr (0, millimetres (arguments.global_normal_angle_deg).find ('.'))
+  if (arguments.local_pca_expression == "intensity")
+    markdown << "Local wavelet PCA: given the scan's expression and its true intensity, mapped to the nearest training "
+                "label (NE00 for the neutral or an apex fraction under 1/8, else CODE0k with k = round (4 fraction), "
+                "clamped to 1..4): more than real data tell. ";
+  else
+    markdown << "Local wavelet PCA: given the scan's expression label only (as a Bosphorus file name gives it), "
+                "modelled by that expression's apex training level (NE00, else CODE04). ";
+  markdown << "Global multilinear: normal test " << millimetres (arguments.global_normal_angle_deg).substr (0, millimetres (arguments.global_normal_angle_deg).find ('.'))
            << " degrees (the authors' fitter); the local PCA uses the first launch config's options.\n";
   outcome.markdown = markdown.str ();
   writeFileAtomically ((output / "fit_scans.csv").string (), scans_csv.str ());

@@ -21,6 +21,10 @@ struct FitEvaluationArguments
   std::string train_config = "launch_configs/train_default.yaml";            ///< the baselines' training database
   std::string ict_dir;
   std::vector<std::string> methods;  ///< empty: all (mlw configs, global, local_pca)
+  /** What the local PCA is told of a scan's expression: "label" (the expression class only, at its apex
+    * training level, as a Bosphorus file name tells it) or "intensity" (the class at the training level
+    * nearest the scan's true intensity: ground truth that real data do not carry). */
+  std::string local_pca_expression = "label";
   int count = 0;                  ///< scans per set (0: all)
   unsigned threads = 0;
   bool vertex_files = true;       ///< per-vertex CSV per scan and method
@@ -55,5 +59,9 @@ runFitEvaluation (const FitEvaluationArguments& arguments, const std::function<v
   * k / 4 of the apex). */
 std::string
 nearestTrainingLabel (const std::string& code, double fraction);
+
+/** The training label of an expression class alone: NE00, or the apex level CODE04. */
+std::string
+apexTrainingLabel (const std::string& code);
 
 } // namespace mlw_app

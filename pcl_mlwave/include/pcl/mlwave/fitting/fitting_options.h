@@ -71,7 +71,7 @@ struct FittingOptions
   /** rho_T of the temporal term (tracking; 0 = off). */
   double temporal_weight = 0.0;
   /** Levenberg-Marquardt iterations per Ceres solve (each pass repeats the solve). */
-  int max_solver_iterations = 5;
+  int max_solver_iterations = 10;
   /** A solve stops when an iteration lowers the cost by less than this fraction (Ceres' function tolerance):
     * passes repeat, so polishing one pass's correspondences far is wasted. */
   double solver_function_tolerance = 1e-6;
