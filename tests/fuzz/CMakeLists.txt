@@ -20,7 +20,9 @@ set(core_sources
   "${MLW_ROOT}/pcl_mlwave/src/template/grid_size.cpp"
   # The global multilinear model reader builds the model: its classes are std + Eigen too.
   "${MLW_ROOT}/pcl_mlwave/src/model/multilinear_model.cpp"
-  "${MLW_ROOT}/pcl_mlwave/src/model/global_multilinear_model.cpp")
+  "${MLW_ROOT}/pcl_mlwave/src/model/global_multilinear_model.cpp"
+  # The fit output files hold a similarity (std + Eigen).
+  "${MLW_ROOT}/pcl_mlwave/src/fitting/similarity_estimation.cpp")
 
 set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 add_library(mlw_fuzz_io STATIC ${io_sources} ${core_sources})
