@@ -1,4 +1,6 @@
 #include "../parallel_for.h"
+#include "../stopwatch.h"
+#include "fitting_support.h"
 
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/fitting/global_multilinear_fitter.h>
@@ -16,13 +18,8 @@ namespace mlwave {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double
-secondsSince (Clock::time_point start)
-{
-  return std::chrono::duration<double> (Clock::now () - start).count ();
-}
+using detail::Clock;
+using detail::secondsSince;
 
 /** A surface term: grid vertex g against target point p, along the unit normal n (NaN: point-to-point). */
 struct SurfaceTerm
@@ -256,15 +253,10 @@ GlobalMultilinearFitter::fit (const FittingTarget& target, const LandmarkSet& gi
         return;
       }
       for (Eigen::Index j = 0; j < weights.size (); ++j) {
-        const double half = lambda * stats.stddev[j];
-        double lower = std::min (stats.mean[j] - half, reference[j]), upper = std::max (stats.mean[j] + half, reference[j]);
-        if (!(lower < upper)) {  // a weight without spread: Ceres refuses equal bounds
-          const double eps = 1e-12 * std::max (1.0, std::abs (reference[j]));
-          lower = reference[j] - eps;
-          upper = reference[j] + eps;
-        }
-        problem.SetParameterLowerBound (weights.data (), static_cast<int> (j), lower);
-        problem.SetParameterUpperBound (weights.data (), static_cast<int> (j), upper);
+        const fitting_detail::WeightBounds bounds =
+          fitting_detail::boxBounds (stats.mean[j], stats.stddev[j], lambda, reference[j], weights[j]);
+        problem.SetParameterLowerBound (weights.data (), static_cast<int> (j), bounds.lower);
+        problem.SetParameterUpperBound (weights.data (), static_cast<int> (j), bounds.upper);
       }
     };
     bound (identity, reference_identity, identity_stats);
@@ -307,37 +299,14 @@ GlobalMultilinearFitter::fit (const FittingTarget& target, const LandmarkSet& gi
   report.similarity_landmark_rms = similarity_rms;
 
   // Surface passes: nearest neighbours of the fitted vertices, then all weights at once.
-  const GridSize& grid = face.grid ();
-  const double tau2 = options_.max_correspondence_distance * options_.max_correspondence_distance;
-  const bool check_normals = options_.max_normal_angle_deg < 180.0;
-  const double min_cos = std::cos (options_.max_normal_angle_deg * M_PI / 180.0);
   std::vector<int> correspondence;
   Eigen::VectorXd distances;
   const auto updateCorrespondences = [&] {
     const auto t = Clock::now ();
-    const Eigen::Matrix3Xd fitted = similarity.apply (shape);
-    const std::vector<NearestTargetPoint> nearest = target.nearest (fitted, options_.threads);
-    correspondence.assign (static_cast<std::size_t> (fitted.cols ()), -1);
-    distances.setConstant (fitted.cols (), std::numeric_limits<double>::quiet_NaN ());
-    for (Eigen::Index g = 0; g < fitted.cols (); ++g) {
-      if (face.isMasked (g))
-        continue;
-      const NearestTargetPoint& p = nearest[static_cast<std::size_t> (g)];
-      distances[g] = std::sqrt (p.squared_distance);
-      if (p.index < 0 || p.squared_distance > tau2)
-        continue;
-      if (check_normals && target.hasNormal (p.index)) {
-        const int r = grid.rowOf (static_cast<int> (g)), c = grid.colOf (static_cast<int> (g));
-        const auto at = [&] (int rr, int cc) {
-          return fitted.col (grid.index (std::clamp (rr, 0, grid.rows - 1), std::clamp (cc, 0, grid.cols - 1)));
-        };
-        const Eigen::Vector3d normal = (at (r, c + 1) - at (r, c - 1)).cross (at (r + 1, c) - at (r - 1, c));
-        const double length = normal.norm ();
-        if (length > 0.0 && std::abs (normal.dot (target.normals ().col (p.index))) < min_cos * length)
-          continue;
-      }
-      correspondence[static_cast<std::size_t> (g)] = p.index;
-    }
+    fitting_detail::Correspondences found =
+      fitting_detail::findCorrespondences (face, similarity.apply (shape), target, options_);
+    correspondence = std::move (found.index);
+    distances = std::move (found.distances);
     report.correspondence_seconds += secondsSince (t);
   };
   reference_identity = identity;

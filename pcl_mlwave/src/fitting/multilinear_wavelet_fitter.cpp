@@ -1,4 +1,6 @@
 #include "../parallel_for.h"
+#include "../stopwatch.h"
+#include "fitting_support.h"
 #include "bi_laplacian_smoothing_residual.h"
 #include "landmark_residual.h"
 #include "point_to_plane_residual.h"
@@ -20,13 +22,8 @@ namespace mlwave {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double
-secondsSince (Clock::time_point start)
-{
-  return std::chrono::duration<double> (Clock::now () - start).count ();
-}
+using detail::Clock;
+using detail::secondsSince;
 
 /** A coefficient range [begin, end) optimised by one problem. */
 struct FreeRange
@@ -339,35 +336,10 @@ private:
   void
   updateCorrespondences ()
   {
-    const Eigen::Matrix3Xd model_shape = shape ();
-    const Eigen::Matrix3Xd fitted = similarity_.apply (model_shape);
-    const std::vector<NearestTargetPoint> nearest = target_.nearest (fitted, options_.threads);
-    const double tau2 = options_.max_correspondence_distance * options_.max_correspondence_distance;
-    const bool check_normals = options_.max_normal_angle_deg < 180.0;
-    const double min_cos = std::cos (options_.max_normal_angle_deg * M_PI / 180.0);
-    const GridSize& grid = face_.grid ();
-    correspondence_.assign (static_cast<std::size_t> (fitted.cols ()), -1);
-    distances_.setConstant (fitted.cols (), std::numeric_limits<double>::quiet_NaN ());
-    for (Eigen::Index g = 0; g < fitted.cols (); ++g) {
-      if (face_.isMasked (g))
-        continue;
-      const NearestTargetPoint& p = nearest[static_cast<std::size_t> (g)];
-      distances_[g] = std::sqrt (p.squared_distance);
-      if (p.index < 0 || p.squared_distance > tau2)
-        continue;
-      if (check_normals && target_.hasNormal (p.index)) {
-        // Grid normal by central differences (one-sided at the border); orientation is not compared.
-        const int r = grid.rowOf (static_cast<int> (g)), c = grid.colOf (static_cast<int> (g));
-        const auto at = [&] (int rr, int cc) {
-          return fitted.col (grid.index (std::clamp (rr, 0, grid.rows - 1), std::clamp (cc, 0, grid.cols - 1)));
-        };
-        const Eigen::Vector3d normal = (at (r, c + 1) - at (r, c - 1)).cross (at (r + 1, c) - at (r - 1, c));
-        const double length = normal.norm ();
-        if (length > 0.0 && std::abs (normal.dot (target_.normals ().col (p.index))) < min_cos * length)
-          continue;
-      }
-      correspondence_[static_cast<std::size_t> (g)] = p.index;
-    }
+    fitting_detail::Correspondences found =
+      fitting_detail::findCorrespondences (face_, similarity_.apply (shape ()), target_, options_);
+    correspondence_ = std::move (found.index);
+    distances_ = std::move (found.distances);
   }
 
   /** The contributions moving grid vertex \a g inside \a range, and the value of the rest. */
@@ -508,21 +480,17 @@ private:
       int free_components = 0;
       for (int j = 0; j < m2_ + m3_; ++j) {
         const bool fit = j < m2_ ? start_.fit_identity : start_.fit_expression;
-        const double half = lambda * box_stddev_ (j, c), start = reference_weights_ (j, c), value = weights_ (j, c);
-        // The box around the training mean, widened to hold the value the stage started from.
-        double lower = std::min (box_mean_ (j, c) - half, start), upper = std::max (box_mean_ (j, c) + half, start);
-        if (!fit || !(upper > lower)) {
-          // Held: not fitted (tracking's identity) or never moved by the training. Ceres wants lower < upper.
-          const double epsilon = 1e-12 * std::max (1.0, std::abs (value));
-          lower = value - epsilon;
-          upper = value + epsilon;
+        const fitting_detail::WeightBounds bounds = fitting_detail::boxBounds (
+          box_mean_ (j, c), box_stddev_ (j, c), lambda, reference_weights_ (j, c), weights_ (j, c), fit);
+        if (bounds.held) {
+          // Held: not fitted (tracking's identity) or never moved by the training; restored after the solve.
           held.emplace_back (block, j);
-          held_values.push_back (value);
+          held_values.push_back (weights_ (j, c));
         }
         else
           ++free_components;
-        problem.SetParameterLowerBound (block, j, std::min (lower, value));
-        problem.SetParameterUpperBound (block, j, std::max (upper, value));
+        problem.SetParameterLowerBound (block, j, bounds.lower);
+        problem.SetParameterUpperBound (block, j, bounds.upper);
       }
       if (free_components == 0)
         problem.SetParameterBlockConstant (block);

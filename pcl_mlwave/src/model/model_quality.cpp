@@ -1,4 +1,5 @@
 #include "../parallel_for.h"
+#include "../stopwatch.h"
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/io/global_multilinear_model_io.h>
 #include <pcl/mlwave/io/local_wavelet_pca_io.h>
@@ -25,13 +26,8 @@ namespace mlwave {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double
-secondsSince (Clock::time_point start)
-{
-  return std::chrono::duration<double> (Clock::now () - start).count ();
-}
+using detail::Clock;
+using detail::secondsSince;
 
 /** Shape s of the trainer layout as 3 x vertices. */
 Eigen::Matrix3Xd

@@ -1,0 +1,46 @@
+#pragma once
+// Internal: what the multilinear wavelet fitter and the global multilinear fitter share: the surface term's
+// correspondence search and the box prior's bounds.
+
+#include <pcl/mlwave/face_template.h>
+#include <pcl/mlwave/fitting/fitting_options.h>
+#include <pcl/mlwave/fitting/fitting_target.h>
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace pcl {
+namespace mlwave {
+namespace fitting_detail {
+
+/** \brief The nearest target point of every grid vertex, and which ones the surface term uses. */
+struct Correspondences
+{
+  std::vector<int> index;     ///< per grid vertex: the target point, or -1 (masked, beyond tau, normal test)
+  Eigen::VectorXd distances;  ///< per grid vertex: distance to the nearest target point; NaN where masked
+};
+
+/** \brief Nearest neighbours of the unmasked \a fitted grid vertices (scan frame): dropped beyond
+  * max_correspondence_distance and, when max_normal_angle_deg < 180, where the grid normal (central
+  * differences, orientation ignored) and the target normal differ by more. */
+Correspondences
+findCorrespondences (const FaceTemplate& face, const Eigen::Matrix3Xd& fitted, const FittingTarget& target,
+                     const FittingOptions& options);
+
+/** \brief The bounds of one weight component. */
+struct WeightBounds
+{
+  double lower = 0.0;
+  double upper = 0.0;
+  bool held = false;  ///< no room: a box of rounding width around the value (Ceres wants lower < upper)
+};
+
+/** \brief The box prior of one weight: mean +/- lambda stddev, widened to hold \a reference (its value when the
+  * stage began) and \a value; a component without room (or \a fit false) is held at \a value. */
+WeightBounds
+boxBounds (double mean, double stddev, double lambda, double reference, double value, bool fit = true);
+
+} // namespace fitting_detail
+} // namespace mlwave
+} // namespace pcl
