@@ -43,7 +43,7 @@ main (int argc, char** argv)
     MultilinearWaveletFitter fitter (model);
     fitter.setOptions (options);
 
-    mlw_app::ScanInput input = mlw_app::loadScanInput (scan_flags, fitter);
+    mlw_app::ScanInput input = mlw_app::loadScanInput (scan_flags, *model);
     for (const std::string& warning : input.warnings)
       std::cerr << "mlw_fit: warning: " << warning << "\n";
     const FittingTarget target = FittingTarget::fromMesh (input.scan);

@@ -44,8 +44,7 @@ main (int argc, char** argv)
   return mlw_app::run ("mlw_pcl_pipeline", [&] {
     const auto model = std::make_shared<const MultilinearWaveletModel> (loadModel (model_path));
     const FittingOptions options = loadFittingOptions (LaunchConfig::load (config_path));
-    MultilinearWaveletFitter fitter (model);  // only for loading: the unit check compares with the model
-    const mlw_app::ScanInput input = mlw_app::loadScanInput (scan_flags, fitter);
+    const mlw_app::ScanInput input = mlw_app::loadScanInput (scan_flags, *model);
     for (const std::string& warning : input.warnings)
       std::cerr << "mlw_pcl_pipeline: warning: " << warning << "\n";
 

@@ -309,7 +309,6 @@ runFitEvaluation (const FitEvaluationArguments& arguments, const std::function<v
     return *slot;
   };
   // A fitter for loading scans (landmark mapping and the unit check need one).
-  const MultilinearWaveletFitter loader (model);
 
   const std::vector<double> thresholds = [] {
     std::vector<double> x;
@@ -349,7 +348,7 @@ runFitEvaluation (const FitEvaluationArguments& arguments, const std::function<v
       ScanFlags flags;
       flags.scan = entry.scan;
       flags.landmarks = entry.landmarks;
-      const ScanInput input = loadScanInput (flags, loader);
+      const ScanInput input = loadScanInput (flags, *model);
       const FittingTarget target = FittingTarget::fromMesh (input.scan);
       const TriangleMeshSearch scan_search (input.scan);
       const TriangleMeshSearch truth_search (loadMesh (entry.ground_truth));

@@ -2,7 +2,7 @@
 #include "app_support.h"
 
 #include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
+#include <pcl/mlwave/multilinear_wavelet_model.h>
 #include <pcl/mlwave/fitting/unit_check.h>
 #include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/io/mesh_io.h>
@@ -60,7 +60,7 @@ mapLandmarks (const LandmarkSet& landmarks, const std::string& landmark_path, co
 }
 
 ScanInput
-loadScanInput (const ScanFlags& flags, const MultilinearWaveletFitter& fitter)
+loadScanInput (const ScanFlags& flags, const MultilinearWaveletModel& model)
 {
   ScanInput input;
   const LengthUnit given = flags.unit == "auto" ? LengthUnit::Millimetre : parseLengthUnit (flags.unit);
@@ -75,9 +75,8 @@ loadScanInput (const ScanFlags& flags, const MultilinearWaveletFitter& fitter)
   input.scan.convertTo (LengthUnit::Millimetre);
   input.landmarks.convertTo (LengthUnit::Millimetre);
 
-  const LandmarkSet model_landmarks =
-    fitter.modelLandmarks (fitter.getModel ().meanShape (), input.landmarks);
-  const UnitCheck check = checkLandmarkUnits (model_landmarks, input.landmarks);
+  const UnitCheck check =
+    checkLandmarkUnits (model.getFaceTemplate ().landmarkPositions (model.meanShape ()), input.landmarks);
   if (check.likely_unit) {
     std::ostringstream message;
     message << flags.landmarks << ": the landmarks spread " << std::setprecision (3) << check.spread_ratio

@@ -16,7 +16,7 @@
 
 namespace pcl {
 namespace mlwave {
-class MultilinearWaveletFitter;
+class MultilinearWaveletModel;
 }
 } // namespace pcl
 
@@ -49,10 +49,10 @@ struct ScanInput
   std::vector<std::string> warnings;
 };
 
-/** Loads the scan and landmarks, maps landmark names, checks the unit against the model's landmarks. Throws
-  * InvalidInputError for an empty scan or no usable landmark (naming the files). */
+/** Loads the scan and landmarks, maps landmark names, checks the unit against the landmarks of \a model's mean
+  * face. Throws InvalidInputError for an empty scan or no usable landmark (naming the files). */
 ScanInput
-loadScanInput (const ScanFlags& flags, const pcl::mlwave::MultilinearWaveletFitter& fitter);
+loadScanInput (const ScanFlags& flags, const pcl::mlwave::MultilinearWaveletModel& model);
 
 /** \a landmarks under template names through \a mapping (as ScanFlags::landmark_mapping). */
 pcl::mlwave::LandmarkSet
