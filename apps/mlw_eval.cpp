@@ -6,16 +6,16 @@
 #include <pcl/mlwave/ict_face_template.h>
 #include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/model_quality.h>
+#include <pcl/mlwave/progress_bar.h>
 #include <pcl/mlwave/subdivision_hierarchy_factory.h>
 #include <pcl/mlwave/synth/expression_recipes.h>
 #include <pcl/mlwave/synth/face_generator.h>
 #include <pcl/mlwave/synth/ict_face_kit.h>
 #include <pcl/mlwave/synth/training_database.h>
 
+#include "app_support.h"
 #include "chart_png.h"
 #include "fit_evaluation_run.h"
-
-#include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -31,12 +31,12 @@ namespace {
 
 struct QualityArguments
 {
-  std::string ict_dir = "../shared/data/ict-facekit";
-  std::string expressions = "launch_configs/synth/expressions.yaml";
+  std::string ict_dir;      ///< empty: mlw_app::ictDirectory
+  std::string expressions;  ///< empty: the shipped launch_configs/synth/expressions.yaml
   std::string output;
   int identities = 99;
   std::uint64_t seed = 2014;
-  std::string coupling = "identity-dependent";
+  std::string coupling = "identity_dependent";
   std::string basis = "linear";
   std::vector<std::string> models {"mlw", "global", "lpca"};
   bool save_models = false;
@@ -142,16 +142,22 @@ runQuality (QualityArguments& arguments)
   if (arguments.save_models)
     options.model_directory = output.string ();
 
-  const ExpressionRecipes recipes = ExpressionRecipes::load (arguments.expressions);
+  // Defaults that do not depend on the working folder.
+  const std::string expressions = arguments.expressions.empty ()
+                                    ? mlw_app::dataFile ("launch_configs/synth/expressions.yaml")
+                                    : arguments.expressions;
+  const std::string ict_dir = mlw_app::ictDirectory (arguments.ict_dir);
+  const ExpressionRecipes recipes = ExpressionRecipes::load (expressions);
   IctFaceKit::Options kit_options;
   kit_options.expressions = recipes.shapesUsed ();
-  const auto kit = std::make_shared<const IctFaceKit> (IctFaceKit::load (arguments.ict_dir, kit_options));
+  const auto kit = std::make_shared<const IctFaceKit> (IctFaceKit::load (ict_dir, kit_options));
   const FaceGenerator generator (kit, arguments.coupling == "additive" ? ExpressionCoupling::Additive
                                                                         : ExpressionCoupling::IdentityDependent);
-  const IctTemplate ict = buildIctTemplate (arguments.ict_dir);
+  const IctTemplate ict = buildIctTemplate (ict_dir);
   log ("ICT template and generator ready");
   TrainingDatabase database =
-    makeTrainingDatabase (generator, recipes, *ict.resampler, arguments.identities, arguments.seed, 0, true);
+    makeTrainingDatabase (generator, recipes, *ict.resampler, arguments.identities, arguments.seed, 0, progressBars (),
+                         options.threads);
   log ("database: " + std::to_string (database.identities) + " identities x " + std::to_string (database.expressions) +
        " expressions");
   const auto face_template = std::make_shared<const FaceTemplate> (ict.face_template);
@@ -228,23 +234,24 @@ runFit (const mlw_app::FitEvaluationArguments& arguments, const std::string& con
 int
 main (int argc, char** argv)
 {
-  CLI::App app {"pcl_mlwave evaluation tools"};
+  CLI::App app {"mlw_eval: pcl_mlwave evaluation tools", "mlw_eval"};
   app.require_subcommand (1);
+  app.footer (mlw_app::kExitCodeHelp);
 
   QualityArguments quality;
   CLI::App* quality_command = app.add_subcommand (
     "quality", "compactness, generalization and specificity of the MLW model and its two baselines on a synthetic ICT "
                "database (Markdown, CSV and PNG into --output)");
-  quality_command->add_option ("--ict", quality.ict_dir, "ICT-FaceKit checkout")->capture_default_str ();
-  quality_command->add_option ("--expressions", quality.expressions, "expression recipes (YAML)")->capture_default_str ();
-  quality_command->add_option ("-o,--output", quality.output, "output directory")->required ();
+  quality_command->footer (mlw_app::kExitCodeHelp);
+  mlw_app::addIctOption (*quality_command, quality.ict_dir);
+  quality_command->add_option ("--expressions", quality.expressions,
+                               "expression recipes (YAML; default: the shipped launch_configs/synth/expressions.yaml)");
+  mlw_app::addOutputOption (*quality_command, quality.output, "output directory");
   quality_command->add_option ("--identities", quality.identities, "synthetic identities (x 25 expressions)")
     ->check (CLI::Range (3, 100000))
     ->capture_default_str ();
-  quality_command->add_option ("--seed", quality.seed, "database seed")->capture_default_str ();
-  quality_command->add_option ("--coupling", quality.coupling, "expression coupling")
-    ->check (CLI::IsMember ({"identity-dependent", "additive"}))
-    ->capture_default_str ();
+  quality_command->add_option (mlw_app::flag::kSeed.names, quality.seed, "database seed")->capture_default_str ();
+  mlw_app::addCouplingOption (*quality_command, quality.coupling)->capture_default_str ();
   quality_command->add_option ("--models", quality.models, "models to evaluate (mlw, global, lpca)")
     ->check (CLI::IsMember ({"mlw", "global", "lpca"}))
     ->capture_default_str ();
@@ -263,10 +270,10 @@ main (int argc, char** argv)
     ->check (CLI::Range (1e-6, 1.0))
     ->capture_default_str ();
   quality_command->add_option ("--held-out", o.held_out_identities, "identities left out in turn (0: no generalization)")
-    ->check (CLI::NonNegativeNumber)
+    ->check (mlw_app::atLeast (0))
     ->capture_default_str ();
   quality_command->add_option ("--samples", o.specificity_samples, "random faces per model (0: no specificity)")
-    ->check (CLI::NonNegativeNumber)
+    ->check (mlw_app::atLeast (0))
     ->capture_default_str ();
   quality_command->add_option ("--prior", quality.prior, "specificity sampling prior")
     ->check (CLI::IsMember ({"gaussian", "box"}))
@@ -275,9 +282,9 @@ main (int argc, char** argv)
     ->check (CLI::NonNegativeNumber)
     ->capture_default_str ();
   quality_command->add_option ("--als-iterations", o.als_iterations, "alternating least squares iterations")
-    ->check (CLI::PositiveNumber)
+    ->check (mlw_app::atLeast (1))
     ->capture_default_str ();
-  quality_command->add_option ("--threads", o.threads, "worker threads (0: all cores)")->capture_default_str ();
+  mlw_app::addThreadsOption (*quality_command, o.threads)->capture_default_str ();
   quality_command->add_flag ("--save-models", quality.save_models,
                              "save the global and local PCA models into the output directory");
   quality_command->add_flag ("!--no-plots", quality.plots, "write no PNG charts");
@@ -288,9 +295,10 @@ main (int argc, char** argv)
   CLI::App* fit_command = app.add_subcommand (
     "fit", "fit the MLW model (one run per launch config), the global multilinear and the local wavelet PCA baselines "
            "to `mlw_synth scans` test sets; error to ground truth and to the data (Markdown, CSV, PNG into --out)");
+  fit_command->footer (mlw_app::kExitCodeHelp);
   fit_command->add_option ("--set", fit.sets, "test set directory (manifest.csv inside); repeatable")->required ();
-  fit_command->add_option ("--out,-o", fit.output, "output directory (baselines are cached here)")->required ();
-  fit_command->add_option ("--model,-m", fit.model, "MLW model (default models/default.mlw.gz)");
+  mlw_app::addOutputOption (*fit_command, fit.output, "output directory (baselines are cached here)", "--out");
+  mlw_app::addModelOption (*fit_command, fit.model, "MLW model (default models/default.mlw.gz)");
   fit_command->add_option ("--global", fit.global_model,
                            "global multilinear model (default: OUT/global_multilinear.mlwg, trained when missing)");
   fit_command->add_option ("--local-pca", fit.local_pca,
@@ -300,9 +308,9 @@ main (int argc, char** argv)
   fit_command->add_option ("--methods", fit.methods,
                            "only these methods (mlw_<config stem>, global, local_pca); default all");
   fit_command->add_option ("--train-config", fit.train_config, "training database of the baselines")->capture_default_str ();
-  fit_command->add_option ("--ict", fit.ict_dir, "ICT-FaceKit checkout (baseline training)");
-  fit_command->add_option ("--count", fit.count, "scans per set (0: all)")->check (CLI::NonNegativeNumber);
-  fit_command->add_option ("--threads", fit.threads, "worker threads (0: all cores)");
+  mlw_app::addIctOption (*fit_command, fit.ict_dir);
+  fit_command->add_option ("--count", fit.count, "scans per set (0: all)")->check (mlw_app::atLeast (0));
+  mlw_app::addThreadsOption (*fit_command, fit.threads);
   fit_command->add_option ("--global-normal-angle", fit.global_normal_angle_deg,
                            "normal test of the global fitter in degrees (the authors: 45; 180: off)")
     ->capture_default_str ();
@@ -314,16 +322,11 @@ main (int argc, char** argv)
   fit_command->add_flag ("!--no-vertex-files", fit.vertex_files, "write no per-vertex CSV files");
   fit_command->add_flag ("!--no-plots", fit_plots, "write no PNG charts");
 
-  CLI11_PARSE (app, argc, argv);
-  try {
+  if (const auto done = mlw_app::parse (app, argc, argv))
+    return *done;
+  return mlw_app::run ("mlw_eval", [&] {
     if (quality_command->parsed ())
       return runQuality (quality);
-    if (fit_command->parsed ())
-      return runFit (fit, fit_configs, fit_plots);
-  }
-  catch (const MlwException& error) {
-    std::cerr << "mlw_eval: " << error.what () << "\n";
-    return 1;
-  }
-  return 0;
+    return runFit (fit, fit_configs, fit_plots);
+  });
 }

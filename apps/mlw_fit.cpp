@@ -2,6 +2,7 @@
 // weights, the similarity, per-vertex distances and a report.
 #include "app_support.h"
 #include "fit_support.h"
+#include "output_set.h"
 
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
 #include <pcl/mlwave/io/fit_result_io.h>
@@ -9,6 +10,7 @@
 #include <pcl/mlwave/io/model_io.h>
 #include <pcl/mlwave/launch_config.h>
 
+#include <csignal>
 #include <filesystem>
 #include <iostream>
 
@@ -19,24 +21,37 @@ main (int argc, char** argv)
 {
   CLI::App app {"mlw_fit: fit the multilinear wavelet face model to a scan", "mlw_fit"};
   app.footer (std::string ("Outputs beside MESH (BASE = MESH without its extension): BASE.weights.txt, "
-                           "BASE.transform.txt, BASE.distances.csv, BASE.landmarks.txt, BASE.report.yaml.\n") +
+                           "BASE.transform.txt, BASE.distances.csv, BASE.landmarks.txt, BASE.report.yaml; written as one set, the mesh "
+                           "last (a mesh on disk means the files beside it are of its fit).\n") +
               mlw_app::kExitCodeHelp);
   mlw_app::ScanFlags scan_flags;
   mlw_app::addScanFlags (app, scan_flags);
   std::string output, model_path = mlw_app::dataFile ("models/default.mlw.gz"), config_path, frame = "scan";
   mlw_app::FitFlags fit_flags;
   bool quiet = false;
-  app.add_option ("--output,-o", output, "fitted mesh (.obj, .ply, .off, .wrl; masked grid faces left out)")->required ();
-  app.add_option ("--model,-m", model_path, "model file (.mlw[.gz])")->capture_default_str ();
-  app.add_option ("--config,-c", config_path,
-                  "launch config (default launch_configs/fit_static.yaml; fit_smooth.yaml smooths with rho_S = 100)");
+  int stop_after_files = 0;  // testing: SIGKILL after this many output files were moved into place
+  mlw_app::addOutputOption (app, output,
+                            "fitted mesh: " + mlw_app::writableMeshExtensionList () + "; masked grid faces left out");
+  mlw_app::addModelOption (app, model_path)->capture_default_str ();
+  mlw_app::addConfigOption (app, config_path,
+                            "launch config (default launch_configs/fit_static.yaml; fit_smooth.yaml smooths with rho_S = 100)");
   app.add_option ("--frame", frame, "coordinates of the output mesh: scan (default) or model")
     ->check (CLI::IsMember ({"scan", "model"}));
   mlw_app::addFitFlags (app, fit_flags);
-  app.add_flag ("--quiet,-q", quiet, "print warnings and errors only");
-  CLI11_PARSE (app, argc, argv);
+  mlw_app::addQuietFlag (app, quiet);
+  app.add_option ("--stop-after-files", stop_after_files, "testing: die by SIGKILL after N outputs are in place")
+    ->group ("");
+  if (const auto done = mlw_app::parse (app, argc, argv))
+    return *done;
 
   return mlw_app::run ("mlw_fit", [&] {
+    // Every output is checked before the fit, so that a bad path fails at once and not after it.
+    const std::string base = mlw_app::outputBase (output);
+    const std::vector<std::string> outputs = {base + ".weights.txt", base + ".transform.txt", base + ".distances.csv",
+                                              base + ".landmarks.txt", base + ".report.yaml", output};
+    mlw_app::checkMeshOutputPath (output);
+    for (const std::string& path : outputs)
+      mlw_app::checkOutputPath (path);
     const auto model = std::make_shared<const MultilinearWaveletModel> (loadModel (model_path));
     const std::string config_file = config_path.empty () ? mlw_app::dataFile ("launch_configs/fit_static.yaml") : config_path;
     const FittingOptions options = mlw_app::applyFitFlags (loadFittingOptions (LaunchConfig::load (config_file)), fit_flags);
@@ -57,18 +72,20 @@ main (int argc, char** argv)
     const Eigen::Matrix3Xd& vertices = frame == "model" ? result.model_shape : result.fitted_vertices;
     Mesh mesh = model->getFaceTemplate ().mesh (vertices);
     mesh.unit = LengthUnit::Millimetre;
-    const std::filesystem::path parent = std::filesystem::path (output).parent_path ();
-    if (!parent.empty ())
-      std::filesystem::create_directories (parent);
-    const std::string base = mlw_app::outputBase (output);
-    // Sidecars first and the mesh last: a mesh on disk means the whole fit was written.
-    saveFitWeights (base + ".weights.txt", {result.identity_weights, result.expression_weights});
-    saveSimilarity (base + ".transform.txt", result.similarity);
-    mlw_app::saveVertexDistances (base + ".distances.csv", result, model->getFaceTemplate ().grid ().cols);
+    // One set (apps/support/output_set.h): a mesh on disk means that the files beside it are of its fit.
+    mlw_app::OutputSet set (outputs);
+    saveFitWeights (set.staged (0), {result.identity_weights, result.expression_weights});
+    saveSimilarity (set.staged (1), result.similarity);
+    mlw_app::saveVertexDistances (set.staged (2), result, model->getFaceTemplate ().grid ().cols);
     LandmarkSet fitted_landmarks = fitter.modelLandmarks (vertices, input.landmarks);
-    saveLandmarks (base + ".landmarks.txt", fitted_landmarks);
-    mlw_app::saveFitReport (base + ".report.yaml", scan_flags, model_path, config_file, options, result);
-    saveMesh (output, mesh);
+    saveLandmarks (set.staged (3), fitted_landmarks);
+    mlw_app::saveFitReport (set.staged (4), scan_flags, model_path, config_file, options, result);
+    saveMesh (set.staged (5), mesh);
+    int moved = 0;
+    set.commit ([&] (const std::string&) {
+      if (stop_after_files > 0 && ++moved >= stop_after_files)
+        std::raise (SIGKILL);  // testing an interrupted write: dies as a killed process would
+    });
     if (!quiet)
       mlw_app::printFitSummary (std::cout, output, result);
     return mlw_app::kOk;

@@ -13,9 +13,18 @@ main (int argc, char** argv)
 {
   CLI::App app {"mlw_info: summarise a pcl_mlwave model file", "mlw_info"};
   app.footer (mlw_app::kExitCodeHelp);
-  std::string path;
-  app.add_option ("model", path, "model file (.mlw or .mlw.gz)")->required ();
-  CLI11_PARSE (app, argc, argv);
+  std::string path, positional;
+  CLI::Option* model = mlw_app::addModelOption (app, path);
+  // The model as the one positional argument too, as in `mlw_info models/default.mlw.gz`.
+  CLI::Option* bare = app.add_option ("model", positional, "the model file, as -m gives it")->excludes (model);
+  app.callback ([&] {
+    if (model->count () == 0 && bare->count () == 0)
+      throw CLI::RequiredError (std::string ("--model"));
+  });
+  if (const auto done = mlw_app::parse (app, argc, argv))
+    return *done;
+  if (path.empty ())
+    path = positional;
   return mlw_app::run ("mlw_info", [&] {
     const MultilinearWaveletModel model = loadModel (path);
     const FaceTemplate& face = model.getFaceTemplate ();

@@ -3,6 +3,7 @@
 // MultilinearWaveletRegistration -> write the fitted mesh.
 #include "app_support.h"
 #include "fit_support.h"
+#include "output_set.h"
 
 #include <pcl/mlwave/io/mesh_io.h>
 #include <pcl/mlwave/io/model_io.h>
@@ -32,18 +33,25 @@ main (int argc, char** argv)
   double z_min = -1e9, z_max = 1e9;
   int outlier_neighbours = 20;
   double outlier_stddev = 2.0;
-  app.add_option ("--output,-o", output, "fitted mesh")->required ();
-  app.add_option ("--model,-m", model_path, "model file")->capture_default_str ();
-  app.add_option ("--config,-c", config_path, "launch config")->capture_default_str ();
+  std::optional<unsigned> threads;
+  mlw_app::addOutputOption (app, output, "fitted mesh: " + mlw_app::writableMeshExtensionList ());
+  mlw_app::addModelOption (app, model_path)->capture_default_str ();
+  mlw_app::addConfigOption (app, config_path, "launch config")->capture_default_str ();
+  mlw_app::addThreadsOption (app, threads);
   app.add_option ("--z-min", z_min, "PassThrough: drop points with z below this (mm)");
   app.add_option ("--z-max", z_max, "PassThrough: drop points with z above this (mm)");
   app.add_option ("--outlier-neighbours", outlier_neighbours, "StatisticalOutlierRemoval: neighbours")->capture_default_str ();
   app.add_option ("--outlier-stddev", outlier_stddev, "StatisticalOutlierRemoval: threshold in std devs")->capture_default_str ();
-  CLI11_PARSE (app, argc, argv);
+  if (const auto done = mlw_app::parse (app, argc, argv))
+    return *done;
 
   return mlw_app::run ("mlw_pcl_pipeline", [&] {
+    mlw_app::checkMeshOutputPath (output);
     const auto model = std::make_shared<const MultilinearWaveletModel> (loadModel (model_path));
-    const FittingOptions options = loadFittingOptions (LaunchConfig::load (config_path));
+    FittingOptions options = loadFittingOptions (LaunchConfig::load (config_path));
+    if (threads)
+      options.threads = *threads;
+    options.validate ();
     const mlw_app::ScanInput input = mlw_app::loadScanInput (scan_flags, *model);
     for (const std::string& warning : input.warnings)
       std::cerr << "mlw_pcl_pipeline: warning: " << warning << "\n";

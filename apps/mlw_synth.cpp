@@ -1,15 +1,16 @@
 // mlw_synth: synthetic BU-3DFE, Bosphorus and BU-4DFE-shaped data from ICT-FaceKit.
 //
-//   mlw_synth database  --out DIR [--seed N] [--count N] [--config YAML]
-//   mlw_synth scans     --out DIR --set noisy|occluded [--seed N] [--count N] [--config YAML]
-//   mlw_synth sequences --out DIR [--seed N] [--count N] [--frames N] [--config YAML]
+//   mlw_synth database  -o DIR [--seed N] [--count N] [--config YAML]
+//   mlw_synth scans     -o DIR --set noisy|occluded [--seed N] [--count N] [--config YAML]
+//   mlw_synth sequences -o DIR [--seed N] [--count N] [--frames N] [--config YAML]
 //
 // The generation itself is pcl/mlwave/synth/synthetic_datasets.h; this file parses flags and the launch config.
+#include "app_support.h"
+
 #include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/progress_bar.h>
 #include <pcl/mlwave/synth/synthetic_dataset_config.h>
 #include <pcl/mlwave/synth/synthetic_datasets.h>
-
-#include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <cstdio>
@@ -31,7 +32,7 @@ struct CommonFlags
   std::optional<std::uint64_t> seed;
   std::optional<int> count;
   std::optional<int> first_identity;
-  std::optional<int> threads;
+  std::optional<unsigned> threads;
   std::optional<int> decimals;
   std::optional<std::string> coupling;
   bool quiet = false;
@@ -40,19 +41,20 @@ struct CommonFlags
 void
 addCommonFlags (CLI::App& command, CommonFlags& flags, const std::string& count_meaning)
 {
-  command.add_option ("--out", flags.out, "output directory (created if missing)")->required ();
-  command.add_option ("--seed", flags.seed, "random seed: the same seed gives byte-identical files");
-  command.add_option ("--count", flags.count, count_meaning)->check (CLI::PositiveNumber);
-  command.add_option ("--config", flags.config, "launch config YAML (default: launch_configs/synth/<set>.yaml)");
+  command.footer (mlw_app::kExitCodeHelp);
+  // --out: the spelling before the common flag table, still read.
+  mlw_app::addOutputOption (command, flags.out, "output directory (created if missing)", "--out");
+  command.add_option (mlw_app::flag::kSeed.names, flags.seed, "random seed: the same seed gives byte-identical files");
+  command.add_option ("--count", flags.count, count_meaning)->check (mlw_app::atLeast (1));
+  mlw_app::addConfigOption (command, flags.config, "launch config YAML (default: launch_configs/synth/<set>.yaml)");
   command.add_option ("--first-identity", flags.first_identity, "index of the first synthetic identity drawn for the seed");
-  command.add_option ("--threads", flags.threads, "worker threads (0 = all cores; the output does not depend on it)");
+  mlw_app::addThreadsOption (command, flags.threads, "worker threads (0: all cores; the output does not depend on it)");
   command.add_option ("--decimals", flags.decimals, "decimals of coordinates in text files (-1 = exact doubles)");
-  command.add_option ("--coupling", flags.coupling, "expressions: identity_dependent (deformation transfer) or additive")
-    ->check (CLI::IsMember ({"identity_dependent", "additive"}));
-  command.add_option ("--ict", flags.ict, "ICT-FaceKit checkout (default: $MLW_ICT_DIR, else " MLW_DEFAULT_ICT_DIR ")");
+  mlw_app::addCouplingOption (command, flags.coupling);
+  mlw_app::addIctOption (command, flags.ict);
   command.add_option ("--launch-configs", flags.launch_configs,
                       "launch_configs folder with the tables (default: $MLW_LAUNCH_CONFIG_DIR, else " MLW_DEFAULT_LAUNCH_CONFIG_DIR ")");
-  command.add_flag ("--quiet", flags.quiet, "no progress bar");
+  mlw_app::addQuietFlag (command, flags.quiet);
 }
 
 std::string
@@ -76,12 +78,12 @@ applyCommonFlags (const CommonFlags& flags, SyntheticConfig& config)
   if (flags.first_identity)
     run.first_identity = *flags.first_identity;
   if (flags.threads)
-    run.threads = *flags.threads;
+    run.threads = static_cast<int> (*flags.threads);
   if (flags.decimals)
     run.decimals = *flags.decimals;
   if (flags.coupling)
     config.coupling = parseExpressionCoupling (*flags.coupling);
-  run.progress = !flags.quiet;
+  run.progress = flags.quiet ? ProgressCallback () : progressBars ();
 }
 } // namespace
 
@@ -89,8 +91,9 @@ int
 main (int argc, char** argv)
 {
   CLI::App app ("mlw_synth: seeded synthetic face data sets from ICT-FaceKit, in the layouts of BU-3DFE "
-                "(database), Bosphorus (scans) and BU-4DFE (sequences)");
+                "(database), Bosphorus (scans) and BU-4DFE (sequences)", "mlw_synth");
   app.require_subcommand (1);
+  app.footer (mlw_app::kExitCodeHelp);
   CommonFlags flags;
 
   CLI::App* database = app.add_subcommand ("database", "BU-3DFE-shaped training database: identities x 25 expressions");
@@ -112,9 +115,10 @@ main (int argc, char** argv)
   sequences->add_option ("--frames", frames, "frames per sequence (default 100, at 25 fps)")->check (CLI::Range (8, 100000));
   sequences->add_option ("--expressions", expressions, "comma-separated BU codes or names, e.g. HA,SU (default all six)");
 
-  CLI11_PARSE (app, argc, argv);
+  if (const auto done = mlw_app::parse (app, argc, argv))
+    return *done;
 
-  try {
+  return mlw_app::run ("mlw_synth", [&] {
     const std::string set = database->parsed () ? "database" : scans->parsed () ? "scans" : "sequences";
     const std::string launch_configs =
       fromEnvironment (flags.launch_configs, "MLW_LAUNCH_CONFIG_DIR", MLW_DEFAULT_LAUNCH_CONFIG_DIR);
@@ -176,9 +180,5 @@ main (int argc, char** argv)
                  set == "database" ? "faces" : set == "scans" ? (what + "").c_str () : "frames", summary.files,
                  static_cast<double> (summary.bytes) / 1e6, summary.seconds, config.runOptions ().out_dir.c_str ());
     return 0;
-  }
-  catch (const std::exception& error) {
-    std::fprintf (stderr, "mlw_synth: error: %s\n", error.what ());
-    return 1;
-  }
+  });
 }

@@ -10,6 +10,7 @@
 #include <pcl/mlwave/io/fit_result_io.h>
 #include <pcl/mlwave/io/mesh_io.h>
 #include <pcl/mlwave/io/model_io.h>
+#include <pcl/mlwave/io/sequence_io.h>
 #include <pcl/mlwave/launch_config.h>
 #include <pcl/mlwave/progress_bar.h>
 #include <pcl/mlwave/tracking/sequence_tracker.h>
@@ -32,7 +33,6 @@ namespace fs = std::filesystem;
 namespace {
 
 const char* kTool = "mlw_track";
-const char* kFramesHeader = "frame,file,status,rms_mm,median_mm,below_1mm,landmarks,seconds,converged";
 
 /** One input frame: its number (the digits before the first dot) and file. */
 struct FrameFile
@@ -49,25 +49,6 @@ struct SequenceInput
   std::vector<FrameFile> frames;
 };
 
-/** The frame number of "000.wrl" / "12.obj.gz", or -1 for anything that is not a readable frame mesh. */
-int
-frameNumber (const std::string& name, std::string& stem)
-{
-  const std::size_t dot = name.find ('.');
-  if (dot == 0 || dot == std::string::npos || dot > 9 ||
-      !std::all_of (name.begin (), name.begin () + static_cast<long> (dot), [] (unsigned char c) { return std::isdigit (c); }))
-    return -1;
-  const std::string extension = formatExtension (name);
-  std::string rest = name.substr (dot);
-  std::transform (rest.begin (), rest.end (), rest.begin (), [] (unsigned char c) { return std::tolower (c); });
-  const auto readable = readableMeshExtensions ();
-  if (std::find (readable.begin (), readable.end (), extension) == readable.end () ||
-      (rest != extension && rest != extension + ".gz"))
-    return -1;
-  stem = name.substr (0, dot);
-  return std::stoi (stem);
-}
-
 /** The frame meshes directly inside \a folder, sorted by number; two files for one number is an error. */
 std::vector<FrameFile>
 framesIn (const fs::path& folder)
@@ -77,7 +58,7 @@ framesIn (const fs::path& folder)
     if (!entry.is_regular_file ())
       continue;
     FrameFile frame;
-    frame.number = frameNumber (entry.path ().filename ().string (), frame.stem);
+    frame.number = frameNumber (entry.path ().filename ().string (), &frame.stem);
     if (frame.number < 0)
       continue;
     frame.path = entry.path ();
@@ -143,46 +124,6 @@ findLandmarkFile (const FrameFile& frame, const fs::path& relative, const std::v
 }
 
 std::string
-csvField (const std::string& text)
-{
-  if (text.find_first_of (",\"\n") == std::string::npos)
-    return text;
-  std::string quoted = "\"";
-  for (char c : text)
-    quoted += c == '"' ? std::string ("\"\"") : std::string (1, c == '\n' ? ' ' : c);
-  return quoted + "\"";
-}
-
-std::vector<std::string>
-splitCsvRow (const std::string& line)
-{
-  std::vector<std::string> fields (1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size (); ++i) {
-    const char c = line[i];
-    if (quoted && c == '"' && i + 1 < line.size () && line[i + 1] == '"')
-      fields.back () += line[++i];
-    else if (c == '"')
-      quoted = !quoted;
-    else if (c == ',' && !quoted)
-      fields.emplace_back ();
-    else
-      fields.back () += c;
-  }
-  return fields;
-}
-
-/** One row of frames.csv: the fields the tracker needs back on a restart, and the row as written. */
-struct FrameRow
-{
-  int frame = 0;
-  std::string status;
-  double seconds = 0.0;
-  std::string line;
-  bool ok () const { return status == "ok"; }
-};
-
-std::string
 formatNumber (double value, int precision = 6)
 {
   if (!std::isfinite (value))
@@ -192,56 +133,14 @@ formatNumber (double value, int precision = 6)
   return out.str ();
 }
 
-/** Reads a frames.csv written by mlw_track (FileError naming the line otherwise). */
-std::vector<FrameRow>
-loadFrameRows (const std::string& path)
+/** Reads a frames.csv written by mlw_track (pcl/mlwave/io/sequence_io.h): FileError naming the line otherwise. */
+std::vector<TrackedFrame>
+loadTrackedFrames (const std::string& path)
 {
-  const std::string text = readFileBytes (path);
-  std::istringstream in (text);
-  std::string line;
-  std::vector<FrameRow> rows;
-  int number = 0;
-  while (std::getline (in, line)) {
-    ++number;
-    if (!line.empty () && line.back () == '\r')
-      line.pop_back ();
-    if (number == 1) {
-      if (line != kFramesHeader)
-        throw FileError::atLine (path, 1, "not an mlw_track frames.csv header");
-      continue;
-    }
-    if (line.empty ())
-      continue;
-    const std::vector<std::string> fields = splitCsvRow (line);
-    if (fields.size () != 9)
-      throw FileError::atLine (path, number, std::to_string (fields.size ()) + " fields where the header has 9");
-    FrameRow row;
-    try {
-      std::size_t used = 0;
-      row.frame = std::stoi (fields[0], &used);
-      if (used != fields[0].size ())
-        throw std::invalid_argument ("frame");
-      row.seconds = std::stod (fields[7]);
-    }
-    catch (const std::exception&) {
-      throw FileError::atLine (path, number, "frame '" + fields[0] + "' or seconds '" + fields[7] + "' is not a number");
-    }
-    row.status = fields[2];
-    row.line = line;
-    rows.push_back (row);
-  }
-  if (number == 0)
-    throw FileError (path, "empty file");
-  return rows;
-}
-
-void
-saveFrameRows (const std::string& path, const std::vector<FrameRow>& rows)
-{
-  std::string text = std::string (kFramesHeader) + "\n";
-  for (const FrameRow& row : rows)
-    text += row.line + "\n";
-  writeFileAtomically (path, text);
+  FramesCsv csv = loadFramesCsv (path);
+  if (csv.columns != framesCsvColumns ())
+    throw FileError::atLine (path, 1, "not an mlw_track frames.csv header");
+  return std::move (csv.frames);
 }
 
 /** What the tool knows of one frame for its summary. */
@@ -285,7 +184,7 @@ median (std::vector<double> values)
   * a resumed run measures all of them). */
 void
 measureSequence (SequenceSummary& summary, const MultilinearWaveletModel& model, const fs::path& out_dir,
-                 const std::vector<FrameFile>& frames, const std::vector<FrameRow>& rows, const fs::path& gt_dir)
+                 const std::vector<FrameFile>& frames, const std::vector<TrackedFrame>& rows, const fs::path& gt_dir)
 {
   const FaceTemplate& face = model.getFaceTemplate ();
   std::vector<Eigen::Index> unmasked;
@@ -308,7 +207,7 @@ measureSequence (SequenceSummary& summary, const MultilinearWaveletModel& model,
   std::vector<Eigen::Matrix3Xd> truths;  // ground-truth vertices per fitted frame (empty where none)
   const Eigen::MatrixXd& neutral_expression = model.getCoefficients ().expression_mean;
   summary.has_ground_truth = !gt_dir.empty ();
-  for (const FrameRow& row : rows) {
+  for (const TrackedFrame& row : rows) {
     if (!row.ok ())
       continue;
     const FrameFile& frame = *by_number.at (row.frame);
@@ -435,7 +334,7 @@ trackSequence (const SequenceInput& sequence, const fs::path& input_root, const 
   const std::string csv_path = (out_dir / "frames.csv").string ();
 
   SequenceTracker tracker (fitter, settings.track);
-  std::vector<FrameRow> rows;
+  std::vector<TrackedFrame> rows;
   std::size_t next = 0;
   // What the results depend on besides the frames; a restart with other settings is allowed but not equal.
   std::ostringstream settings_text;
@@ -449,11 +348,11 @@ trackSequence (const SequenceInput& sequence, const fs::path& input_root, const 
               << " records; the frames fitted from now on will differ from an uninterrupted run\n";
   writeFileAtomically (settings_path, settings_text.str ());
   if (resuming) {
-    rows = loadFrameRows (csv_path);
+    rows = loadTrackedFrames (csv_path);
     // Rows are a prefix of the frame list; the state is rebuilt from the fitted frames' saved files.
     std::vector<std::pair<Eigen::MatrixXd, Eigen::MatrixXd>> weights;
     SimilarityTransform last_similarity;
-    for (const FrameRow& row : rows) {
+    for (const TrackedFrame& row : rows) {
       while (next < sequence.frames.size () && sequence.frames[next].number != row.frame)
         ++next;
       if (next == sequence.frames.size ())
@@ -478,8 +377,9 @@ trackSequence (const SequenceInput& sequence, const fs::path& input_root, const 
     ProgressBar progress (summary.name, sequence.frames.size () - next, "frames", !settings.quiet);
     for (; next < sequence.frames.size (); ++next) {
       const FrameFile& frame = sequence.frames[next];
-      FrameRow row;
+      TrackedFrame row;
       row.frame = frame.number;
+      row.file = frame.path.filename ().string ();
       const auto frame_start = std::chrono::steady_clock::now ();
       try {
         Mesh scan = loadMesh (frame.path.string ());
@@ -516,11 +416,12 @@ trackSequence (const SequenceInput& sequence, const fs::path& input_root, const 
             squared += result.vertex_distances[g] * result.vertex_distances[g];
         const double rms = distances.count > 0 ? std::sqrt (squared / distances.count) : std::nan ("");
         row.status = "ok";
+        row.rms_mm = rms;
+        row.median_mm = distances.median;
+        row.below_1mm = distances.below_1mm;
+        row.landmarks = result.report.landmarks_used;
         row.seconds = result.report.total_seconds;
-        row.line = std::to_string (frame.number) + "," + csvField (frame.path.filename ().string ()) + ",ok," +
-                   formatNumber (rms) + "," + formatNumber (distances.median) + "," +
-                   formatNumber (distances.below_1mm) + "," + std::to_string (result.report.landmarks_used) + "," +
-                   formatNumber (row.seconds, 4) + "," + (result.report.converged () ? "true" : "false");
+        row.converged = result.report.converged ();
       }
       catch (const std::bad_alloc&) {
         throw;
@@ -530,11 +431,9 @@ trackSequence (const SequenceInput& sequence, const fs::path& input_root, const 
         row.seconds =
           std::chrono::duration<double> (std::chrono::steady_clock::now () - frame_start).count ();
         std::cerr << "\n" << kTool << ": " << frame.path.string () << ": frame skipped: " << error.what () << "\n";
-        row.line = std::to_string (frame.number) + "," + csvField (frame.path.filename ().string ()) + "," +
-                   csvField (row.status) + ",nan,nan,nan,0," + formatNumber (row.seconds, 4) + ",false";
       }
       rows.push_back (row);
-      saveFrameRows (csv_path, rows);
+      saveFramesCsv (csv_path, rows);
       ++summary.frames_this_run;
       progress.advance ();
       if (settings.stop_after > 0 && ++frames_this_process >= settings.stop_after)
@@ -546,7 +445,7 @@ trackSequence (const SequenceInput& sequence, const fs::path& input_root, const 
       std::chrono::duration<double> (std::chrono::steady_clock::now () - wall_start).count () / summary.frames_this_run;
 
   double fit_seconds = 0.0;
-  for (const FrameRow& row : rows)
+  for (const TrackedFrame& row : rows)
     if (row.ok ()) {
       ++summary.fitted;
       fit_seconds += row.seconds;
@@ -631,9 +530,9 @@ main (int argc, char** argv)
   std::optional<unsigned> threads;
   std::optional<double> temporal_weight;
   app.add_option ("--input,-i", input, "a sequence folder or a tree of subject/expression sequences")->required ();
-  app.add_option ("--output,-o", output, "output folder (mirrors the input tree)")->required ();
-  app.add_option ("--model,-m", settings.model_path, "model file (.mlw[.gz])")->capture_default_str ();
-  app.add_option ("--config,-c", settings.config_path, "launch config (default launch_configs/track_bu4dfe.yaml)");
+  mlw_app::addOutputOption (app, output, "output folder (mirrors the input tree)");
+  mlw_app::addModelOption (app, settings.model_path)->capture_default_str ();
+  mlw_app::addConfigOption (app, settings.config_path, "launch config (default launch_configs/track_bu4dfe.yaml)");
   app.add_option ("--landmarks,-l", landmarks_dir, "landmark tree parallel to INPUT (default INPUT/landmarks)");
   app.add_option ("--ground-truth", ground_truth,
                   "ground-truth meshes NNN.obj in a tree parallel to INPUT, scan frame (default INPUT/ground_truth "
@@ -641,13 +540,14 @@ main (int argc, char** argv)
   app.add_option ("--identity-frames", identity_frames,
                   "fit identity on the first K frames and fix it to their mean (config track.identity_frames; 1: "
                   "first frame only)")
-    ->check (CLI::PositiveNumber);
+    ->check (mlw_app::atLeast (1));
   app.add_option ("--temporal-weight", temporal_weight, "rho_T of the temporal term (config fit.temporal_weight)");
-  app.add_option ("--threads", threads, "worker threads (0: all cores; results are reproducible for a fixed count)");
+  mlw_app::addThreadsOption (app, threads, "worker threads (0: all cores; results are reproducible for a fixed count)");
   app.add_flag ("--resume,!--no-resume", settings.resume, "continue after the frames in frames.csv (default)");
-  app.add_flag ("--quiet,-q", settings.quiet, "print warnings and errors only");
+  mlw_app::addQuietFlag (app, settings.quiet);
   app.add_option ("--stop-after", settings.stop_after, "testing: die by SIGKILL after N frames")->group ("");
-  CLI11_PARSE (app, argc, argv);
+  if (const auto done = mlw_app::parse (app, argc, argv))
+    return *done;
 
   return mlw_app::run (kTool, [&] {
     if (settings.config_path.empty ())

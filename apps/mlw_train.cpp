@@ -9,6 +9,7 @@
 #include <pcl/mlwave/io/model_io.h>
 #include <pcl/mlwave/launch_config.h>
 #include <pcl/mlwave/multilinear_wavelet_trainer.h>
+#include <pcl/mlwave/progress_bar.h>
 #include <pcl/mlwave/registered_database.h>
 #include <pcl/mlwave/subdivision_hierarchy_factory.h>
 #include <pcl/mlwave/synth/face_generator.h>
@@ -34,26 +35,28 @@ main (int argc, char** argv)
                 "manifest of meshes registered to the ICT topology.",
                 "mlw_train"};
   app.footer (mlw_app::kExitCodeHelp);
-  std::string output, config_path, ict_flag, database, manifest, basis_name = "linear", coupling_name = "transfer";
+  std::string output, config_path, ict_flag, database, manifest, basis_name = "linear",
+                                                                        coupling_name = "identity_dependent";
   int identities = 100, identity_rank = 3, expression_rank = 3;
   std::uint64_t seed = 1;
   unsigned threads = 0;
   bool impute = false, quiet = false;
-  app.add_option ("-o,--output", output, "model file to write (.mlw or .mlw.gz)")->required ();
-  app.add_option ("-c,--config", config_path, "YAML launch config (flags override it)");
-  app.add_option ("--ict", ict_flag, "ICT-FaceKit checkout (default: $MLW_ICT_DIR or ../shared/data/ict-facekit)");
+  mlw_app::addOutputOption (app, output, "model file to write (.mlw or .mlw.gz)");
+  mlw_app::addConfigOption (app, config_path);
+  mlw_app::addIctOption (app, ict_flag);
   app.add_option ("--identities", identities, "ICT database: number of synthetic identities")->check (CLI::Range (2, 100000));
-  app.add_option ("--seed", seed, "ICT database: seed of the identity draws");
-  app.add_option ("--coupling", coupling_name, "ICT database: expressions 'transfer' (identity dependent) or 'additive'");
+  app.add_option (mlw_app::flag::kSeed.names, seed, "ICT database: seed of the identity draws");
+  mlw_app::addCouplingOption (app, coupling_name);
   auto* database_option = app.add_option ("--database", database, "BU-3DFE-layout folder of registered meshes");
   app.add_option ("--manifest", manifest, "CSV manifest 'mesh,identity,expression'")->excludes (database_option);
   app.add_flag ("--impute", impute, "fill missing identity x expression cells additively instead of failing");
-  app.add_option ("--identity-rank", identity_rank, "m2, identity modes per coefficient")->check (CLI::PositiveNumber);
-  app.add_option ("--expression-rank", expression_rank, "m3, expression modes per coefficient")->check (CLI::PositiveNumber);
+  app.add_option ("--identity-rank", identity_rank, "m2, identity modes per coefficient")->check (mlw_app::atLeast (1));
+  app.add_option ("--expression-rank", expression_rank, "m3, expression modes per coefficient")->check (mlw_app::atLeast (1));
   app.add_option ("--basis", basis_name, "wavelet basis: linear (reference default) or cubic");
-  app.add_option ("--threads", threads, "worker threads (0 = all cores)");
-  app.add_flag ("-q,--quiet", quiet, "no progress bars");
-  CLI11_PARSE (app, argc, argv);
+  mlw_app::addThreadsOption (app, threads);
+  mlw_app::addQuietFlag (app, quiet);
+  if (const auto done = mlw_app::parse (app, argc, argv))
+    return *done;
 
   return mlw_app::run ("mlw_train", [&] {
     if (!config_path.empty ()) {
@@ -74,6 +77,7 @@ main (int argc, char** argv)
       for (const std::string& key : config.unusedKeys ())
         std::cerr << "mlw_train: warning: " << config_path << ": unknown parameter '" << key << "' ignored\n";
     }
+    const ProgressCallback bars = quiet ? ProgressCallback () : progressBars ();
     const std::string ict = mlw_app::ictDirectory (ict_flag);
     const WaveletBasis basis = parseWaveletBasis (basis_name);
     auto start = std::chrono::steady_clock::now ();
@@ -88,22 +92,25 @@ main (int argc, char** argv)
       const std::vector<RegisteredShapeFile> files =
         database.empty () ? loadShapeManifest (manifest) : scanBu3dfeFolder (database);
       std::vector<std::string> report;
-      data = resampleRegisteredDatabase (files, *ict_template.resampler, impute, &report, !quiet);
+      data = resampleRegisteredDatabase (files, *ict_template.resampler, impute, &report, bars, threads);
       for (const std::string& line : report)
         std::cerr << "mlw_train: " << line << "\n";
       source = database.empty () ? "manifest " + manifest : "BU-3DFE folder " + database;
       std::cerr << "loading and resampling " << files.size () << " meshes: " << secondsSince (start) << " s\n";
     }
     else {
-      if (coupling_name != "transfer" && coupling_name != "additive")
-        throw InvalidInputError ("--coupling must be 'transfer' or 'additive', not '" + coupling_name + "'");
+      // A config may use the older spelling ("transfer", as train_default.yaml does: kept as given, since it is
+      // part of the shipped model's metadata).
+      const std::string coupling = mlw_app::canonicalCoupling (coupling_name);
+      if (coupling != "identity_dependent" && coupling != "additive")
+        throw InvalidInputError ("--coupling must be 'identity_dependent' or 'additive', not '" + coupling_name + "'");
       const auto kit = std::make_shared<IctFaceKit> (IctFaceKit::load (ict));
       const ExpressionRecipes recipes = ExpressionRecipes::load (mlw_app::dataFile ("launch_configs/synth/expressions.yaml"));
       const FaceGenerator generator (kit, coupling_name == "additive" ? ExpressionCoupling::Additive
                                                                       : ExpressionCoupling::IdentityDependent);
       std::cerr << "loading ICT-FaceKit: " << secondsSince (start) << " s\n";
       start = std::chrono::steady_clock::now ();
-      data = makeTrainingDatabase (generator, recipes, *ict_template.resampler, identities, seed, 0, !quiet);
+      data = makeTrainingDatabase (generator, recipes, *ict_template.resampler, identities, seed, 0, bars, threads);
       source = "ICT-FaceKit, " + std::to_string (identities) + " identities, seed " + std::to_string (seed) + ", " +
                coupling_name + " expressions";
       std::cerr << "generating and resampling " << identities * data.expressions << " faces: " << secondsSince (start) << " s\n";
@@ -115,7 +122,7 @@ main (int argc, char** argv)
     options.expression_rank = expression_rank;
     options.basis = basis;
     options.threads = threads;
-    options.progress = !quiet;
+    options.progress = bars;
     MultilinearWaveletModel model =
       MultilinearWaveletTrainer (SubdivisionHierarchyFactory::defaultGrid (), face_template)
         .train (data.grid_shapes, data.identities, data.expressions, options);

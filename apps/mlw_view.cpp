@@ -1,5 +1,5 @@
 // mlw_view: looks at scans, fits and sequences (the fit coloured by its distance to the data), and explores the
-// model's shape space; in a window, or rendered offscreen to a PNG.
+// model's shape space; in a window, or rendered offscreen to a PNG or JPEG.
 #include "app_support.h"
 #include "view/render.h"
 #include "view/scene.h"
@@ -157,18 +157,19 @@ main (int argc, char** argv)
   app.add_option ("--ground-truth", flags.files.ground_truth, "reference surface the fit's colours measure to");
   app.add_option ("--landmarks", flags.files.landmarks, "data landmarks (.lm3 .bnd .txt), drawn magenta");
   app.add_option ("--fit-landmarks", flags.files.fit_landmarks, "model landmarks of the fit (.txt), drawn white");
-  app.add_option ("--landmark-map", flags.files.landmark_map,
-                  "YAML table from data to fit landmark names for the pair lines (default: the shipped Bosphorus or "
-                  "BU-3DFE table for .lm3 or .bnd, used when no names match)");
+  mlw_app::addLandmarkMappingOption (app, flags.files.landmark_map,
+                                     "YAML table from data to fit landmark names for the pair lines (default: the "
+                                     "shipped Bosphorus or BU-3DFE table for .lm3 or .bnd, used when no names match)");
+  app.add_option ("--landmark-map", flags.files.landmark_map, "the spelling before --landmark-mapping")->group ("");
   app.add_option ("--sequence", flags.sequence, "folder of per-frame meshes (000.obj, 001.obj, ...) and frames.csv");
   app.add_option ("--frame", flags.frame, "sequence frame number to show first (default: the first frame)")
-    ->check (CLI::NonNegativeNumber);
-  app.add_option ("--model", flags.model,
-                  "model file (default models/default.mlw.gz); without --fit: the shape-space explorer")
+    ->check (mlw_app::atLeast (0));
+  mlw_app::addModelOption (app, flags.model,
+                           "model file (default models/default.mlw.gz); without --fit: the shape-space explorer")
     ->expected (0, 1);
   app.add_option ("--identity", flags.identity, "explorer: identity component J (1..rank) at T standard deviations");
   app.add_option ("--expression", flags.expression, "explorer: expression component J at T standard deviations");
-  app.add_option ("--screenshot", flags.screenshot, "render offscreen to this PNG and exit (no window)");
+  app.add_option ("--screenshot", flags.screenshot, "render offscreen into this .png or .jpg file and exit (no window)");
   app.add_option ("--camera", flags.camera, "view from front (+z), left (+x, the face's left) or right")
     ->check (CLI::IsMember ({"front", "left", "right"}));
   app.add_option ("--shading", flags.shading, "smooth, flat or wireframe")
@@ -181,7 +182,8 @@ main (int argc, char** argv)
   app.add_option ("--keys", flags.keys,
                   "keys pressed at start, comma-separated keysyms (e.g. Right,Right,m); with --screenshot they "
                   "set up the picture");
-  CLI11_PARSE (app, argc, argv);
+  if (const auto done = mlw_app::parse (app, argc, argv))
+    return *done;
   flags.model_given = app.count ("--model") > 0;
   flags.frame_given = app.count ("--frame") > 0;
   flags.identity_given = app.count ("--identity") > 0;
@@ -192,6 +194,8 @@ main (int argc, char** argv)
   return mlw_app::run ("mlw_view", [&] {
     if (explorerMode (flags) && app.count ("--range") == 0)
       flags.range.second = view::ShapeExplorer::kSuggestedRangeMax;
+    if (!flags.screenshot.empty ())
+      view::checkImagePath (flags.screenshot);  // before anything is loaded or drawn
     view::ViewState state = viewState (flags);
     std::string title;
     std::unique_ptr<view::SceneSource> source = makeSource (flags, title);
@@ -200,7 +204,7 @@ main (int argc, char** argv)
       view::applyKeys (keys, state, *source);
       state.status.clear ();
       const view::RgbImage image = view::renderToImage (source->scene (), state);
-      view::savePng (flags.screenshot, image);
+      view::saveImage (flags.screenshot, image);
       std::cout << "mlw_view: wrote " << flags.screenshot << " (" << image.width << " x " << image.height << ")\n";
       return 0;
     }

@@ -17,7 +17,7 @@ mkdir -p "$work" docs/images
   --ground-truth data/sample/bs000_E_HAPPY_0_gt.obj.gz --hide scan --screenshot docs/images/noisy_fit.png
 
 # 2. An occluded scan (a hand over the mouth), fitted with smoothing.
-"$bin/mlw_synth" scans --set occluded --count 1 --out "$work/occluded" --quiet
+"$bin/mlw_synth" scans --set occluded --count 1 -o "$work/occluded" --quiet
 scan=$(ls "$work"/occluded/bs*/bs*_O_MOUTH_0.bnt | head -1)
 "$bin/mlw_fit" --scan "$scan" --landmarks "${scan%.bnt}.lm3" --config launch_configs/fit_smooth.yaml \
   --output "$work/occluded_fit.obj" -q
@@ -25,7 +25,7 @@ scan=$(ls "$work"/occluded/bs*/bs*_O_MOUTH_0.bnt | head -1)
   --side-by-side --screenshot docs/images/occluded_fit.png
 
 # 3. A tracked sequence (8 frames of a happy expression, the fewest mlw_synth makes), frame 4.
-"$bin/mlw_synth" sequences --count 1 --frames 8 --expressions HA --out "$work/sequence" --quiet
+"$bin/mlw_synth" sequences --count 1 --frames 8 --expressions HA -o "$work/sequence" --quiet
 "$bin/mlw_track" --input "$work/sequence" --output "$work/tracked" --quiet
 seq_dir=$(dirname "$(ls "$work"/tracked/*/*/frames.csv | head -1)")
 "${view[@]}" --sequence "$seq_dir" --frame 4 --screenshot docs/images/sequence_frame.png

@@ -27,14 +27,17 @@ foreach(module ${MLW_TEST_MODULES})
     add_executable(${target} ${source})
     target_link_libraries(${target} PRIVATE pcl_mlwave Ceres::ceres GTest::gtest GTest::gtest_main Threads::Threads)
     target_include_directories(${target} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-    if(module STREQUAL "fitting")
-      # The Ceres cost functions are internal (src/fitting) so that Ceres stays a private dependency.
+    if(module STREQUAL "fitting" OR module STREQUAL "common")
+      # The Ceres cost functions (src/fitting) and the thread pool (src/parallel_for.h) are internal.
       target_include_directories(${target} PRIVATE "${PROJECT_SOURCE_DIR}/pcl_mlwave/src")
     endif()
     if(module STREQUAL "apps")
       # Tests of the command-line tools run the built executables.
+      # Every tool, and the common flag table they share (apps/support/common_flags.h).
       target_compile_definitions(${target} PRIVATE MLW_APPS_DIR="$<TARGET_FILE_DIR:mlw_fit>")
-      add_dependencies(${target} mlw_fit mlw_pcl_pipeline)
+      target_include_directories(${target} PRIVATE "${PROJECT_SOURCE_DIR}/apps/support")
+      target_link_libraries(${target} PRIVATE CLI11::CLI11)
+      add_dependencies(${target} mlw_fit mlw_pcl_pipeline mlw_track mlw_train mlw_synth mlw_eval mlw_info mlw_view)
     endif()
     if(module STREQUAL "view")
       target_link_libraries(${target} PRIVATE mlw_view_render)

@@ -1,9 +1,9 @@
 #pragma once
 // What every pcl_mlwave tool shares: default locations and one way of turning errors into exit codes.
 
-#include <pcl/mlwave/exceptions.h>
+#include "common_flags.h"
 
-#include <CLI/CLI.hpp>
+#include <pcl/mlwave/exceptions.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -11,9 +11,6 @@
 #include <string>
 
 namespace mlw_app {
-
-/** Exit codes, documented in each tool's --help. */
-enum ExitCode { kOk = 0, kUsage = 1, kBadFile = 2, kBadInput = 3, kFailure = 4 };
 
 /** The ICT-FaceKit checkout: the flag, else $MLW_ICT_DIR, else the compile-time default. */
 inline std::string
@@ -58,8 +55,5 @@ run (const char* tool, Body&& body)
     return kFailure;
   }
 }
-
-inline const char* kExitCodeHelp = "Exit codes: 0 success, 1 usage error, 2 unreadable or malformed file, "
-                                   "3 invalid input or parameters, 4 other failure.";
 
 } // namespace mlw_app

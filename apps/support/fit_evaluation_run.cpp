@@ -8,6 +8,7 @@
 #include <pcl/mlwave/fitting/local_pca_adapter.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
 #include <pcl/mlwave/ict_face_template.h>
+#include <pcl/mlwave/io/csv.h>
 #include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/io/global_multilinear_model_io.h>
 #include <pcl/mlwave/io/local_wavelet_pca_io.h>
@@ -51,19 +52,6 @@ struct ScanEntry
   double fraction = 0.0;
 };
 
-std::vector<std::string>
-splitCsvLine (const std::string& line)
-{
-  std::vector<std::string> fields;
-  std::string field;
-  std::istringstream in (line);
-  while (std::getline (in, field, ','))
-    fields.push_back (field);
-  if (!line.empty () && line.back () == ',')
-    fields.emplace_back ();
-  return fields;
-}
-
 std::vector<ScanEntry>
 loadScanManifest (const fs::path& set)
 {
@@ -72,7 +60,7 @@ loadScanManifest (const fs::path& set)
   std::string line;
   if (!std::getline (in, line))
     throw FileError (path, "empty manifest");
-  const std::vector<std::string> header = splitCsvLine (line);
+  const std::vector<std::string> header = splitCsvRow (line, path, 1);
   const auto column = [&] (const std::string& name) {
     const auto found = std::find (header.begin (), header.end (), name);
     if (found == header.end ())
@@ -87,7 +75,7 @@ loadScanManifest (const fs::path& set)
     ++number;
     if (line.empty ())
       continue;
-    const std::vector<std::string> fields = splitCsvLine (line);
+    const std::vector<std::string> fields = splitCsvRow (line, path, static_cast<std::size_t> (number));
     if (fields.size () < header.size ())
       throw FileError::atLine (path, number, "expected " + std::to_string (header.size ()) + " fields");
     ScanEntry entry;
@@ -107,12 +95,16 @@ loadScanManifest (const fs::path& set)
   return entries;
 }
 
+/** A launch config by path, or by name under the shipped launch_configs/ ("fit_static.yaml", also written
+  * "launch_configs/fit_static.yaml"), from whatever folder the tool runs in. */
 std::string
 configPath (const std::string& name)
 {
   if (fs::exists (name))
     return name;
-  return dataFile ("launch_configs/" + name);
+  const std::string prefix = "launch_configs/";
+  const std::string relative = name.compare (0, prefix.size (), prefix) == 0 ? name.substr (prefix.size ()) : name;
+  return dataFile (prefix + relative);
 }
 
 std::string
@@ -151,7 +143,8 @@ baselineDatabase (const FitEvaluationArguments& arguments, const std::function<v
   const IctTemplate ict_template = buildIctTemplate (ict);
   log ("generating the baselines' training database: " + std::to_string (identities) + " identities, seed " +
        std::to_string (seed) + ", " + coupling + " expressions");
-  return makeTrainingDatabase (generator, recipes, *ict_template.resampler, identities, seed, 0, false);
+  return makeTrainingDatabase (generator, recipes, *ict_template.resampler, identities, seed, 0, {},
+                               arguments.threads);
 }
 
 /** A method's results over one set: pooled errors and per-scan times. */
@@ -192,6 +185,13 @@ runFitEvaluation (const FitEvaluationArguments& arguments, const std::function<v
 {
   if (arguments.sets.empty ())
     throw InvalidInputError ("mlw_eval fit: give at least one --set");
+  // Every set is read before anything is trained or fitted, so that a wrong --set fails at once.
+  std::vector<std::vector<ScanEntry>> set_entries;
+  for (const std::string& set_dir : arguments.sets) {
+    if (!fs::is_directory (set_dir))
+      throw FileError (set_dir, "no such test set folder (--set takes a folder written by `mlw_synth scans`)");
+    set_entries.push_back (loadScanManifest (set_dir));
+  }
   const fs::path output (arguments.output);
   fs::create_directories (output);
 
@@ -334,12 +334,13 @@ runFitEvaluation (const FitEvaluationArguments& arguments, const std::function<v
               "Distance to data: to the scan's triangulated surface, same vertices. Percentages and medians pool the "
               "vertices of all scans of a set.\n\n";
 
-  for (const std::string& set_dir : arguments.sets) {
+  for (std::size_t set_index = 0; set_index < arguments.sets.size (); ++set_index) {
+    const std::string& set_dir = arguments.sets[set_index];
     const fs::path set (set_dir);
     const std::string set_name = fs::path (set_dir).filename ().empty () ? set.parent_path ().filename ().string ()
                                                                        : set.filename ().string ();
     outcome.sets.push_back (set_name);
-    std::vector<ScanEntry> entries = loadScanManifest (set);
+    std::vector<ScanEntry> entries = std::move (set_entries[set_index]);
     if (arguments.count > 0 && static_cast<int> (entries.size ()) > arguments.count)
       entries.resize (static_cast<std::size_t> (arguments.count));
     std::map<std::string, Pool> pools;

@@ -18,7 +18,7 @@ struct FitEvaluationArguments
   std::string global_model;       ///< empty: OUT/global_multilinear.mlwg, trained when missing
   std::string local_pca;          ///< empty: OUT/local_wavelet_pca.mlwl, trained when missing
   std::vector<std::string> configs {"fit_static.yaml", "fit_smooth.yaml"};  ///< under launch_configs/ unless a path
-  std::string train_config = "launch_configs/train_default.yaml";            ///< the baselines' training database
+  std::string train_config = "train_default.yaml";  ///< the baselines' training database, under launch_configs/ unless a path
   std::string ict_dir;
   std::vector<std::string> methods;  ///< empty: all (mlw configs, global, local_pca)
   /** What the local PCA is told of a scan's expression: "label" (the expression class only, at its apex

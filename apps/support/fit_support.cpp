@@ -23,9 +23,7 @@ addScanFlags (CLI::App& app, ScanFlags& flags)
 {
   app.add_option ("--scan,-s", flags.scan, "scan: .bnt .wrl .obj .ply .off .stl .pcd (also .gz)")->required ();
   app.add_option ("--landmarks,-l", flags.landmarks, "landmarks: Bosphorus .lm3, BU .bnd, or text 'name x y z'")->required ();
-  app.add_option ("--landmark-mapping", flags.landmark_mapping,
-                  "landmark name table (default: launch_configs/landmarks/bosphorus.yaml for .lm3, bu3dfe_bnd.yaml "
-                  "for .bnd; 'none': the file uses template names)");
+  addLandmarkMappingOption (app, flags.landmark_mapping);
   app.add_option ("--unit", flags.unit, "unit of scan and landmarks: mm (default), cm, m, or auto")
     ->check (CLI::IsMember ({"mm", "cm", "m", "auto"}));
 }
@@ -51,12 +49,21 @@ defaultLandmarkMapping (const std::string& landmark_path)
 }
 
 LandmarkSet
-mapLandmarks (const LandmarkSet& landmarks, const std::string& landmark_path, const std::string& mapping)
+mapLandmarks (const LandmarkSet& landmarks, const std::string& landmark_path, const std::string& mapping,
+              std::vector<std::string>* warnings)
 {
   const std::string table = mapping.empty () ? defaultLandmarkMapping (landmark_path) : mapping;
   if (table == "none")
     return landmarks;
-  return loadLandmarkMapping (table).apply (landmarks);
+  const LandmarkMapping names = loadLandmarkMapping (table);
+  std::vector<std::string> skipped;
+  LandmarkSet mapped = names.apply (landmarks, UnmappedLandmarks::Skip, &skipped);
+  if (warnings)
+    for (const std::string& name : skipped)
+      if (!names.knows (name))
+        warnings->push_back (landmark_path + ": landmark '" + name + "' is not a " + names.dataset () +
+                             " label of " + table + " (misspelled?); ignored");
+  return mapped;
 }
 
 ScanInput
@@ -67,8 +74,17 @@ loadScanInput (const ScanFlags& flags, const MultilinearWaveletModel& model)
   input.scan = loadMesh (flags.scan, given);
   if (input.scan.vertices.cols () == 0)
     throw InvalidInputError (flags.scan + ": the scan has no points");
+  if (input.scan.vertices.cols () < kMinimumScanPoints)
+    throw InvalidInputError (flags.scan + ": " + std::to_string (input.scan.vertices.cols ()) +
+                             " points; a face scan to fit needs at least " + std::to_string (kMinimumScanPoints));
   const LandmarkSet raw = loadLandmarks (flags.landmarks, given);
-  input.landmarks = mapLandmarks (raw, flags.landmarks, flags.landmark_mapping);
+  input.landmarks = mapLandmarks (raw, flags.landmarks, flags.landmark_mapping, &input.warnings);
+  const std::string table = flags.landmark_mapping.empty () ? defaultLandmarkMapping (flags.landmarks) : flags.landmark_mapping;
+  if (table == "none")  // template names: check them against the template
+    for (const Landmark& landmark : input.landmarks)
+      if (!model.getFaceTemplate ().findLandmark (landmark.name))
+        input.warnings.push_back (flags.landmarks + ": landmark '" + landmark.name +
+                                  "' is not a landmark of the model's template (misspelled?); ignored");
   if (input.landmarks.empty ())
     throw InvalidInputError (flags.landmarks + ": none of its " + std::to_string (raw.size ()) +
                              " landmarks maps to a template landmark (wrong --landmark-mapping?)");
@@ -105,7 +121,7 @@ addFitFlags (CLI::App& app, FitFlags& flags)
     ->check (CLI::IsMember ({"level", "paper"}));
   app.add_option ("--smoothing", flags.smoothing_weight, "rho_S of the surface stage (overrides the config)");
   app.add_option ("--max-distance", flags.max_distance, "tau, mm: farther nearest neighbours are ignored");
-  app.add_option ("--threads", flags.threads, "worker threads (0: all cores)");
+  addThreadsOption (app, flags.threads);
 }
 
 FittingOptions

@@ -49,14 +49,21 @@ struct ScanInput
   std::vector<std::string> warnings;
 };
 
+/** A scan with fewer points cannot constrain a face (a corrupt or mistaken file): refused, not fitted. */
+constexpr long kMinimumScanPoints = 100;
+
 /** Loads the scan and landmarks, maps landmark names, checks the unit against the landmarks of \a model's mean
-  * face. Throws InvalidInputError for an empty scan or no usable landmark (naming the files). */
+  * face. Throws InvalidInputError for a scan of fewer than kMinimumScanPoints points or no usable landmark (naming
+  * the files); misspelled landmark labels are dropped with a warning. */
 ScanInput
 loadScanInput (const ScanFlags& flags, const pcl::mlwave::MultilinearWaveletModel& model);
 
-/** \a landmarks under template names through \a mapping (as ScanFlags::landmark_mapping). */
+/** \a landmarks under template names through \a mapping (as ScanFlags::landmark_mapping). A label the table does not
+  * know at all (neither mapped nor listed unmapped: a misspelling) is dropped with a line in \a warnings naming it
+  * and \a landmark_path. */
 pcl::mlwave::LandmarkSet
-mapLandmarks (const pcl::mlwave::LandmarkSet& landmarks, const std::string& landmark_path, const std::string& mapping);
+mapLandmarks (const pcl::mlwave::LandmarkSet& landmarks, const std::string& landmark_path, const std::string& mapping,
+              std::vector<std::string>* warnings = nullptr);
 
 /** Command-line overrides of the launch config's fit section. */
 struct FitFlags

@@ -52,6 +52,21 @@ encodePng (const RgbImage& image);
 void
 savePng (const std::string& path, const RgbImage& image);
 
+/** \brief \a image as baseline JPEG file bytes (VTK's writer; \a quality 1 .. 100). */
+std::string
+encodeJpeg (const RgbImage& image, int quality = 95);
+
+enum class ImageFormat { Png, Jpeg };
+
+/** \brief The format a screenshot path asks for by its extension (.png, .jpg, .jpeg, any case); InvalidInputError
+  * naming the path for any other, so that a picture is never written under a name of another format. */
+ImageFormat
+checkImagePath (const std::string& path);
+
+/** \brief Writes \a image atomically as PNG or JPEG, as checkImagePath (\a path) says. */
+void
+saveImage (const std::string& path, const RgbImage& image);
+
 /** \brief Decodes PNG bytes (8-bit grey, RGB or RGBA; alpha is dropped); throws FileError naming \a source for
   * anything else. */
 RgbImage

@@ -6,6 +6,7 @@
 #include <pcl/mlwave/io/file_bytes.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -25,6 +26,7 @@
 #include <vtkGlyph3D.h>
 #include <vtkImageData.h>
 #include <vtkInteractorStyleTrackballCamera.h>
+#include <vtkJPEGWriter.h>
 #include <vtkLookupTable.h>
 #include <vtkNew.h>
 #include <vtkObjectFactory.h>
@@ -932,6 +934,34 @@ encodePng (const RgbImage& image)
                       static_cast<std::size_t> (result->GetNumberOfValues ()));
 }
 
+std::string
+encodeJpeg (const RgbImage& image, int quality)
+{
+  if (image.width <= 0 || image.height <= 0 ||
+      image.rgb.size () != static_cast<std::size_t> (image.width) * image.height * 3)
+    throw InvalidInputError ("cannot encode an image whose pixels do not match its size");
+  if (quality < 1 || quality > 100)
+    throw InvalidInputError ("JPEG quality " + std::to_string (quality) + " is not in 1 .. 100");
+  vtkNew<vtkImageData> data;
+  data->SetDimensions (image.width, image.height, 1);
+  data->AllocateScalars (VTK_UNSIGNED_CHAR, 3);
+  auto* pixels = static_cast<unsigned char*> (data->GetScalarPointer ());
+  const std::size_t row = static_cast<std::size_t> (image.width) * 3;
+  for (int y = 0; y < image.height; ++y)
+    std::memcpy (pixels + (image.height - 1 - y) * row, image.rgb.data () + y * row, row);
+  vtkNew<vtkJPEGWriter> writer;
+  writer->SetInputData (data);
+  writer->WriteToMemoryOn ();
+  writer->SetQuality (quality);
+  writer->ProgressiveOff ();
+  writer->Write ();
+  vtkUnsignedCharArray* result = writer->GetResult ();
+  if (writer->GetErrorCode () != 0 || !result || result->GetNumberOfValues () == 0)
+    throw MlwException ("JPEG encoding failed");
+  return std::string (reinterpret_cast<const char*> (result->GetPointer (0)),
+                      static_cast<std::size_t> (result->GetNumberOfValues ()));
+}
+
 RgbImage
 decodePng (std::string_view bytes, const std::string& source)
 {
@@ -1008,6 +1038,12 @@ encodePng (const RgbImage&)
   throw MlwException (kNoVtk);
 }
 
+std::string
+encodeJpeg (const RgbImage&, int)
+{
+  throw MlwException (kNoVtk);
+}
+
 RgbImage
 decodePng (std::string_view bytes, const std::string& source)
 {
@@ -1027,6 +1063,24 @@ void
 savePng (const std::string& path, const RgbImage& image)
 {
   writeFileAtomically (path, encodePng (image));
+}
+
+ImageFormat
+checkImagePath (const std::string& path)
+{
+  std::string extension = std::filesystem::path (path).extension ().string ();
+  std::transform (extension.begin (), extension.end (), extension.begin (), [] (unsigned char c) { return std::tolower (c); });
+  if (extension == ".png")
+    return ImageFormat::Png;
+  if (extension == ".jpg" || extension == ".jpeg")
+    return ImageFormat::Jpeg;
+  throw InvalidInputError (path + ": unknown image format '" + extension + "'; write .png or .jpg");
+}
+
+void
+saveImage (const std::string& path, const RgbImage& image)
+{
+  writeFileAtomically (path, checkImagePath (path) == ImageFormat::Png ? encodePng (image) : encodeJpeg (image));
 }
 
 RgbImage

@@ -4,6 +4,8 @@
 
 #include "scene_source.h"
 
+#include <pcl/mlwave/io/sequence_io.h>
+
 #include <limits>
 #include <map>
 #include <string>
@@ -14,22 +16,11 @@ namespace pcl {
 namespace mlwave {
 namespace view {
 
-/** \brief One row of frames.csv. */
-struct FrameRecord
-{
-  int frame = 0;
-  /** \brief The status column ("ok" when the file has none). A frame whose status is not "ok" was skipped. */
-  std::string status = "ok";
-  /** \brief The rms_mm column; NaN when absent or empty. */
-  double rms_mm = std::numeric_limits<double>::quiet_NaN ();
+/** \brief One row of frames.csv (pcl/mlwave/io/sequence_io.h). A frame whose status is not "ok" was skipped. */
+using FrameRecord = TrackedFrame;
 
-  bool ok () const { return status == "ok"; }
-};
-
-/** \brief Parses frames.csv: a header row naming the columns (a `frame` column is required; `rms_mm` and
-  * `status` are read when present, any other column is ignored), then one row per frame. Throws FileError with
-  * the line for a missing frame column, a row with the wrong number of fields, a frame that is not a
-  * non-negative integer or appears twice, and an rms_mm that is not a number. */
+/** \brief Parses frames.csv (pcl::mlwave::parseFramesCsv: a `frame` column is required, the others are read when
+  * present, unknown ones ignored), by frame number. Throws FileError with the line as that reader does. */
 std::map<int, FrameRecord>
 parseFramesCsv (std::string_view text, const std::string& source);
 

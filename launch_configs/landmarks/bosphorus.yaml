@@ -4,7 +4,8 @@
 # the ICT-based template). Caution: two public Bosphorus readers map "left" labels to image-left
 # Multi-PIE points instead; check one real scan with pcl::mlwave::compareHandedness before trusting
 # this table (a Mirrored result means left and right must be swapped below).
-# The 2 extra labels some scans carry (ear lobes, temples) are not mapped: LandmarkMapping::apply skips them.
+# The 2 extra labels some scans carry (the ear lobes) are not mapped: they are listed under 'unmapped' at the end,
+# and LandmarkMapping::apply skips them; any other label (a misspelling) is reported by the tools.
 format: pcl_mlwave_landmark_mapping
 version: 1
 dataset: bosphorus
@@ -31,3 +32,4 @@ landmarks:
   Lower lip inner middle: lower_lip_inner_middle  # = multipie_66
   Lower lip outer middle: lower_lip_outer_middle  # = multipie_57
   Chin middle: chin_middle                        # ICT vertex 968 (pogonion)
+unmapped: [Left ear lobe, Right ear lobe]

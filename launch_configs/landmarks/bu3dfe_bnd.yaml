@@ -28,3 +28,5 @@ landmarks:
   54: mouth_left_corner        # = multipie_54
   57: lower_lip_outer_middle   # = multipie_57
   75: chin_middle              # pogonion
+# The other rows: known, no template point.
+unmapped: [1, 2, 3, 5, 6, 7, 9, 10, 11, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31, 32, 33, 34, 35, 36, 37, 38, 40, 41, 43, 45, 46, 47, 49, 50, 52, 53, 55, 56, 58, 59, 60, 61, 62, 63, 64, 65, 66, 67, 68, 69, 70, 71, 72, 73, 74, 76, 77, 78, 79, 80, 81, 82]

@@ -1,5 +1,7 @@
 #include <pcl/mlwave/progress_bar.h>
 
+#include <memory>
+
 #include <unistd.h>
 
 namespace pcl {
@@ -78,6 +80,27 @@ ProgressBar::draw (bool final)
                 final ? std::chrono::duration<double> (std::chrono::steady_clock::now () - start_).count () : left,
                 interactive_ && !final ? "   " : "\n");
   std::fflush (stderr);
+}
+
+ProgressCallback
+progressBars ()
+{
+  struct State
+  {
+    std::unique_ptr<ProgressBar> bar;
+    std::string label;
+  };
+  auto state = std::make_shared<State> ();
+  return [state] (const ProgressEvent& event) {
+    if (!state->bar || state->label != event.label || event.done < state->bar->done ()) {
+      state->bar = std::make_unique<ProgressBar> (event.label, event.total, event.unit, true);
+      state->label = event.label;
+    }
+    if (event.done > state->bar->done ())
+      state->bar->advance (event.done - state->bar->done ());
+    if (event.done >= event.total)
+      state->bar.reset ();  // finishes it
+  };
 }
 
 } // namespace mlwave

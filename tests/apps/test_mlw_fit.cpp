@@ -1,6 +1,7 @@
 // mlw_fit end to end on the shipped sample scan, and its exit codes for bad input.
 #include "test_support.h"
 
+#include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/io/fit_result_io.h>
 #include <pcl/mlwave/io/mesh_io.h>
 #include <pcl/mlwave/triangle_mesh_search.h>
@@ -10,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace {
 
@@ -125,6 +127,112 @@ TEST (MlwFit, ACentimetreScanIsRecognisedAndConvertedWithUnitAuto)
   EXPECT_GT (width, 100.0);
   EXPECT_LT (width, 400.0);
   EXPECT_NEAR (loadSimilarity (dir.file ("fit.transform.txt")).scale, 1.0, 0.15);
+}
+
+const char* kQuickConfig = "fit:\n  landmark_passes: 1\n  surface_passes: [1, 1, 1, 1, 1, 1]\n";
+
+/** The names in \a folder, sorted. */
+std::vector<std::string>
+entries (const std::filesystem::path& folder)
+{
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator (folder))
+    names.push_back (entry.path ().filename ().string ());
+  std::sort (names.begin (), names.end ());
+  return names;
+}
+
+TEST (MlwFit, EveryOutputPathIsCheckedBeforeTheFit)
+{
+  ScratchDir dir;
+  const std::string err = dir.file ("err.txt");
+  const auto fitTo = [&] (const std::string& output) {
+    return runTool (fitCommand (kSample + ".bnt.gz", kSample + ".lm3", output), err);
+  };
+  // An unknown mesh format: refused at once, listing the formats, and nothing written.
+  EXPECT_EQ (fitTo (dir.file ("out/fit.xyz")), 3);
+  EXPECT_NE (readAll (err).find ("fit.xyz: unknown mesh format '.xyz'; write one of .obj, .ply, .off, .wrl, .pcd"),
+             std::string::npos) << readAll (err);
+  EXPECT_FALSE (std::filesystem::exists (dir.file ("out")));
+  // The mesh path is a folder, or a sidecar's path is.
+  std::filesystem::create_directories (dir.file ("folder.obj"));
+  EXPECT_EQ (fitTo (dir.file ("folder.obj")), 3);
+  EXPECT_NE (readAll (err).find ("folder.obj: is a folder"), std::string::npos) << readAll (err);
+  std::filesystem::create_directories (dir.file ("fit.report.yaml"));
+  EXPECT_EQ (fitTo (dir.file ("fit.obj")), 3);
+  EXPECT_NE (readAll (err).find ("fit.report.yaml: is a folder"), std::string::npos) << readAll (err);
+  // The folder is a file.
+  dir.write ("file.txt", "x");
+  EXPECT_EQ (fitTo (dir.file ("file.txt/fit.obj")), 3);
+  EXPECT_NE (readAll (err).find ("is not a folder"), std::string::npos) << readAll (err);
+  // A folder without write permission (root may write anywhere, so only checked for other users).
+  if (::geteuid () != 0) {
+    std::filesystem::create_directories (dir.file ("locked"));
+    std::filesystem::permissions (dir.file ("locked"), std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
+    EXPECT_EQ (fitTo (dir.file ("locked/fit.obj")), 3);
+    EXPECT_NE (readAll (err).find ("cannot be written"), std::string::npos) << readAll (err);
+    std::filesystem::permissions (dir.file ("locked"), std::filesystem::perms::owner_all);
+  }
+  EXPECT_EQ (entries (dir.path ()), (std::vector<std::string> {"err.txt", "file.txt", "fit.report.yaml", "folder.obj"}));
+}
+
+TEST (MlwFit, AnInterruptedRunNeverLeavesAMeshBesideAnotherRunsSidecars)
+{
+  ScratchDir dir;
+  const std::string err = dir.file ("err.txt");
+  const std::string config = dir.write ("quick.yaml", kQuickConfig);
+  const std::string fit = fitCommand (kSample + ".bnt.gz", kSample + ".lm3", dir.file ("out/fit.obj")) + " -q --config " + config;
+  ASSERT_EQ (runTool (fit, err), 0) << readAll (err);
+  EXPECT_NE (readAll (dir.file ("out/fit.report.yaml")).find ("smoothing_weight: 0\n"), std::string::npos);
+
+  // A rerun with other settings, killed after two of its six files are in place: the old mesh went first.
+  runTool (fit + " --smoothing 100 --stop-after-files 2", err);
+  EXPECT_FALSE (std::filesystem::exists (dir.file ("out/fit.obj")));
+  EXPECT_NE (readAll (dir.file ("out/fit.report.yaml")).find ("smoothing_weight: 0\n"), std::string::npos)
+    << "the report is the fifth file, not yet replaced";
+  // What the killed run left (its staging folder), and a temporary of a writer killed earlier still.
+  const std::vector<std::string> killed = entries (dir.file ("out"));
+  EXPECT_EQ (std::count_if (killed.begin (), killed.end (),
+                            [] (const std::string& name) { return name.rfind (".fit.obj.set.tmp", 0) == 0; }),
+             1);
+  dir.write ("out/.fit.weights.txt.tmp12345", "half a file");
+
+  // The next run completes the set and removes both.
+  ASSERT_EQ (runTool (fit + " --smoothing 100", err), 0) << readAll (err);
+  EXPECT_EQ (entries (dir.file ("out")), (std::vector<std::string> {"fit.distances.csv", "fit.landmarks.txt", "fit.obj", "fit.report.yaml",
+                                                "fit.transform.txt", "fit.weights.txt"}));
+  EXPECT_NE (readAll (dir.file ("out/fit.report.yaml")).find ("smoothing_weight: 100\n"), std::string::npos);
+}
+
+TEST (MlwFit, AMisspelledLandmarkLabelIsReportedWithTheLabelAndTheFile)
+{
+  ScratchDir dir;
+  const std::string err = dir.file ("err.txt");
+  std::string lm3 = pcl::mlwave::readFileBytes (kSample + ".lm3");
+  const std::size_t chin = lm3.find ("Chin middle");
+  ASSERT_NE (chin, std::string::npos);
+  lm3.replace (chin, 11, "Chin midle");
+  const std::string landmarks = dir.write ("typo.lm3", lm3);
+  const std::string config = dir.write ("quick.yaml", kQuickConfig);
+  ASSERT_EQ (runTool (fitCommand (kSample + ".bnt.gz", landmarks, dir.file ("fit.obj")) + " --config " + config, err), 0)
+    << readAll (err);
+  EXPECT_NE (readAll (err).find ("typo.lm3: landmark 'Chin midle' is not a bosphorus label of"), std::string::npos)
+    << readAll (err);
+  EXPECT_NE (readAll (dir.file ("fit.report.yaml")).find ("landmarks_used: 21"), std::string::npos);
+  // The shipped sample (22 known labels) gives no such warning.
+  ASSERT_EQ (runTool (fitCommand (kSample + ".bnt.gz", kSample + ".lm3", dir.file ("fit.obj")) + " --config " + config, err), 0);
+  EXPECT_EQ (readAll (err).find ("misspelled"), std::string::npos) << readAll (err);
+}
+
+TEST (MlwFit, AScanWithTooFewPointsIsRefused)
+{
+  ScratchDir dir;
+  const std::string err = dir.file ("err.txt");
+  const std::string scan = dir.write ("three.off", "OFF\n3 1 0\n0 0 0\n50 0 0\n0 50 0\n3 0 1 2\n");
+  EXPECT_EQ (runTool (fitCommand (scan, kSample + ".lm3", dir.file ("fit.obj")), err), 3);
+  EXPECT_NE (readAll (err).find ("three.off: 3 points; a face scan to fit needs at least 100"), std::string::npos)
+    << readAll (err);
+  EXPECT_FALSE (std::filesystem::exists (dir.file ("fit.obj")));
 }
 
 } // namespace

@@ -23,6 +23,9 @@ LLVMFuzzerTestOneInput (const std::uint8_t* data, std::size_t size)
     if (entry.first.empty () || entry.second.empty () || !sources.insert (entry.first).second ||
         !targets.insert (entry.second).second)
       std::abort ();
+  for (const std::string& name : mapping.unmapped ())
+    if (name.empty () || mapping.templateName (name) || !sources.insert (name).second || !mapping.knows (name))
+      std::abort ();
   if (mapping.empty () || mapping.dataset ().empty ())
     std::abort ();
   return 0;

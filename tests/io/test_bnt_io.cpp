@@ -220,3 +220,29 @@ TEST (BntIo, WriterRefusesWhatTheReaderRejects)
   // NaN at the missing pixel 5 is what real scans hold, and is written.
   EXPECT_EQ (formatBnt (smallScan ()), smallScanBytes ());
 }
+
+TEST (BntIo, RejectsAbsurdCoordinatesAtValidPixelsOnly)
+{
+  // A missing pixel written with Z = 1e300 instead of zmin reads as a valid pixel 1e300 mm away: refused, with
+  // the place, rather than added to the scan as a point.
+  std::string bytes = smallScanBytes ();
+  const std::size_t z1 = kDataOffset + (2 * 6 + 1) * 8;
+  bytes.replace (z1, 8, le (1e300));
+  MLW_EXPECT_FILE_ERROR (parseBnt (bytes, "far.bnt"),
+                         "far.bnt@byte " + std::to_string (z1) + ": Z of valid pixel 1 (row 0, column 1) is 1e+300 mm, "
+                         "beyond 100000 mm: not a measurement (a missing pixel's Z must equal zmin, -1e+09)",
+                         Kind::ByteOffset);
+  bytes = smallScanBytes ();
+  const std::size_t x4 = kDataOffset + (0 * 6 + 4) * 8;
+  bytes.replace (x4, 8, le (-2e5));
+  EXPECT_THROW (parseBnt (bytes, "x.bnt"), FileError);
+  // 1e5 mm itself, and any texture coordinate, are accepted; so is 1e300 at the missing pixel 5.
+  bytes = smallScanBytes ();
+  bytes.replace (x4, 8, le (1e5));
+  bytes.replace (kDataOffset + (3 * 6 + 4) * 8, 8, le (1e300));
+  bytes.replace (kDataOffset + (0 * 6 + 5) * 8, 8, le (1e300));
+  EXPECT_NO_THROW (parseBnt (bytes, "ok.bnt"));
+  BntScan scan = smallScan ();
+  scan.y[0] = 1e300;
+  EXPECT_THROW (formatBnt (scan), InvalidInputError);
+}

@@ -146,3 +146,29 @@ TEST (MultilinearWaveletTrainer, DetailsAreEachCoefficientsTrainingWeightsAndSpe
   EXPECT_EQ (weights_only.identity_variances.size (), 0);
   EXPECT_EQ (weights_only.expression_weights.cols (), 117);
 }
+
+TEST (MultilinearWaveletTrainer, ReportsProgressThroughItsCallbackAndGivesOneModelForAnyThreadCount)
+{
+  const SmallDomain domain;
+  const Eigen::MatrixXd shapes = syntheticShapes (*domain.face_template, 5, 4, 2);
+  MultilinearWaveletTrainer trainer (domain.hierarchy, domain.face_template);
+  MultilinearWaveletTrainer::Options options;
+  std::vector<ProgressEvent> events;
+  options.progress = [&] (const ProgressEvent& event) { events.push_back (event); };  // serial calls: no lock
+  options.threads = 3;
+  const MultilinearWaveletModel threaded = trainer.train (shapes, 5, 4, options);
+  ASSERT_EQ (events.size (), 118u) << "0 of 117, then one per coefficient";
+  for (std::size_t k = 0; k < events.size (); ++k) {
+    EXPECT_EQ (events[k].done, k);
+    EXPECT_EQ (events[k].total, 117u);
+    EXPECT_EQ (events[k].label, "training");
+    EXPECT_EQ (events[k].unit, "coefficients");
+  }
+  // Each coefficient is trained alone: the thread count changes nothing, bit for bit.
+  options.progress = nullptr;
+  options.threads = 1;
+  const MultilinearWaveletModel single = trainer.train (shapes, 5, 4, options);
+  EXPECT_EQ (threaded.getCoefficients ().core, single.getCoefficients ().core);
+  EXPECT_EQ (threaded.getCoefficients ().mean, single.getCoefficients ().mean);
+  EXPECT_EQ (threaded.getCoefficients ().identity_stddev, single.getCoefficients ().identity_stddev);
+}

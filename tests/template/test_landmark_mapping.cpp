@@ -24,8 +24,8 @@ const char* kSmallTable = "# a comment\n"
 std::string
 shippedTable (const std::string& name)
 {
-  // This file is tests/template/test_landmark_mapping.cpp; the tables live in launch_configs/landmarks.
-  return (std::filesystem::path (__FILE__).parent_path ().parent_path ().parent_path () / "launch_configs" / "landmarks" / name).string ();
+  // From the source tree, not from __FILE__: that is relative to the build folder where ccache's base_dir applies.
+  return (std::filesystem::path (MLW_SOURCE_DIR) / "launch_configs" / "landmarks" / name).string ();
 }
 
 std::vector<std::string>
@@ -166,4 +166,43 @@ TEST (LandmarkMapping, HandednessTellsMirroredSetsApart)
   three.add ("b", {0, 1, 0});
   three.add ("c", {0, 0, 1});
   EXPECT_EQ (compareHandedness (three, reference), Handedness::Undetermined);
+}
+
+TEST (LandmarkMapping, KnowsTheLabelsItLeavesOutOnPurposeApartFromMisspellings)
+{
+  const std::string table = std::string (kSmallTable) + "unmapped: [Left ear lobe, \"8\"]\n";
+  const LandmarkMapping mapping = parseLandmarkMapping (table, "toy.yaml");
+  EXPECT_EQ (mapping.unmapped (), (std::vector<std::string> {"Left ear lobe", "8"}));
+  EXPECT_TRUE (mapping.knows ("Nose tip"));
+  EXPECT_TRUE (mapping.knows ("Left ear lobe"));
+  EXPECT_FALSE (mapping.knows ("Nose tipp"));
+  EXPECT_EQ (mapping.templateName ("Left ear lobe"), nullptr);
+  EXPECT_FALSE (mapping == parseLandmarkMapping (kSmallTable, "toy.yaml"));
+  // Malformed lists: not a list, a name both mapped and unmapped, a name twice.
+  MLW_EXPECT_FILE_ERROR (parseLandmarkMapping (std::string (kSmallTable) + "unmapped: Left ear lobe\n", "a.yaml"),
+                         "a.yaml:9: unmapped must be a list", Kind::Line);
+  MLW_EXPECT_FILE_ERROR (parseLandmarkMapping (std::string (kSmallTable) + "unmapped: [Nose tip]\n", "b.yaml"),
+                         "b.yaml:9: data-set landmark 'Nose tip' is mapped and listed unmapped", Kind::Line);
+  MLW_EXPECT_FILE_ERROR (parseLandmarkMapping (std::string (kSmallTable) + "unmapped: [x, x]\n", "c.yaml"),
+                         "c.yaml:9: data-set landmark 'x' is listed unmapped twice", Kind::Line);
+  LandmarkMapping built ("toy");
+  built.add ("a", "b");
+  EXPECT_THROW (built.addUnmapped ("a"), InvalidInputError);
+  built.addUnmapped ("c");
+  EXPECT_THROW (built.add ("c", "d"), InvalidInputError);
+}
+
+TEST (LandmarkMapping, ShippedTablesKnowEveryLabelOfTheirDataSet)
+{
+  const LandmarkMapping bosphorus = loadLandmarkMapping (shippedTable ("bosphorus.yaml"));
+  EXPECT_TRUE (bosphorus.knows ("Left ear lobe"));
+  EXPECT_TRUE (bosphorus.knows ("Right ear lobe"));
+  EXPECT_FALSE (bosphorus.knows ("Bogus label"));
+  EXPECT_EQ (bosphorus.size () + bosphorus.unmapped ().size (), 24u);
+  // BU .bnd rows are named "0".."82" by the reader: all known, twelve of them mapped.
+  const LandmarkMapping bnd = loadLandmarkMapping (shippedTable ("bu3dfe_bnd.yaml"));
+  for (int row = 0; row < 83; ++row)
+    EXPECT_TRUE (bnd.knows (std::to_string (row))) << row;
+  EXPECT_FALSE (bnd.knows ("83"));
+  EXPECT_EQ (bnd.size (), 12u);
 }

@@ -107,6 +107,43 @@ TEST (RenderApp, ScreenshotIsWrittenAtomicallyAndReadsBack)
   EXPECT_EQ (files, 3u);
 }
 
+/** Width and height from a baseline or progressive JPEG's SOF segment, {0, 0} when there is none. */
+std::pair<int, int>
+jpegSize (const std::string& bytes)
+{
+  for (std::size_t i = 2; i + 9 < bytes.size ();) {
+    if (static_cast<unsigned char> (bytes[i]) != 0xFF)
+      return {0, 0};
+    const unsigned char marker = static_cast<unsigned char> (bytes[i + 1]);
+    const auto byte = [&] (std::size_t k) { return static_cast<int> (static_cast<unsigned char> (bytes[k])); };
+    if (marker == 0xC0 || marker == 0xC2)
+      return {byte (i + 7) * 256 + byte (i + 8), byte (i + 5) * 256 + byte (i + 6)};
+    i += 2 + static_cast<std::size_t> (byte (i + 2) * 256 + byte (i + 3));
+  }
+  return {0, 0};
+}
+
+TEST (RenderApp, ScreenshotFormatFollowsTheExtension)
+{
+  MLW_REQUIRE_DISPLAY ();
+  test::ScratchDir dir;
+  saveMesh (dir.file ("plane.obj"), planeMesh (80.0));
+  // .jpg and .JPEG are JPEG files (SOI marker, the image's size in the frame header, EOI at the end).
+  for (const std::string name : {"shot.jpg", "shot.JPEG"}) {
+    ASSERT_EQ (runViewer (dir, "--fit plane.obj --size 64 48 --screenshot " + name), 0) << errors (dir);
+    const std::string bytes = test::readAll (dir.file (name));
+    ASSERT_GT (bytes.size (), 4u);
+    EXPECT_EQ (bytes.substr (0, 3), std::string ("\xFF\xD8\xFF")) << name;
+    EXPECT_EQ (bytes.substr (bytes.size () - 2), std::string ("\xFF\xD9")) << name;
+    EXPECT_EQ (jpegSize (bytes), std::make_pair (64, 48)) << name;
+  }
+  // Another extension is refused before anything is drawn, and nothing is written.
+  EXPECT_EQ (runViewer (dir, "--fit plane.obj --size 64 48 --screenshot shot.bmp"), 3);
+  EXPECT_NE (errors (dir).find ("shot.bmp: unknown image format '.bmp'; write .png or .jpg"), std::string::npos)
+      << errors (dir);
+  EXPECT_FALSE (std::filesystem::exists (dir.file ("shot.bmp")));
+}
+
 TEST (RenderApp, WindowRunsScriptedKeysAndSavesScreenshots)
 {
   MLW_REQUIRE_DISPLAY ();

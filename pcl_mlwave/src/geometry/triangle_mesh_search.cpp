@@ -1,4 +1,5 @@
 // The one translation unit that includes CGAL's AABB tree.
+#include "../parallel_for.h"
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/triangle_mesh_search.h>
 
@@ -10,7 +11,6 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
-#include <thread>
 #include <vector>
 
 namespace pcl {
@@ -105,19 +105,12 @@ TriangleMeshSearch::closestPoint (const Eigen::Vector3d& query) const
 }
 
 Eigen::VectorXd
-TriangleMeshSearch::distances (const Eigen::Matrix3Xd& queries) const
+TriangleMeshSearch::distances (const Eigen::Matrix3Xd& queries, unsigned threads) const
 {
   Eigen::VectorXd result (queries.cols ());
-  const Eigen::Index n = queries.cols ();
-  const unsigned workers = std::max (1u, std::min (std::thread::hardware_concurrency (), 16u));
-  std::vector<std::thread> threads;
-  for (unsigned w = 0; w < workers; ++w)
-    threads.emplace_back ([&, w] {
-      for (Eigen::Index i = w; i < n; i += workers)
-        result[i] = std::sqrt (impl_->tree.squared_distance (toCgal (queries.col (i))));
-    });
-  for (std::thread& thread : threads)
-    thread.join ();
+  detail::parallelFor (queries.cols (), threads, [&] (Eigen::Index i) {
+    result[i] = std::sqrt (impl_->tree.squared_distance (toCgal (queries.col (i))));
+  });
   return result;
 }
 

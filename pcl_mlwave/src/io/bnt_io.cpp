@@ -8,7 +8,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <iomanip>
 #include <limits>
+#include <sstream>
 #include <vector>
 
 namespace pcl {
@@ -95,11 +97,22 @@ parseBnt (std::string_view bytes, const std::string& source)
   for (Eigen::Index i = 0; i < n; ++i) {
     if (!scan.isValid (i))
       continue;
-    for (int p = 0; p < 5; ++p)
-      if (!std::isfinite ((*planes[p])[i]))
+    for (int p = 0; p < 5; ++p) {
+      const double value = (*planes[p])[i];
+      const bool finite = std::isfinite (value);
+      if (!finite || (p < 3 && std::abs (value) > kBntMaxCoordinateMm)) {
+        std::ostringstream what;
+        what << plane_names[p] << " of valid pixel " << i << " (row " << i / scan.cols << ", column " << i % scan.cols
+             << ") ";
+        if (finite)
+          what << "is " << std::setprecision (6) << value << " mm, beyond " << kBntMaxCoordinateMm
+               << " mm: not a measurement (a missing pixel's Z must equal zmin, " << scan.zmin << ")";
+        else
+          what << "is not finite";
         reader.failAt (data_offset + (static_cast<std::size_t> (p) * static_cast<std::size_t> (n) + static_cast<std::size_t> (i)) * sizeof (double),
-                       std::string (plane_names[p]) + " of valid pixel " + std::to_string (i) + " (row " +
-                         std::to_string (i / scan.cols) + ", column " + std::to_string (i % scan.cols) + ") is not finite");
+                       what.str ());
+      }
+    }
   }
   return scan;
 }
@@ -134,6 +147,10 @@ formatBnt (const BntScan& scan)
     if (scan.isValid (i) && !(std::isfinite (scan.x[i]) && std::isfinite (scan.y[i]) && std::isfinite (scan.z[i]) &&
                               std::isfinite (scan.u[i]) && std::isfinite (scan.v[i])))
       throw InvalidInputError ("BNT output: valid pixel " + std::to_string (i) + " holds NaN or Inf");
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (scan.isValid (i) && (std::abs (scan.x[i]) > kBntMaxCoordinateMm || std::abs (scan.y[i]) > kBntMaxCoordinateMm ||
+                             std::abs (scan.z[i]) > kBntMaxCoordinateMm))
+      throw InvalidInputError ("BNT output: valid pixel " + std::to_string (i) + " lies beyond 1e5 mm");
 
   std::string out;
   out.reserve (18 + scan.image_file.size () + static_cast<std::size_t> (values) * sizeof (double));

@@ -1,3 +1,4 @@
+#include "../parallel_for.h"
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/global_multilinear_model.h>
 
@@ -5,10 +6,8 @@
 #include <Eigen/QR>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <string>
-#include <thread>
 #include <vector>
 
 namespace pcl {
@@ -43,17 +42,9 @@ template <typename Work> void
 forEachSlab (Eigen::Index vertices, unsigned threads, const Work& work)
 {
   const Eigen::Index slabs = (vertices + kSlabVertices - 1) / kSlabVertices;
-  std::atomic<Eigen::Index> next (0);
-  const auto run = [&] (unsigned t) {
-    for (Eigen::Index b = next++; b < slabs; b = next++)
-      work (b * kSlabVertices, std::min (vertices, (b + 1) * kSlabVertices), t);
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t)
-    pool.emplace_back (run, t);
-  run (0);
-  for (std::thread& thread : pool)
-    thread.join ();
+  detail::parallelForWorkers (slabs, threads, [&] (Eigen::Index b, unsigned t) {
+    work (b * kSlabVertices, std::min (vertices, (b + 1) * kSlabVertices), t);
+  });
 }
 
 /** Completes \a basis (orthonormal columns) to \a rank orthonormal columns, keeping the given ones. */
@@ -202,7 +193,7 @@ GlobalMultilinearModel::train (FaceTemplate::ConstPtr face_template, const Eigen
     throw InvalidInputError ("variance fraction " + std::to_string (options.variance_fraction) + " outside (0, 1]");
   if (!grid_shapes.allFinite ())
     throw InvalidInputError ("training shapes contain NaN or Inf");
-  const unsigned threads = options.threads > 0 ? options.threads : std::max (1u, std::thread::hardware_concurrency ());
+  const unsigned threads = detail::workerCount (options.threads);
 
   // Mean shape, vertex-interleaved.
   Eigen::VectorXd mean (3 * n);

@@ -6,9 +6,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <thread>
 
 namespace pcl {
 namespace mlwave {
@@ -200,7 +198,7 @@ LocalWaveletPcaTrainer::train (const Eigen::Ref<const Eigen::MatrixXd>& grid_sha
     pca.components.resize (9, n);
     pca.stddev.resize (3, n);
   }
-  const unsigned threads = options.threads > 0 ? options.threads : std::max (1u, std::thread::hardware_concurrency ());
+  const unsigned threads = detail::workerCount (options.threads);
   detail::parallelFor (n, threads, [&] (int c) {
     Eigen::Matrix3Xd sample (3, identities);
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;

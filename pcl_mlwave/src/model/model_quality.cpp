@@ -6,20 +6,18 @@
 #include <pcl/mlwave/local_wavelet_pca.h>
 #include <pcl/mlwave/model_quality.h>
 #include <pcl/mlwave/multilinear_wavelet_trainer.h>
-#include <pcl/mlwave/synth/seeded_random.h>
+#include <pcl/mlwave/seeded_random.h>
 
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <sstream>
-#include <thread>
 
 namespace pcl {
 namespace mlwave {
@@ -162,21 +160,13 @@ coreGram (const Eigen::MatrixXd& core, unsigned threads)
 {
   constexpr Eigen::Index kSlab = 4096;
   const Eigen::Index slabs = (core.rows () + kSlab - 1) / kSlab;
-  std::vector<Eigen::MatrixXd> partial (threads, Eigen::MatrixXd::Zero (core.cols (), core.cols ()));
-  std::atomic<Eigen::Index> next (0);
-  const auto run = [&] (unsigned t) {
-    for (Eigen::Index b = next++; b < slabs; b = next++) {
-      const Eigen::Index begin = b * kSlab, rows = std::min (kSlab, core.rows () - begin);
-      partial[t].selfadjointView<Eigen::Lower> ().rankUpdate (core.middleRows (begin, rows).transpose ());
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t)
-    pool.emplace_back (run, t);
-  run (0);
-  for (std::thread& thread : pool)
-    thread.join ();
-  for (unsigned t = 1; t < threads; ++t)
+  const unsigned workers = detail::workersFor (slabs, threads);
+  std::vector<Eigen::MatrixXd> partial (workers, Eigen::MatrixXd::Zero (core.cols (), core.cols ()));
+  detail::parallelForWorkers (slabs, threads, [&] (Eigen::Index b, unsigned t) {
+    const Eigen::Index begin = b * kSlab, rows = std::min (kSlab, core.rows () - begin);
+    partial[t].selfadjointView<Eigen::Lower> ().rankUpdate (core.middleRows (begin, rows).transpose ());
+  });
+  for (unsigned t = 1; t < workers; ++t)
     partial[0] += partial[t];
   return partial[0].selfadjointView<Eigen::Lower> ();
 }
@@ -833,7 +823,7 @@ evaluateModelQuality (Eigen::MatrixXd& grid_shapes, int identities, int expressi
     throw InvalidInputError ("model quality options: held-out identities and samples must be >= 0, box k >= 0, "
                              "ALS iterations >= 1");
   const Clock::time_point start = Clock::now ();
-  const unsigned threads = options.threads > 0 ? options.threads : std::max (1u, std::thread::hardware_concurrency ());
+  const unsigned threads = detail::workerCount (options.threads);
   const Evaluation evaluation {grid_shapes, identities, expressions, hierarchy, face_template, options, threads};
   QualityReport report;
   report.identities = identities;

@@ -1,9 +1,9 @@
+#include "../parallel_for.h"
+#include "../progress_reporter.h"
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/multilinear_wavelet_trainer.h>
-#include <pcl/mlwave/progress_bar.h>
 
-#include <atomic>
-#include <thread>
+#include <vector>
 
 namespace pcl {
 namespace mlwave {
@@ -73,42 +73,32 @@ MultilinearWaveletTrainer::train (const Eigen::Ref<const Eigen::MatrixXd>& grid_
     }
   }
 
-  ProgressBar progress ("training", static_cast<std::size_t> (n), "coefficients", options.progress);
-  std::atomic<int> next (0);
-  const unsigned workers = options.threads > 0 ? options.threads : std::max (1u, std::thread::hardware_concurrency ());
-  const auto work = [&] {
-    Eigen::MatrixXd tensor (3, samples);
-    for (int c = next++; c < n; c = next++) {
-      // Coefficient c's row holds (x, y, z) per sample: a 3 x samples tensor with stride n.
-      const Eigen::Map<const Eigen::MatrixXd, 0, Eigen::Stride<Eigen::Dynamic, Eigen::Dynamic>> row (
-        coefficients.data () + c, 3, samples, Eigen::Stride<Eigen::Dynamic, Eigen::Dynamic> (3 * n, n));
-      tensor = row;
-      const MultilinearModel model = MultilinearModel::train (tensor, identities, expressions, {m2, m3});
-      result.mean.col (c) = model.getMean ();
-      result.core.col (c) = Eigen::Map<const Eigen::VectorXd> (model.getCore ().data (), 3 * m2 * m3);
-      weightStatistics (model.getIdentityBasis (), result.identity_mean.col (c), result.identity_stddev.col (c));
-      weightStatistics (model.getExpressionBasis (), result.expression_mean.col (c), result.expression_stddev.col (c));
-      if (details) {
-        details->identity_weights.col (c) =
-          Eigen::Map<const Eigen::VectorXd> (model.getIdentityBasis ().data (), model.getIdentityBasis ().size ());
-        details->expression_weights.col (c) =
-          Eigen::Map<const Eigen::VectorXd> (model.getExpressionBasis ().data (), model.getExpressionBasis ().size ());
-        if (details->want_spectra) {
-          const ModeSpectra spectra = computeModeSpectra (tensor, identities, expressions);
-          details->identity_variances.col (c) = spectra.identity.array ().square ().matrix ();
-          details->expression_variances.col (c) = spectra.expression.array ().square ().matrix ();
-        }
+  detail::ProgressReporter progress (options.progress, "training", static_cast<std::size_t> (n), "coefficients");
+  std::vector<Eigen::MatrixXd> tensors (detail::workersFor (n, options.threads), Eigen::MatrixXd (3, samples));
+  detail::parallelForWorkers (n, options.threads, [&] (int c, unsigned worker) {
+    Eigen::MatrixXd& tensor = tensors[worker];
+    // Coefficient c's row holds (x, y, z) per sample: a 3 x samples tensor with stride n.
+    const Eigen::Map<const Eigen::MatrixXd, 0, Eigen::Stride<Eigen::Dynamic, Eigen::Dynamic>> row (
+      coefficients.data () + c, 3, samples, Eigen::Stride<Eigen::Dynamic, Eigen::Dynamic> (3 * n, n));
+    tensor = row;
+    const MultilinearModel model = MultilinearModel::train (tensor, identities, expressions, {m2, m3});
+    result.mean.col (c) = model.getMean ();
+    result.core.col (c) = Eigen::Map<const Eigen::VectorXd> (model.getCore ().data (), 3 * m2 * m3);
+    weightStatistics (model.getIdentityBasis (), result.identity_mean.col (c), result.identity_stddev.col (c));
+    weightStatistics (model.getExpressionBasis (), result.expression_mean.col (c), result.expression_stddev.col (c));
+    if (details) {
+      details->identity_weights.col (c) =
+        Eigen::Map<const Eigen::VectorXd> (model.getIdentityBasis ().data (), model.getIdentityBasis ().size ());
+      details->expression_weights.col (c) =
+        Eigen::Map<const Eigen::VectorXd> (model.getExpressionBasis ().data (), model.getExpressionBasis ().size ());
+      if (details->want_spectra) {
+        const ModeSpectra spectra = computeModeSpectra (tensor, identities, expressions);
+        details->identity_variances.col (c) = spectra.identity.array ().square ().matrix ();
+        details->expression_variances.col (c) = spectra.expression.array ().square ().matrix ();
       }
-      progress.advance ();
     }
-  };
-  std::vector<std::thread> threads;
-  for (unsigned w = 1; w < workers; ++w)
-    threads.emplace_back (work);
-  work ();
-  for (std::thread& thread : threads)
-    thread.join ();
-  progress.finish ();
+    progress.advance ();
+  });
 
   MultilinearWaveletModel model (hierarchy_, options.basis, face_template_, identities, expressions, std::move (result));
   model.setMetadata ({{"model", "multilinear wavelet"},

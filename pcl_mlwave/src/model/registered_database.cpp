@@ -1,17 +1,17 @@
+#include "../parallel_for.h"
+#include "../progress_reporter.h"
 #include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/io/csv.h>
 #include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/io/mesh_io.h>
-#include <pcl/mlwave/progress_bar.h>
 #include <pcl/mlwave/registered_database.h>
 
 #include <algorithm>
-#include <atomic>
 #include <filesystem>
 #include <map>
 #include <mutex>
 #include <regex>
 #include <sstream>
-#include <thread>
 
 namespace pcl {
 namespace mlwave {
@@ -57,10 +57,7 @@ loadShapeManifest (const std::string& path)
       line.pop_back ();
     if (line.empty () || line[0] == '#')
       continue;
-    std::vector<std::string> fields;
-    std::stringstream row (line);
-    for (std::string field; std::getline (row, field, ',');)
-      fields.push_back (field);
+    const std::vector<std::string> fields = splitCsvRow (line, path, number);
     if (number == 1 || (files.empty () && fields.size () == 3 && fields[0] == "mesh")) {
       if (fields != std::vector<std::string> {"mesh", "identity", "expression"})
         throw FileError::atLine (path, number, "the header must be 'mesh,identity,expression'");
@@ -78,7 +75,7 @@ loadShapeManifest (const std::string& path)
 
 TrainingDatabase
 resampleRegisteredDatabase (const std::vector<RegisteredShapeFile>& files, const GridResampler& resampler, bool impute,
-                            std::vector<std::string>* report, bool progress)
+                            std::vector<std::string>* report, const ProgressCallback& progress, unsigned threads)
 {
   std::vector<std::string> identities, expressions;
   for (const RegisteredShapeFile& file : files) {
@@ -126,35 +123,27 @@ resampleRegisteredDatabase (const std::vector<RegisteredShapeFile>& files, const
   const Eigen::Index needed = resampler.numTemplateVertices ();
   database.grid_shapes.setZero (rows, 3 * static_cast<Eigen::Index> (ni) * ne);
   std::vector<std::pair<std::pair<int, int>, const RegisteredShapeFile*>> work (cells.begin (), cells.end ());
-  ProgressBar bar ("loading", work.size (), "meshes", progress);
-  std::atomic<std::size_t> next (0);
+  detail::ProgressReporter bar (progress, "loading", work.size (), "meshes");
+  // Every mesh is tried; the first failure is reported for all (one message, one exception type).
   std::string failure;
   std::mutex failure_mutex;
-  const auto run = [&] {
-    for (std::size_t k = next++; k < work.size (); k = next++) {
-      const auto [cell, file] = work[k];
-      try {
-        const Mesh mesh = loadMesh (file->path);
-        if (mesh.numVertices () < needed)
-          throw FileError (file->path, "has " + std::to_string (mesh.numVertices ()) + " vertices; the registration template has " +
-                                         std::to_string (needed));
-        database.grid_shapes.middleCols (3 * (static_cast<Eigen::Index> (cell.first) * ne + cell.second), 3) =
-          resampler.resample (Eigen::Matrix3Xd (mesh.vertices.leftCols (needed))).transpose ();
-      }
-      catch (const std::exception& error) {
-        std::lock_guard<std::mutex> lock (failure_mutex);
-        if (failure.empty ())
-          failure = error.what ();
-      }
-      bar.advance ();
+  detail::parallelFor (work.size (), threads, [&] (std::size_t k) {
+    const auto [cell, file] = work[k];
+    try {
+      const Mesh mesh = loadMesh (file->path);
+      if (mesh.numVertices () < needed)
+        throw FileError (file->path, "has " + std::to_string (mesh.numVertices ()) + " vertices; the registration template has " +
+                                       std::to_string (needed));
+      database.grid_shapes.middleCols (3 * (static_cast<Eigen::Index> (cell.first) * ne + cell.second), 3) =
+        resampler.resample (Eigen::Matrix3Xd (mesh.vertices.leftCols (needed))).transpose ();
     }
-  };
-  std::vector<std::thread> threads;
-  for (unsigned w = 1; w < std::max (1u, std::thread::hardware_concurrency ()); ++w)
-    threads.emplace_back (run);
-  run ();
-  for (std::thread& thread : threads)
-    thread.join ();
+    catch (const std::exception& error) {
+      std::lock_guard<std::mutex> lock (failure_mutex);
+      if (failure.empty ())
+        failure = error.what ();
+    }
+    bar.advance ();
+  });
   if (!failure.empty ())
     throw InvalidInputError (failure);
 

@@ -1,3 +1,4 @@
+#include "../parallel_for.h"
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/synth/range_scanner.h>
 #include <pcl/mlwave/triangle_mesh_search.h>
@@ -5,7 +6,6 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
-#include <thread>
 
 namespace pcl {
 namespace mlwave {
@@ -121,25 +121,19 @@ RangeScanner::scan (const RangeCamera& camera) const
   image.valid.assign (pixels, 0);
   image.part.assign (pixels, -1);
   image.incidence = Eigen::VectorXd::Zero (static_cast<Eigen::Index> (pixels));
-  const unsigned workers = std::max (1u, std::min (std::thread::hardware_concurrency (), 16u));
-  std::vector<std::thread> threads;
-  for (unsigned w = 0; w < workers; ++w)
-    threads.emplace_back ([&, w] {
-      for (std::size_t p = w; p < pixels; p += workers) {
-        const int row = static_cast<int> (p / static_cast<std::size_t> (camera.cols));
-        const int col = static_cast<int> (p % static_cast<std::size_t> (camera.cols));
-        const auto hit = castRay (camera.position, camera.rayDirection (col, row));
-        if (!hit)
-          continue;
-        const Eigen::Index index = static_cast<Eigen::Index> (p);
-        image.points.col (index) = hit->point;
-        image.valid[p] = 1;
-        image.part[p] = hit->part;
-        image.incidence[index] = hit->incidence;
-      }
-    });
-  for (std::thread& thread : threads)
-    thread.join ();
+  // Each pixel's ray is independent and writes only its own pixel: the image does not depend on the threads.
+  detail::parallelFor (pixels, 0, [&] (std::size_t p) {
+    const int row = static_cast<int> (p / static_cast<std::size_t> (camera.cols));
+    const int col = static_cast<int> (p % static_cast<std::size_t> (camera.cols));
+    const auto hit = castRay (camera.position, camera.rayDirection (col, row));
+    if (!hit)
+      return;
+    const Eigen::Index index = static_cast<Eigen::Index> (p);
+    image.points.col (index) = hit->point;
+    image.valid[p] = 1;
+    image.part[p] = hit->part;
+    image.incidence[index] = hit->incidence;
+  });
   return image;
 }
 

@@ -1,4 +1,5 @@
 #include "../parallel_for.h"
+#include "../progress_reporter.h"
 
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/ict_face_template.h>
@@ -8,7 +9,6 @@
 #include <pcl/mlwave/io/lm3_io.h>
 #include <pcl/mlwave/io/obj_io.h>
 #include <pcl/mlwave/io/wrl_io.h>
-#include <pcl/mlwave/progress_bar.h>
 #include <pcl/mlwave/synth/seeded_random.h>
 #include <pcl/mlwave/synth/synthetic_dataset_config.h>
 #include <pcl/mlwave/synth/synthetic_datasets.h>
@@ -266,7 +266,7 @@ generateDatabase (const SyntheticFaceSource& source, const DatabaseOptions& opti
     indices.push_back (options.first_identity + static_cast<int> (i));
   }
   OutputWriter out (options.out_dir);
-  ProgressBar bar ("database", identities * labels.size (), "faces", options.progress);
+  detail::ProgressReporter bar (options.progress, "database", identities * labels.size (), "faces");
   detail::parallelFor<std::size_t> (identities, static_cast<unsigned> (std::max (0, options.threads)), [&] (std::size_t i) {
     const Eigen::VectorXd coefficients = syntheticIdentityCoefficients (options.seed, indices[i], modes);
     for (const std::string& label : labels) {
@@ -279,7 +279,6 @@ generateDatabase (const SyntheticFaceSource& source, const DatabaseOptions& opti
       bar.advance ();
     }
   });
-  bar.finish ();
 
   out.write ("identities.csv", identitiesCsv (subjects, indices, options.seed, modes));
   out.write ("generation.yaml",
@@ -406,7 +405,7 @@ generateScans (const SyntheticFaceSource& source, const ScanSetOptions& options)
 
   OutputWriter out (options.out_dir);
   std::vector<ScanRecord> records (subjects * per_subject);
-  ProgressBar bar (noisy ? "noisy scans" : "occluded scans", records.size (), "scans", options.progress);
+  detail::ProgressReporter bar (options.progress, noisy ? "noisy scans" : "occluded scans", records.size (), "scans");
   detail::parallelFor<std::size_t> (records.size (), static_cast<unsigned> (std::max (0, options.threads)), [&] (std::size_t item) {
     const std::size_t s = item / per_subject, k = item % per_subject;
     SeededRandom random = SeededRandom::stream (scan_seed, static_cast<std::uint64_t> (indices[s]) * 1024 + k);
@@ -451,7 +450,6 @@ generateScans (const SyntheticFaceSource& source, const ScanSetOptions& options)
     record.occluder_pixels = scan.occluder_pixels;
     bar.advance ();
   });
-  bar.finish ();
 
   out.write ("identities.csv", identitiesCsv (names, indices, options.seed, modes));
   std::string extra = "scan_set: " + toString (options.set) + "\n";
@@ -569,7 +567,7 @@ generateSequences (const SyntheticFaceSource& source, const SequenceOptions& opt
   const std::size_t frames = static_cast<std::size_t> (options.frames);
   std::vector<FrameRecord> records (plans.size () * frames);
   OutputWriter out (options.out_dir);
-  ProgressBar bar ("sequences", records.size (), "frames", options.progress);
+  detail::ProgressReporter bar (options.progress, "sequences", records.size (), "frames");
   detail::parallelFor<std::size_t> (records.size (), static_cast<unsigned> (std::max (0, options.threads)), [&] (std::size_t item) {
     const SequencePlan& plan = plans[item / frames];
     const int f = static_cast<int> (item % frames);
@@ -595,7 +593,6 @@ generateSequences (const SyntheticFaceSource& source, const SequenceOptions& opt
     record.valid_points = frame.numVertices ();
     bar.advance ();
   });
-  bar.finish ();
 
   std::string manifest = "subject,identity_index,expression,code,frames,fps,onset_start,apex_start,offset_start,"
                          "offset_end,scale,frames_dir,landmarks_dir,ground_truth_dir\n";

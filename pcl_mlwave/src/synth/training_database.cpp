@@ -1,10 +1,9 @@
+#include "../parallel_for.h"
+#include "../progress_reporter.h"
 #include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/progress_bar.h>
 #include <pcl/mlwave/synth/seeded_random.h>
 #include <pcl/mlwave/synth/training_database.h>
 
-#include <atomic>
-#include <thread>
 
 namespace pcl {
 namespace mlwave {
@@ -21,7 +20,8 @@ syntheticIdentityCoefficients (std::uint64_t seed, int index, int modes)
 
 TrainingDatabase
 makeTrainingDatabase (const FaceGenerator& generator, const ExpressionRecipes& recipes, const GridResampler& resampler,
-                      int identities, std::uint64_t seed, int first_identity, bool progress)
+                      int identities, std::uint64_t seed, int first_identity, const ProgressCallback& progress,
+                      unsigned threads)
 {
   const Eigen::Index template_vertices = resampler.numTemplateVertices ();
   if (generator.getKit ().getNeutral ().numVertices () < template_vertices)
@@ -37,27 +37,18 @@ makeTrainingDatabase (const FaceGenerator& generator, const ExpressionRecipes& r
   const Eigen::Index grid_vertices = resampler.grid ().numVertices ();
   database.grid_shapes.resize (grid_vertices, 3 * identities * database.expressions);
 
-  ProgressBar bar ("generating", static_cast<std::size_t> (identities), "identities", progress);
-  std::atomic<int> next (0);
-  const auto work = [&] {
-    for (int i = next++; i < identities; i = next++) {
-      const Eigen::VectorXd coefficients = syntheticIdentityCoefficients (seed, first_identity + i, modes);
-      database.identity_coefficients.row (i) = coefficients.transpose ();
-      for (int e = 0; e < database.expressions; ++e) {
-        const auto [code, fraction] = recipes.parseLabel (database.expression_labels[static_cast<std::size_t> (e)]);
-        const Eigen::Matrix3Xd face = generator.face (coefficients, recipes.blendWeights (code, fraction));
-        database.grid_shapes.middleCols (3 * (static_cast<Eigen::Index> (i) * database.expressions + e), 3) =
-          resampler.resample (Eigen::Matrix3Xd (face.leftCols (template_vertices))).transpose ();
-      }
-      bar.advance ();
+  detail::ProgressReporter bar (progress, "generating", static_cast<std::size_t> (identities), "identities");
+  detail::parallelFor (identities, threads, [&] (int i) {
+    const Eigen::VectorXd coefficients = syntheticIdentityCoefficients (seed, first_identity + i, modes);
+    database.identity_coefficients.row (i) = coefficients.transpose ();
+    for (int e = 0; e < database.expressions; ++e) {
+      const auto [code, fraction] = recipes.parseLabel (database.expression_labels[static_cast<std::size_t> (e)]);
+      const Eigen::Matrix3Xd face = generator.face (coefficients, recipes.blendWeights (code, fraction));
+      database.grid_shapes.middleCols (3 * (static_cast<Eigen::Index> (i) * database.expressions + e), 3) =
+        resampler.resample (Eigen::Matrix3Xd (face.leftCols (template_vertices))).transpose ();
     }
-  };
-  std::vector<std::thread> threads;
-  for (unsigned w = 1; w < std::max (1u, std::thread::hardware_concurrency ()); ++w)
-    threads.emplace_back (work);
-  work ();
-  for (std::thread& thread : threads)
-    thread.join ();
+    bar.advance ();
+  });
   return database;
 }
 

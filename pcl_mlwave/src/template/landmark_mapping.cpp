@@ -8,6 +8,7 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <sstream>
 #include <unordered_set>
 
@@ -110,6 +111,17 @@ parseDocument (const YAML::Node& root, const std::string& source)
                                          entry.first + "' and '" + dataset_name + "'");
     mapping.add (dataset_name, template_name);
   }
+  if (const YAML::Node unmapped = root["unmapped"]) {
+    if (!unmapped.IsSequence ())
+      failAt (source, unmapped, "unmapped must be a list of data-set landmark names");
+    for (const YAML::Node& item : unmapped) {
+      const std::string name = scalarOf (item, source, "an unmapped data-set landmark name");
+      if (mapping.knows (name))
+        failAt (source, item, "data-set landmark '" + name + "' is " +
+                                  (mapping.templateName (name) ? "mapped and listed unmapped" : "listed unmapped twice"));
+      mapping.addUnmapped (name);
+    }
+  }
   return mapping;
 }
 } // namespace
@@ -119,6 +131,8 @@ LandmarkMapping::add (const std::string& dataset_name, const std::string& templa
 {
   if (dataset_name.empty () || template_name.empty ())
     throw InvalidInputError ("landmark mapping names must not be empty");
+  if (std::find (unmapped_.begin (), unmapped_.end (), dataset_name) != unmapped_.end ())
+    throw InvalidInputError ("data-set landmark '" + dataset_name + "' is already listed unmapped");
   for (const Entry& entry : entries_) {
     if (entry.first == dataset_name)
       throw InvalidInputError ("data-set landmark '" + dataset_name + "' is already mapped to '" + entry.second + "'");
@@ -126,6 +140,23 @@ LandmarkMapping::add (const std::string& dataset_name, const std::string& templa
       throw InvalidInputError ("template landmark '" + template_name + "' is already the target of '" + entry.first + "'");
   }
   entries_.emplace_back (dataset_name, template_name);
+}
+
+void
+LandmarkMapping::addUnmapped (const std::string& dataset_name)
+{
+  if (dataset_name.empty ())
+    throw InvalidInputError ("landmark mapping names must not be empty");
+  if (knows (dataset_name))
+    throw InvalidInputError ("data-set landmark '" + dataset_name + "' is already in the table");
+  unmapped_.push_back (dataset_name);
+}
+
+bool
+LandmarkMapping::knows (const std::string& dataset_name) const
+{
+  return templateName (dataset_name) ||
+         std::find (unmapped_.begin (), unmapped_.end (), dataset_name) != unmapped_.end ();
 }
 
 const std::string*

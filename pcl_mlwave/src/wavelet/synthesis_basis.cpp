@@ -1,3 +1,4 @@
+#include "../parallel_for.h"
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/synthesis_basis.h>
 
@@ -5,7 +6,6 @@
 #include <cmath>
 #include <numeric>
 #include <string>
-#include <thread>
 
 namespace pcl {
 namespace mlwave {
@@ -88,94 +88,83 @@ SynthesisBasis::fromWavelet (const LiftingWavelet& wavelet, double prune_thresho
 
   // Each coefficient is a unit impulse pushed through the steps of its level and all finer
   // ones; only rows holding a nonzero, and the targets reading them, are touched. Coefficients
-  // are independent, so contiguous ranges of them run on separate threads.
-  struct Chunk
+  // are independent: they are dealt to the threads one at a time (the coarse ones, the widest, come
+  // first and spread over all threads), each thread with its own scratch vectors.
+  struct Scratch
   {
-    std::vector<std::size_t> sizes;
-    std::vector<int> vertices;
-    std::vector<double> weights;
+    std::vector<double> x;
+    std::vector<char> nonzero;
+    std::vector<int> support;
   };
   const auto at = [] (int i) { return static_cast<std::size_t> (i); };
-  const auto propagate = [&] (int begin, int stride, Chunk& out) {
-    std::vector<double> x (at (n), 0.0);
-    std::vector<char> nonzero (at (n), 0);
-    std::vector<int> support;
-    for (int c = begin; c < n; c += stride) {
-      const int first_level = std::max (0, hierarchy.coefficientLevel (c) - 1);
-      support.assign (1, c);
-      nonzero[at (c)] = 1;
-      x[at (c)] = 1.0;
-      for (int l = first_level; l < finest; ++l)
-        for (const PropagationStep& step : levels[at (l)]) {
-          const int rows = static_cast<int> (step.scale.size ());
-          // x[t] <- a_t x[t] + sum_s w_ts x[s]: scale the targets that hold a value, then add the
-          // contributions of the nonzero sources. Sources are never targets of the same step, so
-          // the order is immaterial and rows that become nonzero here have no readers.
-          const std::size_t held = support.size ();
-          for (std::size_t k = 0; k < held; ++k)
-            if (support[k] < rows)
-              x[at (support[k])] *= step.scale[at (support[k])];
-          for (std::size_t k = 0; k < held; ++k) {
-            const int r = support[k];
-            if (r >= rows)
-              continue;
-            const double value = x[at (r)];
-            for (int e = step.reader_offsets[at (r)]; e < step.reader_offsets[at (r) + 1]; ++e) {
-              const int t = step.readers[at (e)];
-              x[at (t)] += step.reader_weights[at (e)] * value;
-              if (!nonzero[at (t)]) {
-                nonzero[at (t)] = 1;
-                support.push_back (t);
-              }
+  std::vector<Scratch> scratch (detail::workersFor (n, 0));
+  std::vector<std::vector<int>> column_vertices (at (n));
+  std::vector<std::vector<double>> column_weights (at (n));
+  detail::parallelForWorkers (n, 0, [&] (int c, unsigned worker) {
+    Scratch& own = scratch[worker];
+    if (own.x.empty ()) {
+      own.x.assign (at (n), 0.0);
+      own.nonzero.assign (at (n), 0);
+    }
+    std::vector<double>& x = own.x;
+    std::vector<char>& nonzero = own.nonzero;
+    std::vector<int>& support = own.support;
+    const int first_level = std::max (0, hierarchy.coefficientLevel (c) - 1);
+    support.assign (1, c);
+    nonzero[at (c)] = 1;
+    x[at (c)] = 1.0;
+    for (int l = first_level; l < finest; ++l)
+      for (const PropagationStep& step : levels[at (l)]) {
+        const int rows = static_cast<int> (step.scale.size ());
+        // x[t] <- a_t x[t] + sum_s w_ts x[s]: scale the targets that hold a value, then add the
+        // contributions of the nonzero sources. Sources are never targets of the same step, so
+        // the order is immaterial and rows that become nonzero here have no readers.
+        const std::size_t held = support.size ();
+        for (std::size_t k = 0; k < held; ++k)
+          if (support[k] < rows)
+            x[at (support[k])] *= step.scale[at (support[k])];
+        for (std::size_t k = 0; k < held; ++k) {
+          const int r = support[k];
+          if (r >= rows)
+            continue;
+          const double value = x[at (r)];
+          for (int e = step.reader_offsets[at (r)]; e < step.reader_offsets[at (r) + 1]; ++e) {
+            const int t = step.readers[at (e)];
+            x[at (t)] += step.reader_weights[at (e)] * value;
+            if (!nonzero[at (t)]) {
+              nonzero[at (t)] = 1;
+              support.push_back (t);
             }
           }
         }
-      std::sort (support.begin (), support.end ());
-      std::size_t kept = 0;
-      for (int r : support) {
-        if (std::abs (x[at (r)]) > prune_threshold) {
-          out.vertices.push_back (r);
-          out.weights.push_back (x[at (r)]);
-          ++kept;
-        }
-        x[at (r)] = 0.0;
-        nonzero[at (r)] = 0;
       }
-      out.sizes.push_back (kept);
+    std::sort (support.begin (), support.end ());
+    std::vector<int>& out_vertices = column_vertices[at (c)];
+    std::vector<double>& out_weights = column_weights[at (c)];
+    for (int r : support) {
+      if (std::abs (x[at (r)]) > prune_threshold) {
+        out_vertices.push_back (r);
+        out_weights.push_back (x[at (r)]);
+      }
+      x[at (r)] = 0.0;
+      nonzero[at (r)] = 0;
     }
-  };
-  const int threads = static_cast<int> (std::clamp (std::thread::hardware_concurrency (), 1u, 8u));
-  std::vector<Chunk> chunks (at (threads));
-  std::vector<std::thread> workers;
-  // Coefficients are dealt round-robin: the coarse ones (the widest) spread over all threads.
-  for (int t = 0; t < threads; ++t) {
-    if (t + 1 == threads)
-      propagate (t, threads, chunks[at (t)]);
-    else
-      workers.emplace_back (propagate, t, threads, std::ref (chunks[at (t)]));
-  }
-  for (std::thread& worker : workers)
-    worker.join ();
+  });
 
   std::vector<std::size_t> offsets (1, 0);
   offsets.reserve (at (n) + 1);
   std::size_t total = 0;
-  for (const Chunk& chunk : chunks)
-    total += chunk.vertices.size ();
+  for (const std::vector<int>& column : column_vertices)
+    total += column.size ();
   std::vector<int> vertices;
   std::vector<double> weights;
   vertices.reserve (total);
   weights.reserve (total);
-  std::vector<std::size_t> next_entry (chunks.size (), 0);
   for (int c = 0; c < n; ++c) {
-    const Chunk& chunk = chunks[at (c % threads)];
-    const std::size_t size = chunk.sizes[at (c / threads)];
-    std::size_t& entry = next_entry[at (c % threads)];
-    vertices.insert (vertices.end (), chunk.vertices.begin () + static_cast<std::ptrdiff_t> (entry),
-                     chunk.vertices.begin () + static_cast<std::ptrdiff_t> (entry + size));
-    weights.insert (weights.end (), chunk.weights.begin () + static_cast<std::ptrdiff_t> (entry),
-                    chunk.weights.begin () + static_cast<std::ptrdiff_t> (entry + size));
-    entry += size;
+    vertices.insert (vertices.end (), column_vertices[at (c)].begin (), column_vertices[at (c)].end ());
+    weights.insert (weights.end (), column_weights[at (c)].begin (), column_weights[at (c)].end ());
+    std::vector<int> ().swap (column_vertices[at (c)]);  // freed as it goes: the basis is large
+    std::vector<double> ().swap (column_weights[at (c)]);
     offsets.push_back (vertices.size ());
   }
   return SynthesisBasis (n, std::move (offsets), std::move (vertices), std::move (weights));

@@ -28,8 +28,11 @@ enum class UnmappedLandmarks
   *     landmarks:
   *       Nose tip: nose_tip
   *       Outer left eyebrow: eyebrow_left_outer
+  *     unmapped: [Left ear lobe, Right ear lobe]
   *
-  * Both sides are unique: one data-set name per template name and back.
+  * Both sides are unique: one data-set name per template name and back. The optional \c unmapped list names
+  * data-set landmarks the table knows and leaves out on purpose, so that a name it does not know at all (a
+  * misspelled label) can be told from them (knows ()).
   */
 class LandmarkMapping
 {
@@ -48,6 +51,14 @@ public:
   /** \brief The pairs in file order. */
   const std::vector<Entry>& entries () const { return entries_; }
 
+  /** \brief Declares \a dataset_name a landmark of the data set that maps to no template landmark; throws
+    * InvalidInputError for an empty name or one that is already mapped or declared. */
+  void addUnmapped (const std::string& dataset_name);
+  /** \brief The data-set names left out on purpose, in file order. */
+  const std::vector<std::string>& unmapped () const { return unmapped_; }
+  /** \brief Whether \a dataset_name is mapped or declared unmapped (false: not a name of this data set). */
+  bool knows (const std::string& dataset_name) const;
+
   /** \brief The template name for \a dataset_name, or nullptr when the table does not name it. */
   const std::string* templateName (const std::string& dataset_name) const;
 
@@ -61,16 +72,18 @@ public:
 
   bool operator== (const LandmarkMapping& other) const
   {
-    return dataset_ == other.dataset_ && entries_ == other.entries_;
+    return dataset_ == other.dataset_ && entries_ == other.entries_ && unmapped_ == other.unmapped_;
   }
 
 private:
   std::string dataset_;
   std::vector<Entry> entries_;
+  std::vector<std::string> unmapped_;
 };
 
 /** \brief Parses a landmark mapping table (YAML, layout above); throws FileError with the line for malformed
-  * YAML, a missing or wrong format/version/dataset/landmarks key, non-scalar names and duplicates. */
+  * YAML, a missing or wrong format/version/dataset/landmarks key, an unmapped key that is not a list, non-scalar
+  * names and duplicates (a name both mapped and unmapped included). */
 LandmarkMapping
 parseLandmarkMapping (std::string_view text, const std::string& source);
 

@@ -2,6 +2,7 @@
 
 #include <pcl/mlwave/multilinear_model.h>
 #include <pcl/mlwave/multilinear_wavelet_model.h>
+#include <pcl/mlwave/progress.h>
 
 #include <Eigen/Core>
 
@@ -41,8 +42,8 @@ public:
     WaveletBasis basis = WaveletBasis::Linear;
     /** Worker threads; 0 = all cores. */
     unsigned threads = 0;
-    /** Draw a progress bar on stderr. */
-    bool progress = false;
+    /** Told of each coefficient model trained (empty: nothing reported). */
+    ProgressCallback progress;
   };
 
   /** \brief Sets the hierarchy and template the shapes live on (the grid sizes must agree). */

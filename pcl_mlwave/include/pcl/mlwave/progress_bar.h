@@ -1,5 +1,7 @@
 #pragma once
 
+#include <pcl/mlwave/progress.h>
+
 #include <atomic>
 #include <chrono>
 #include <cstddef>
@@ -44,6 +46,11 @@ private:
   bool finished_ = false;
   std::mutex mutex_;
 };
+
+/** \brief A ProgressCallback that draws the runs it is told of as ProgressBars on stderr, one after the other (each
+  * from its first event to done == total). The library's runs never draw themselves: the tools pass this. */
+ProgressCallback
+progressBars ();
 
 } // namespace mlwave
 } // namespace pcl

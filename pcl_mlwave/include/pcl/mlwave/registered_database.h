@@ -1,7 +1,8 @@
 #pragma once
 
 #include <pcl/mlwave/grid_resampler.h>
-#include <pcl/mlwave/synth/training_database.h>
+#include <pcl/mlwave/progress.h>
+#include <pcl/mlwave/training_database.h>
 
 #include <string>
 #include <vector>
@@ -33,11 +34,13 @@ loadShapeManifest (const std::string& path);
   * Identities are sorted by name, expressions too with NE00 first. Every mesh must have at least the
   * resampler's template vertex count (its first vertices are the template's). A missing identity x expression
   * cell is an error naming it, unless \a impute: then it is filled additively (identity mean + expression mean -
-  * overall mean, over the cells present), and \a report receives one line per imputed cell.
+  * overall mean, over the cells present), and \a report receives one line per imputed cell. Meshes are loaded on
+  * \a threads threads (0: all cores); \a progress is told of each.
   */
 TrainingDatabase
 resampleRegisteredDatabase (const std::vector<RegisteredShapeFile>& files, const GridResampler& resampler, bool impute,
-                            std::vector<std::string>* report = nullptr, bool progress = false);
+                            std::vector<std::string>* report = nullptr, const ProgressCallback& progress = {},
+                            unsigned threads = 0);
 
 } // namespace mlwave
 } // namespace pcl

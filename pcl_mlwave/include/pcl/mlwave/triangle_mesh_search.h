@@ -46,9 +46,9 @@ public:
   SurfacePoint
   closestPoint (const Eigen::Vector3d& query) const;
 
-  /** \brief Closest-point distances for every column of \a queries (multi-threaded). */
+  /** \brief Closest-point distances for every column of \a queries, on \a threads threads (0: all cores). */
   Eigen::VectorXd
-  distances (const Eigen::Matrix3Xd& queries) const;
+  distances (const Eigen::Matrix3Xd& queries, unsigned threads = 0) const;
 
   /** \brief The first surface point hit by the ray origin + t * direction, t > 0, if any. */
   std::optional<SurfacePoint>

@@ -36,12 +36,16 @@ struct BntScan
   Eigen::Index numValid () const;
 };
 
+/** \brief No range scanner measures a face 100 m away: a valid pixel's X, Y or Z beyond this is corrupt data
+  * (typically a missing pixel whose Z was written as some other marker than zmin). */
+constexpr double kBntMaxCoordinateMm = 1e5;
+
 /** \brief Parses the bytes of a `.bnt` file.
   *
   * Throws FileError naming \a source and the byte offset for: a truncated header or data block,
   * n != 5 * rows * cols, n doubles that the remaining bytes cannot hold (checked before
-  * allocating), bytes after the data, a non-finite zmin, and NaN or Inf in any plane at a valid
-  * pixel. Missing pixels may hold anything.
+  * allocating), bytes after the data, a non-finite zmin, NaN or Inf in any plane at a valid
+  * pixel, and |X|, |Y| or |Z| above kBntMaxCoordinateMm at a valid pixel. Missing pixels may hold anything.
   */
 BntScan
 parseBnt (std::string_view bytes, const std::string& source);
@@ -52,7 +56,8 @@ loadBnt (const std::string& path);
 
 /** \brief The scan as `.bnt` bytes; throws InvalidInputError when it does not fit the format
   * (sizes beyond uint16/uint32, planes not rows * cols long, a name longer than 65535 bytes) or
-  * holds what parseBnt refuses (a non-finite zmin, NaN or Inf at a valid pixel). */
+  * holds what parseBnt refuses (a non-finite zmin, NaN or Inf or a coordinate beyond kBntMaxCoordinateMm at a
+  * valid pixel). */
 std::string
 formatBnt (const BntScan& scan);
 

@@ -2,6 +2,7 @@
 
 #include <pcl/mlwave/landmark_mapping.h>
 #include <pcl/mlwave/occlusion.h>
+#include <pcl/mlwave/progress.h>
 #include <pcl/mlwave/synth/bnd_layout.h>
 #include <pcl/mlwave/synth/expression_recipes.h>
 #include <pcl/mlwave/synth/face_generator.h>
@@ -56,7 +57,7 @@ struct SyntheticRunOptions
   int first_identity = 0;        ///< index of the first identity drawn for \a seed (syntheticIdentityCoefficients)
   int threads = 0;               ///< 0 = all hardware threads; the output does not depend on it
   int decimals = 4;              ///< text files round coordinates to this many decimals (mm); -1 = exact doubles
-  bool progress = false;         ///< a progress bar on stderr
+  ProgressCallback progress;     ///< told of each item written (empty: nothing reported)
 };
 
 /** \brief What a generator wrote. */
