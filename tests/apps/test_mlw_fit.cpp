@@ -183,13 +183,14 @@ TEST (MlwFit, AnInterruptedRunNeverLeavesAMeshBesideAnotherRunsSidecars)
   const std::string config = dir.write ("quick.yaml", kQuickConfig);
   const std::string fit = fitCommand (kSample + ".bnt.gz", kSample + ".lm3", dir.file ("out/fit.obj")) + " -q --config " + config;
   ASSERT_EQ (runTool (fit, err), 0) << readAll (err);
-  EXPECT_NE (readAll (dir.file ("out/fit.report.yaml")).find ("smoothing_weight: 0\n"), std::string::npos);
+  EXPECT_EQ (readAll (err).find ("misspelled"), std::string::npos) << "the sample's labels are all known\n" << readAll (err);
+  const std::string first_report = readAll (dir.file ("out/fit.report.yaml"));
+  EXPECT_EQ (first_report.find ("max_correspondence_distance: 8\n"), std::string::npos) << first_report;
 
   // A rerun with other settings, killed after two of its six files are in place: the old mesh went first.
-  runTool (fit + " --smoothing 100 --stop-after-files 2", err);
+  runTool (fit + " --max-distance 8 --stop-after-files 2", err);
   EXPECT_FALSE (std::filesystem::exists (dir.file ("out/fit.obj")));
-  EXPECT_NE (readAll (dir.file ("out/fit.report.yaml")).find ("smoothing_weight: 0\n"), std::string::npos)
-    << "the report is the fifth file, not yet replaced";
+  EXPECT_EQ (readAll (dir.file ("out/fit.report.yaml")), first_report) << "the report is the fifth file, not yet replaced";
   // What the killed run left (its staging folder), and a temporary of a writer killed earlier still.
   const std::vector<std::string> killed = entries (dir.file ("out"));
   EXPECT_EQ (std::count_if (killed.begin (), killed.end (),
@@ -198,10 +199,10 @@ TEST (MlwFit, AnInterruptedRunNeverLeavesAMeshBesideAnotherRunsSidecars)
   dir.write ("out/.fit.weights.txt.tmp12345", "half a file");
 
   // The next run completes the set and removes both.
-  ASSERT_EQ (runTool (fit + " --smoothing 100", err), 0) << readAll (err);
+  ASSERT_EQ (runTool (fit + " --max-distance 8", err), 0) << readAll (err);
   EXPECT_EQ (entries (dir.file ("out")), (std::vector<std::string> {"fit.distances.csv", "fit.landmarks.txt", "fit.obj", "fit.report.yaml",
                                                 "fit.transform.txt", "fit.weights.txt"}));
-  EXPECT_NE (readAll (dir.file ("out/fit.report.yaml")).find ("smoothing_weight: 100\n"), std::string::npos);
+  EXPECT_NE (readAll (dir.file ("out/fit.report.yaml")).find ("max_correspondence_distance: 8\n"), std::string::npos);
 }
 
 TEST (MlwFit, AMisspelledLandmarkLabelIsReportedWithTheLabelAndTheFile)
@@ -219,9 +220,7 @@ TEST (MlwFit, AMisspelledLandmarkLabelIsReportedWithTheLabelAndTheFile)
   EXPECT_NE (readAll (err).find ("typo.lm3: landmark 'Chin midle' is not a bosphorus label of"), std::string::npos)
     << readAll (err);
   EXPECT_NE (readAll (dir.file ("fit.report.yaml")).find ("landmarks_used: 21"), std::string::npos);
-  // The shipped sample (22 known labels) gives no such warning.
-  ASSERT_EQ (runTool (fitCommand (kSample + ".bnt.gz", kSample + ".lm3", dir.file ("fit.obj")) + " --config " + config, err), 0);
-  EXPECT_EQ (readAll (err).find ("misspelled"), std::string::npos) << readAll (err);
+  // (The shipped sample, with 22 known labels, gives no such warning: checked by the interrupted-run test.)
 }
 
 TEST (MlwFit, AScanWithTooFewPointsIsRefused)
