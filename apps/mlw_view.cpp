@@ -169,6 +169,7 @@ main (int argc, char** argv)
     ->expected (0, 1);
   app.add_option ("--identity", flags.identity, "explorer: identity component J (1..rank) at T standard deviations");
   app.add_option ("--expression", flags.expression, "explorer: expression component J at T standard deviations");
+  mlw_app::addThreadsOption (app, flags.files.threads, "threads of the fit's distances to a surface (0: all cores)");
   app.add_option ("--screenshot", flags.screenshot, "render offscreen into this .png or .jpg file and exit (no window)");
   app.add_option ("--camera", flags.camera, "view from front (+z), left (+x, the face's left) or right")
     ->check (CLI::IsMember ({"front", "left", "right"}));

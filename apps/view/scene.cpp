@@ -96,11 +96,11 @@ drawnVertices (const Mesh& mesh)
 }
 
 Eigen::VectorXd
-distancesToData (const Eigen::Matrix3Xd& points, const Mesh& data)
+distancesToData (const Eigen::Matrix3Xd& points, const Mesh& data, unsigned threads)
 {
   if (data.faces.empty ())
     return nearestVertexDistances (points, data);
-  return TriangleMeshSearch (data).distances (points);
+  return TriangleMeshSearch (data).distances (points, threads);
 }
 
 std::string
@@ -199,7 +199,7 @@ loadScene (const SceneFiles& files, const MultilinearWaveletModel* model)
     scene.caption.push_back ("fit: " + fileName (files.fit));
     const Mesh* reference = !files.ground_truth.empty () ? &ground_truth : (scene.hasScan () ? &scene.scan : nullptr);
     if (reference) {
-      scene.fit_scalars = distancesToData (scene.fit.vertices, *reference);
+      scene.fit_scalars = distancesToData (scene.fit.vertices, *reference, files.threads);
       scene.scalar_name = !files.ground_truth.empty () ? "distance to the ground truth" : "distance to the scan";
       scene.caption.push_back ("colour: " + scene.scalar_name + ", " +
                                summariseDistances (scene.fit_scalars, drawnVertices (scene.fit)));

@@ -59,10 +59,10 @@ std::vector<int>
 drawnVertices (const Mesh& mesh);
 
 /** \brief The distance in mm from every column of \a points to \a data: to its surface (exact point-to-triangle,
-  * TriangleMeshSearch) when it has faces, to its nearest unmasked vertex when it is a point cloud.
-  * Throws InvalidInputError when \a data has no vertices to measure to. */
+  * TriangleMeshSearch, on \a threads threads, 0: all cores) when it has faces, to its nearest unmasked vertex when it
+  * is a point cloud. Throws InvalidInputError when \a data has no vertices to measure to. */
 Eigen::VectorXd
-distancesToData (const Eigen::Matrix3Xd& points, const Mesh& data);
+distancesToData (const Eigen::Matrix3Xd& points, const Mesh& data, unsigned threads = 0);
 
 /** \brief \a distances of the \a drawn vertices summarised for a caption: "median 0.63 mm, 95th percentile 4.1 mm". */
 std::string
@@ -88,6 +88,7 @@ struct SceneFiles
   std::string landmarks;      ///< data landmarks (.lm3, .bnd, .txt)
   std::string fit_landmarks;  ///< model landmarks of the fit
   std::string landmark_map;   ///< optional table from data landmark names to fit landmark names (YAML)
+  unsigned threads = 0;       ///< threads of the fit's distances to a surface (0: all cores)
 };
 
 /** \brief Loads a static scene: the fit coloured by its distance to the ground truth when there is one, else to

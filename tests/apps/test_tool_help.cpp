@@ -82,7 +82,7 @@ tools ()
     {"mlw_eval quality", {kOutput.names, kThreads.names, kCoupling.names, kIct.names, kSeed.names}},
     {"mlw_eval fit", {kOutput.names, kModel.names, kThreads.names, kIct.names}},
     {"mlw_info", {kModel.names}},
-    {"mlw_view", {kModel.names, kLandmarkMapping.names}},
+    {"mlw_view", {kModel.names, kLandmarkMapping.names, kThreads.names}},
   };
   return all;
 }
