@@ -64,13 +64,17 @@ main (int argc, char** argv)
     // Sidecars first and the mesh last: a mesh on disk means the whole fit was written.
     saveFitWeights (base + ".weights.txt", {result.identity_weights, result.expression_weights});
     saveSimilarity (base + ".transform.txt", result.similarity);
-    mlw_app::saveVertexDistances (base + ".distances.csv", result, model->getFaceTemplate ().grid ().cols);
+    const FitQuality quality =
+      assessFitQuality (model->getFaceTemplate (), result, input.scan, options.max_correspondence_distance);
+    for (const std::string& warning : quality.warnings)
+      std::cerr << "mlw_fit: warning: " << warning << "\n";
+    mlw_app::saveVertexDistances (base + ".distances.csv", result, quality, model->getFaceTemplate ().grid ().cols);
     LandmarkSet fitted_landmarks = fitter.modelLandmarks (vertices, input.landmarks);
     saveLandmarks (base + ".landmarks.txt", fitted_landmarks);
-    mlw_app::saveFitReport (base + ".report.yaml", scan_flags, model_path, config_file, options, result);
+    mlw_app::saveFitReport (base + ".report.yaml", scan_flags, model_path, config_file, options, result, quality);
     saveMesh (output, mesh);
     if (!quiet)
-      mlw_app::printFitSummary (std::cout, output, result);
+      mlw_app::printFitSummary (std::cout, output, result, quality);
     return mlw_app::kOk;
   });
 }

@@ -102,8 +102,11 @@ main (int argc, char** argv)
 
   std::optional<std::string> scan_set;
   std::optional<double> depth_sigma;
-  scans->add_option ("--set", scan_set, "noisy (expressions, noise, facial hair) or occluded (hands, glasses, hair)")
-    ->check (CLI::IsMember ({"noisy", "occluded"}));
+  scans->add_option ("--set", scan_set,
+                     "noisy (expressions, noise, facial hair), occluded (hands, glasses, hair), or unseen_noisy / "
+                     "unseen_occluded: expressions, identities, landmark noise and poses no training saw "
+                     "(launch_configs/synth/scans_<set>.yaml)")
+    ->check (CLI::IsMember ({"noisy", "occluded", "unseen_noisy", "unseen_occluded", "validation"}));
   for (CLI::App* command : {scans, sequences})
     command->add_option ("--depth-sigma", depth_sigma, "depth noise along the rays, mm (default 0.3)")
       ->check (CLI::NonNegativeNumber);
@@ -128,7 +131,8 @@ main (int argc, char** argv)
       throw InvalidInputError (config_path + " is a config for '" + config.set + "', not for '" + set + "'");
     applyCommonFlags (flags, config);
     if (scan_set)
-      config.scans.set = parseScanSet (*scan_set);
+      config.scans.set = *scan_set == "validation" ? ScanSet::Noisy
+                         : parseScanSet (scan_set->rfind ("unseen_", 0) == 0 ? scan_set->substr (7) : *scan_set);
     if (depth_sigma)
       (set == "scans" ? config.scans.scan : config.sequences.scan).noise.depth_sigma = *depth_sigma;
     if (frames)

@@ -19,6 +19,7 @@
 #include <pcl/mlwave/synth/face_generator.h>
 #include <pcl/mlwave/synth/ict_face_kit.h>
 #include <pcl/mlwave/synth/training_database.h>
+#include <pcl/mlwave/synth/unseen_expressions.h>
 
 #include <algorithm>
 #include <chrono>
@@ -48,7 +49,9 @@ secondsSince (Clock::time_point start)
 struct ScanEntry
 {
   std::string scan, landmarks, ground_truth, expression, occlusion;
+  std::string nearest_label;  ///< the training label nearest to the scan's expression (unseen sets), or empty
   double fraction = 0.0;
+  double scale = 1.0;         ///< the true similarity scale of the scan's pose
 };
 
 std::vector<std::string>
@@ -81,6 +84,9 @@ loadScanManifest (const fs::path& set)
   };
   const std::size_t scan = column ("scan"), landmarks = column ("landmarks"), truth = column ("ground_truth"),
                     expression = column ("expression"), fraction = column ("fraction"), occlusion = column ("occlusion");
+  const auto nearest_column = std::find (header.begin (), header.end (), "nearest_label");
+  const std::size_t nearest = static_cast<std::size_t> (nearest_column - header.begin ());
+  const std::size_t scale = column ("scale");
   std::vector<ScanEntry> entries;
   int number = 1;
   while (std::getline (in, line)) {
@@ -96,6 +102,14 @@ loadScanManifest (const fs::path& set)
     entry.ground_truth = (set / fields[truth]).string ();
     entry.expression = fields[expression];
     entry.occlusion = fields[occlusion];
+    if (nearest < header.size ())
+      entry.nearest_label = fields[nearest];
+    try {
+      entry.scale = std::stod (fields[scale]);
+    }
+    catch (const std::exception&) {
+      throw FileError::atLine (path, number, "bad scale '" + fields[scale] + "'");
+    }
     try {
       entry.fraction = std::stod (fields[fraction]);
     }
@@ -159,6 +173,7 @@ struct Pool
 {
   std::vector<double> truth, truth_detail, truth_all, data;
   std::vector<double> seconds;
+  std::vector<double> scale_errors;  ///< |fitted scale / true scale - 1| per scan
   int scans = 0;
   int failures = 0;
 };
@@ -228,7 +243,7 @@ runFitEvaluation (const FitEvaluationArguments& arguments, const std::function<v
     if (arguments.threads)
       options.threads = arguments.threads;
     std::ostringstream title;
-    title << "MLW (rho_S = " << options.smoothing_weight << ")";
+    title << "MLW " << fs::path (method.config).stem ().string () << " (rho_S = " << options.smoothing_weight << ")";
     method.title = title.str ();
     auto fitter = std::make_unique<MultilinearWaveletFitter> (model);
     fitter->setOptions (options);
@@ -322,9 +337,10 @@ runFitEvaluation (const FitEvaluationArguments& arguments, const std::function<v
   summary_csv << std::setprecision (9);
   scans_csv << "set,scan,expression,fraction,occlusion,method,model_expression,seconds,truth_vertices,truth_median_mm,"
                "truth_below_1mm,truth_detail_below_1mm,truth_all_vertices,truth_all_median_mm,truth_all_below_1mm,"
-               "data_median_mm,data_below_1mm,error\n";
+               "data_median_mm,data_below_1mm,fitted_scale,true_scale,error\n";
   summary_csv << "set,method,scans,failures,truth_vertices,truth_median_mm,truth_mean_mm,truth_below_1mm,"
-                 "truth_detail_below_1mm,truth_all_below_1mm,data_median_mm,data_below_1mm,median_seconds\n";
+                 "truth_detail_below_1mm,truth_all_below_1mm,data_median_mm,data_below_1mm,median_seconds,truth_all_median_mm,"
+                 "median_scale_error\n";
   markdown << "# Fitting accuracy (paper sections 6.2 and 6.3)\n\n"
            << "Paper (Bosphorus, all vertices with a correspondence): 72.4 % (MLW, rho_S = 0) / 71.6 % (MLW, rho_S = 100) "
               "of the vertices under 1 mm, local wavelet PCA 63.2 %, global multilinear 62.0 %.\n\n"
@@ -368,7 +384,9 @@ runFitEvaluation (const FitEvaluationArguments& arguments, const std::function<v
           if (method.name == "global")
             result = global_fitter->fit (target, input.landmarks);
           else if (method.name == "local_pca") {
-            model_expression = arguments.local_pca_expression == "intensity"
+            // An unseen expression has no label of its own: the baseline is told the nearest training label.
+            model_expression = UnseenExpressions::isKind (entry.expression) ? entry.nearest_label
+                               : arguments.local_pca_expression == "intensity"
                                  ? nearestTrainingLabel (entry.expression, entry.fraction)
                                  : apexTrainingLabel (entry.expression);
             result = localFitter (local->expressionIndex (model_expression)).fit (target, input.landmarks);
@@ -385,7 +403,8 @@ runFitEvaluation (const FitEvaluationArguments& arguments, const std::function<v
                              b = summariseErrors (data);
           scans_csv << model_expression << ',' << seconds << ',' << a.count << ',' << a.median << ',' << a.below_1mm << ','
                     << d.below_1mm << ',' << all.count << ',' << all.median << ',' << all.below_1mm << ',' << b.median
-                    << ',' << b.below_1mm << ",\n";
+                    << ',' << b.below_1mm << ',' << result.similarity.scale << ',' << entry.scale << ",\n";
+          pool.scale_errors.push_back (std::abs (result.similarity.scale / entry.scale - 1.0));
           pool.truth.insert (pool.truth.end (), truth.begin (), truth.end ());
           pool.truth_detail.insert (pool.truth_detail.end (), detail.begin (), detail.end ());
           pool.truth_all.insert (pool.truth_all.end (), truth_all.begin (), truth_all.end ());
@@ -407,7 +426,7 @@ runFitEvaluation (const FitEvaluationArguments& arguments, const std::function<v
           std::string message = error.what ();
           std::replace (message.begin (), message.end (), ',', ';');
           std::replace (message.begin (), message.end (), '\n', ' ');
-          scans_csv << model_expression << ",,,,,,,,,,," << message << "\n";
+          scans_csv << model_expression << ",,,,,,,,,,,,," << message << "\n";
           log (set_name + " " + scan_name + " " + method.name + ": failed: " + error.what ());
         }
       }
@@ -415,8 +434,9 @@ runFitEvaluation (const FitEvaluationArguments& arguments, const std::function<v
 
     markdown << "## " << set_name << " (" << entries.size () << " scans, " << set_dir << ")\n\n"
              << "| method | % < 1 mm (ground truth) | % < 1 mm, detail region | % < 1 mm, all unmasked | median (mm) | "
-                "mean (mm) | distance to data: median (mm) | % < 1 mm to data | median fit time (s) | failed |\n"
-             << "|---|---|---|---|---|---|---|---|---|---|\n";
+                "mean (mm) | median, all unmasked (mm) | distance to data: median (mm) | % < 1 mm to data | "
+                "scale error: max (%) | median fit time (s) | failed |\n"
+             << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const Method& method : methods) {
       const Pool& pool = pools[method.name];
       const ErrorSummary a = summariseErrors (pool.truth), d = summariseErrors (pool.truth_detail),
@@ -425,10 +445,14 @@ runFitEvaluation (const FitEvaluationArguments& arguments, const std::function<v
       const double mean_seconds = summariseErrors (pool.seconds).median;
       summary_csv << set_name << ',' << method.name << ',' << pool.scans << ',' << pool.failures << ',' << a.count << ','
                   << a.median << ',' << a.mean << ',' << a.below_1mm << ',' << d.below_1mm << ',' << all.below_1mm << ','
-                  << b.median << ',' << b.below_1mm << ',' << mean_seconds << '\n';
+                  << b.median << ',' << b.below_1mm << ',' << mean_seconds << ',' << all.median << ','
+                  << summariseErrors (pool.scale_errors).median << '\n';
       markdown << "| " << method.title << " | " << percent (a.below_1mm) << " | " << percent (d.below_1mm) << " | "
                << percent (all.below_1mm) << " | " << millimetres (a.median) << " | " << millimetres (a.mean) << " | "
-               << millimetres (b.median) << " | " << percent (b.below_1mm) << " | " << std::fixed << std::setprecision (1)
+               << millimetres (all.median) << " | " << millimetres (b.median) << " | " << percent (b.below_1mm) << " | "
+               << (pool.scale_errors.empty () ? std::string ("n/a")
+                                              : percent (*std::max_element (pool.scale_errors.begin (), pool.scale_errors.end ())))
+               << " | " << std::fixed << std::setprecision (1)
                << mean_seconds << std::defaultfloat << " | " << pool.failures << " |\n";
       outcome.curves.push_back ({set_name, method.title, false, thresholds, cumulativeErrorCurve (pool.truth, thresholds)});
       outcome.curves.push_back (

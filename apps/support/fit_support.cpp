@@ -134,14 +134,14 @@ outputBase (const std::string& path)
 }
 
 void
-saveVertexDistances (const std::string& path, const FitResult& result, int grid_columns)
+saveVertexDistances (const std::string& path, const FitResult& result, const FitQuality& quality, int grid_columns)
 {
   std::ostringstream out;
   out << "vertex,row,col,distance_mm,correspondence\n" << std::setprecision (9);
-  for (Eigen::Index g = 0; g < result.vertex_distances.size (); ++g) {
+  for (Eigen::Index g = 0; g < quality.vertex_distances.size (); ++g) {
     out << g << ',' << g / grid_columns << ',' << g % grid_columns << ',';
-    if (std::isfinite (result.vertex_distances[g]))
-      out << result.vertex_distances[g];
+    if (std::isfinite (quality.vertex_distances[g]))
+      out << quality.vertex_distances[g];
     out << ',' << int (result.vertex_has_correspondence[static_cast<std::size_t> (g)]) << '\n';
   }
   writeFileAtomically (path, out.str ());
@@ -173,9 +173,8 @@ summariseDistances (const FitResult& result)
 
 void
 saveFitReport (const std::string& path, const ScanFlags& scan, const std::string& model, const std::string& config,
-               const FittingOptions& options, const FitResult& result)
+               const FittingOptions& options, const FitResult& result, const FitQuality& quality)
 {
-  const DistanceSummary distances = summariseDistances (result);
   const FitReport& report = result.report;
   std::ostringstream out;
   out << std::setprecision (9);
@@ -188,14 +187,21 @@ saveFitReport (const std::string& path, const ScanFlags& scan, const std::string
       << "mirrored_landmarks_corrected: " << (report.mirrored_landmarks_corrected ? "true" : "false") << "\n"
       << "similarity:\n  scale: " << result.similarity.scale << "\n  landmark_rms_mm: " << report.similarity_landmark_rms
       << "\n"
-      << "# distance from each fitted vertex with a correspondence to its nearest scan point (not the surface)\n"
-      << "nearest_scan_point_distance:\n  vertices: " << distances.count << "\n  median_mm: " << distances.median
-      << "\n  mean_mm: " << distances.mean << "\n  below_1mm: " << distances.below_1mm << "\n"
+      << "similarity_refinements: " << report.similarity_refinements << "\n"
+      << "# exact distance from every unmasked fitted vertex to the scan surface (nearest point for a cloud)\n"
+      << "scan_distance:\n  exact_surface: " << (quality.exact_surface ? "true" : "false")
+      << "\n  vertices: " << quality.vertices << "\n  median_mm: " << quality.median_mm << "\n  mean_mm: " << quality.mean_mm
+      << "\n  below_1mm: " << quality.below_1mm << "\n  beyond_tau: " << quality.beyond_tau << "\n"
+      << "coverage:\n  face_with_correspondence: " << quality.face_coverage
+      << "\n  near_scan_points: " << quality.near_scan_points << "\n  near_points_on_fit: " << quality.near_points_on_fit << "\n"
       << "converged: " << (report.converged () ? "true" : "false") << "\n"
+      << "settled: " << (report.settled () ? "true" : "false") << "\n"
       << "seconds:\n  total: " << report.total_seconds << "\n  nearest_neighbours: " << report.correspondence_seconds
       << "\n  solve: " << report.solve_seconds << "\n"
-      << "warnings:" << (report.warnings.empty () ? " []\n" : "\n");
+      << "warnings:" << (report.warnings.empty () && quality.warnings.empty () ? " []\n" : "\n");
   for (const std::string& warning : report.warnings)
+    out << "  - \"" << warning << "\"\n";
+  for (const std::string& warning : quality.warnings)
     out << "  - \"" << warning << "\"\n";
   out << "passes:\n";
   for (const FitPassReport& pass : report.passes)
@@ -204,19 +210,21 @@ saveFitReport (const std::string& path, const ScanFlags& scan, const std::string
         << ", surface_terms: " << pass.surface_terms << ", initial_cost: " << pass.initial_cost
         << ", final_cost: " << pass.final_cost << ", iterations: " << pass.iterations << ", rejected_steps: " << pass.unsuccessful_steps
         << ", converged: " << (pass.converged ? "true" : "false") << ", landmark_rms_mm: " << pass.landmark_rms
+        << ", scale: " << pass.similarity_scale
         << ", seconds: " << pass.seconds << "}\n";
   writeFileAtomically (path, out.str ());
 }
 
 void
-printFitSummary (std::ostream& out, const std::string& output, const FitResult& result)
+printFitSummary (std::ostream& out, const std::string& output, const FitResult& result, const FitQuality& quality)
 {
-  const DistanceSummary distances = summariseDistances (result);
   out << "mlw_fit: wrote " << output << " in " << std::fixed << std::setprecision (2) << result.report.total_seconds
       << " s; similarity scale " << std::setprecision (4) << result.similarity.scale << ", landmark RMS "
-      << std::setprecision (2) << result.report.similarity_landmark_rms << " mm; distance to the nearest scan point: median "
-      << distances.median << " mm, " << std::setprecision (1) << 100.0 * distances.below_1mm << " % under 1 mm ("
-      << distances.count << " vertices)\n";
+      << std::setprecision (2) << result.report.similarity_landmark_rms << " mm; distance to the scan "
+      << (quality.exact_surface ? "surface" : "points") << " over all " << quality.vertices << " fitted vertices: median "
+      << quality.median_mm << " mm, " << std::setprecision (1) << 100.0 * quality.below_1mm << " % under 1 mm, "
+      << quality.beyond_tau << " beyond tau (" << std::setprecision (0) << quality.tau_mm << " mm); "
+      << std::setprecision (1) << 100.0 * quality.face_coverage << " % of the face with a correspondence\n";
 }
 
 } // namespace mlw_app

@@ -2,6 +2,7 @@
 // What mlw_fit, mlw_track and mlw_eval share: scan + landmark loading (mapping tables, units), fitting
 // flags on top of a launch config, and the fit's side outputs.
 
+#include <pcl/mlwave/fitting/fit_quality.h>
 #include <pcl/mlwave/fitting/fit_result.h>
 #include <pcl/mlwave/fitting/fitting_options.h>
 #include <pcl/mlwave/landmark_set.h>
@@ -77,14 +78,17 @@ applyFitFlags (pcl::mlwave::FittingOptions options, const FitFlags& flags);
 std::string
 outputBase (const std::string& path);
 
-/** CSV "vertex,row,col,distance_mm,correspondence" for every grid vertex (empty distance where masked). */
+/** CSV "vertex,row,col,distance_mm,correspondence" for every grid vertex: the exact distance to the scan surface
+  * (FitQuality::vertex_distances; empty where masked) and whether the final surface term used the vertex. */
 void
-saveVertexDistances (const std::string& path, const pcl::mlwave::FitResult& result, int grid_columns);
+saveVertexDistances (const std::string& path, const pcl::mlwave::FitResult& result,
+                     const pcl::mlwave::FitQuality& quality, int grid_columns);
 
 /** The fit report as YAML: inputs, options, similarity, distance statistics, per-pass convergence, timing. */
 void
 saveFitReport (const std::string& path, const ScanFlags& scan, const std::string& model, const std::string& config,
-               const pcl::mlwave::FittingOptions& options, const pcl::mlwave::FitResult& result);
+               const pcl::mlwave::FittingOptions& options, const pcl::mlwave::FitResult& result,
+               const pcl::mlwave::FitQuality& quality);
 
 /** Median and fraction under 1 mm of the distances of vertices with a correspondence. */
 struct DistanceSummary
@@ -98,7 +102,9 @@ struct DistanceSummary
 DistanceSummary
 summariseDistances (const pcl::mlwave::FitResult& result);
 
+/** One line: time, similarity, landmark RMS and the FitQuality distances (exact, every fitted vertex). */
 void
-printFitSummary (std::ostream& out, const std::string& output, const pcl::mlwave::FitResult& result);
+printFitSummary (std::ostream& out, const std::string& output, const pcl::mlwave::FitResult& result,
+                 const pcl::mlwave::FitQuality& quality);
 
 } // namespace mlw_app

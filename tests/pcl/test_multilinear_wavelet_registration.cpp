@@ -83,6 +83,53 @@ TEST (MultilinearWaveletRegistration, WithoutLandmarksTheGuessIsTheSimilarity)
   EXPECT_THROW (registration.align (output, Eigen::Matrix4f::Zero ()), pcl::mlwave::InvalidInputError);
 }
 
+TEST (MultilinearWaveletRegistration, ReportsNonConvergenceAndMapsThePclKnobsOntoTheFit)
+{
+  const auto model = fitting_test::landmarkedModel ();
+  Eigen::MatrixXd identity, expression;
+  fitting_test::randomWeights (*model, 0.3, 22, identity, expression);
+  const Eigen::Matrix3Xd shape = model->synthesise (identity, expression);
+  const SimilarityTransform similarity = fitting_test::knownSimilarity ();
+  const FittingTarget target = fitting_test::cleanScan (model->getFaceTemplate (), shape, similarity);
+  MultilinearWaveletRegistration<pcl::PointXYZ> registration;
+  registration.setModel (model);
+  FittingOptions options;
+  options.vertex_sampling_levels = -1;
+  options.landmark_smoothing_weight = 0.0;
+  options.max_correspondence_distance = 15.0;
+  registration.setFittingOptions (options);
+  // setFittingOptions sets pcl::Registration's own knobs.
+  EXPECT_EQ (registration.getMaximumIterations (), options.max_solver_iterations);
+  EXPECT_DOUBLE_EQ (registration.getMaxCorrespondenceDistance (), 15.0);
+  registration.setInputTarget (cloudOf<pcl::PointXYZ> (target));
+  registration.setTargetLandmarks (fitting_test::landmarksOn (model->getFaceTemplate (), shape, similarity));
+
+  // One Levenberg-Marquardt iteration per solve cannot bring the fit to rest.
+  registration.setMaximumIterations (1);
+  pcl::PointCloud<pcl::PointXYZ> output;
+  registration.align (output);
+  EXPECT_FALSE (registration.hasConverged ());
+  for (const FitPassReport& pass : registration.getConvergenceReport ().passes)
+    EXPECT_LE (pass.iterations, 1);
+
+  const auto correspondences = [&] {
+    int used = 0;
+    for (std::uint8_t flag : registration.getFitResult ().vertex_has_correspondence)
+      used += flag;
+    return used;
+  };
+  registration.setMaximumIterations (10);
+  registration.align (output);
+  EXPECT_TRUE (registration.hasConverged ());
+  const int with_tau_15 = correspondences ();
+  // tau = 0.05 mm: only vertices already on the scan keep a correspondence.
+  registration.setMaxCorrespondenceDistance (0.05);
+  registration.align (output);
+  EXPECT_LT (correspondences (), with_tau_15 / 4);
+  registration.setMaxCorrespondenceDistance (-1.0);
+  EXPECT_THROW (registration.align (output), pcl::mlwave::InvalidInputError);
+}
+
 TEST (MultilinearWaveletRegistration, AlignWithoutAModelIsAnError)
 {
   MultilinearWaveletRegistration<pcl::PointXYZ> registration;

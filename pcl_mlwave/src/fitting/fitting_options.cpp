@@ -54,6 +54,12 @@ FittingOptions::validate () const
   require (nonNegative (smoothing_weight), "smoothing_weight must be finite and >= 0");
   require (surface_box_half_width > 0.0 && std::isfinite (surface_box_half_width),
            "surface_box_half_width must be finite and > 0");
+  for (double width : surface_box_half_width_per_level)
+    require (width > 0.0 && std::isfinite (width), "surface_box_half_width_per_level must hold finite values > 0");
+  require (surface_loss_scale > 0.0 && std::isfinite (surface_loss_scale), "surface_loss_scale must be finite and > 0 (mm)");
+  require (nonNegative (surface_landmark_weight), "surface_landmark_weight must be finite and >= 0");
+  require (similarity_refinement_last_level >= -1, "similarity_refinement_last_level must be -1 (off) or a level");
+  require (similarity_refinement_iterations >= 1, "similarity_refinement_iterations must be >= 1");
   require (max_correspondence_distance > 0.0 && std::isfinite (max_correspondence_distance),
            "max_correspondence_distance must be finite and > 0 (mm)");
   require (max_normal_angle_deg > 0.0 && max_normal_angle_deg <= 180.0, "max_normal_angle_deg must be in (0, 180]");
@@ -68,6 +74,14 @@ FittingOptions::validate () const
   require (max_linear_solver_iterations >= 1, "max_linear_solver_iterations must be >= 1");
   require (min_landmarks >= 3, "min_landmarks must be >= 3 (a similarity needs 3 points)");
   require (nonNegative (max_landmark_surface_distance), "max_landmark_surface_distance must be finite and >= 0");
+}
+
+double
+FittingOptions::surfaceBoxHalfWidth (int level) const
+{
+  if (level >= 0 && level < static_cast<int> (surface_box_half_width_per_level.size ()))
+    return surface_box_half_width_per_level[static_cast<std::size_t> (level)];
+  return surface_box_half_width;
 }
 
 FittingOptions
@@ -93,6 +107,30 @@ loadFittingOptions (const LaunchConfig& config, FittingOptions options)
   integer ("landmark_passes", options.landmark_passes);
   number ("landmark_smoothing_weight", options.landmark_smoothing_weight);
   number ("landmark_box_half_width", options.landmark_box_half_width);
+  if (const auto loss = config.getString ("fit.surface_loss")) {
+    try {
+      options.surface_loss = parseSurfaceLoss (*loss);
+    }
+    catch (const InvalidInputError& error) {
+      throw FileError (config.source (), error.what ());
+    }
+  }
+  number ("surface_loss_scale", options.surface_loss_scale);
+  number ("surface_landmark_weight", options.surface_landmark_weight);
+  integer ("similarity_refinement_last_level", options.similarity_refinement_last_level);
+  integer ("similarity_refinement_iterations", options.similarity_refinement_iterations);
+  if (const auto value = config.getBool ("fit.similarity_refinement_scale"))
+    options.similarity_refinement_scale = *value;
+  if (const auto widths = config.getStringList ("fit.surface_box_half_width_per_level")) {
+    options.surface_box_half_width_per_level.clear ();
+    for (const std::string& text : *widths) {
+      double value = 0.0;
+      const auto [end, error] = std::from_chars (text.data (), text.data () + text.size (), value);
+      if (error != std::errc () || end != text.data () + text.size ())
+        throw FileError (config.source (), "'fit.surface_box_half_width_per_level' must be a list of numbers, not '" + text + "'");
+      options.surface_box_half_width_per_level.push_back (value);
+    }
+  }
   if (const auto passes = config.getStringList ("fit.surface_passes")) {
     options.surface_passes.clear ();
     for (const std::string& text : *passes) {

@@ -58,6 +58,65 @@ boxBounds (double mean, double stddev, double lambda, double reference, double v
   return bounds;
 }
 
+FitResult
+assembleFitResult (Eigen::Matrix3Xd model_shape, const SimilarityTransform& similarity, Eigen::MatrixXd identity_weights,
+                   Eigen::MatrixXd expression_weights, Eigen::VectorXd distances, const std::vector<int>& correspondence,
+                   FitReport report)
+{
+  FitResult result;
+  result.fitted_vertices = similarity.apply (model_shape);
+  result.model_shape = std::move (model_shape);
+  result.similarity = similarity;
+  result.identity_weights = std::move (identity_weights);
+  result.expression_weights = std::move (expression_weights);
+  result.vertex_distances = std::move (distances);
+  result.vertex_has_correspondence.resize (correspondence.size ());
+  for (std::size_t g = 0; g < correspondence.size (); ++g)
+    result.vertex_has_correspondence[g] = correspondence[g] >= 0 ? 1 : 0;
+  result.report = std::move (report);
+  return result;
+}
+
+SimilarityRefinementResult
+refineSurfaceSimilarity (const SimilarityTransform& similarity, const Eigen::Matrix3Xd& model_shape,
+                         const std::vector<int>& correspondence, const FittingTarget& target,
+                         const Eigen::Matrix3Xd& model_landmarks, const Eigen::Matrix3Xd& data_landmarks, int unmasked,
+                         const FittingOptions& options)
+{
+  Eigen::Index pairs = 0;
+  for (int p : correspondence)
+    pairs += p >= 0 ? 1 : 0;
+  SimilarityRefinementProblem problem;
+  problem.model_points.resize (3, pairs);
+  problem.targets.resize (3, pairs);
+  const bool normals = target.normals ().cols () > 0;
+  if (normals)
+    problem.normals.resize (3, pairs);
+  Eigen::Index k = 0;
+  for (std::size_t g = 0; g < correspondence.size (); ++g) {
+    const int p = correspondence[g];
+    if (p < 0)
+      continue;
+    problem.model_points.col (k) = model_shape.col (static_cast<Eigen::Index> (g));
+    problem.targets.col (k) = target.points ().col (p);
+    if (normals)
+      problem.normals.col (k) = target.normals ().col (p);
+    ++k;
+  }
+  problem.model_landmarks = model_landmarks;
+  problem.data_landmarks = data_landmarks;
+  problem.landmark_weight =
+    model_landmarks.cols () > 0 ? options.surface_landmark_weight * unmasked / static_cast<double> (model_landmarks.cols ()) : 0.0;
+  SimilarityRefinementOptions refinement;
+  refinement.iterations = options.similarity_refinement_iterations;
+  // The pose is refined robustly even when the weight solves use plain squares: a few spikes or an occluder
+  // inside tau would otherwise tilt the whole face.
+  refinement.loss = options.surface_loss == SurfaceLoss::None ? SurfaceLoss::Huber : options.surface_loss;
+  refinement.loss_scale = options.surface_loss_scale;
+  refinement.fit_scale = options.similarity_refinement_scale;
+  return refineSimilarity (similarity, problem, refinement);
+}
+
 } // namespace fitting_detail
 } // namespace mlwave
 } // namespace pcl

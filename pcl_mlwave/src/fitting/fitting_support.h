@@ -3,8 +3,10 @@
 // correspondence search and the box prior's bounds.
 
 #include <pcl/mlwave/face_template.h>
+#include <pcl/mlwave/fitting/fit_result.h>
 #include <pcl/mlwave/fitting/fitting_options.h>
 #include <pcl/mlwave/fitting/fitting_target.h>
+#include <pcl/mlwave/fitting/similarity_refinement.h>
 
 #include <Eigen/Core>
 
@@ -40,6 +42,23 @@ struct WeightBounds
   * stage began) and \a value; a component without room (or \a fit false) is held at \a value. */
 WeightBounds
 boxBounds (double mean, double stddev, double lambda, double reference, double value, bool fit = true);
+
+/** \brief A fit's result from its final state: the model shape, the similarity, the weights, the last
+  * correspondences (index per grid vertex, -1 none) and their distances, and the report. */
+FitResult
+assembleFitResult (Eigen::Matrix3Xd model_shape, const SimilarityTransform& similarity, Eigen::MatrixXd identity_weights,
+                   Eigen::MatrixXd expression_weights, Eigen::VectorXd distances, const std::vector<int>& correspondence,
+                   FitReport report);
+
+/** \brief The pose step of the surface stage: \a similarity refined from every vertex of \a model_shape (model
+  * frame) with a correspondence, and from the landmarks (model frame, data frame) weighted as the surface stage's
+  * landmark term, rho_L |X| / |L| with |X| = \a unmasked. Returns \a similarity unchanged when the refinement is
+  * off or has too few pairs. */
+SimilarityRefinementResult
+refineSurfaceSimilarity (const SimilarityTransform& similarity, const Eigen::Matrix3Xd& model_shape,
+                         const std::vector<int>& correspondence, const FittingTarget& target,
+                         const Eigen::Matrix3Xd& model_landmarks, const Eigen::Matrix3Xd& data_landmarks, int unmasked,
+                         const FittingOptions& options);
 
 } // namespace fitting_detail
 } // namespace mlwave

@@ -1,5 +1,8 @@
 #include "../parallel_for.h"
 #include "../stopwatch.h"
+#include "bounded_solve.h"
+#include "fit_landmarks.h"
+#include "fit_schedule.h"
 #include "fitting_support.h"
 
 #include <pcl/mlwave/exceptions.h>
@@ -179,42 +182,18 @@ GlobalMultilinearFitter::fit (const FittingTarget& target, const LandmarkSet& gi
   FitReport report;
 
   // Landmarks: template names only, checked against the scan, a mirrored labelling corrected.
-  LandmarkSet data;
-  for (const Landmark& landmark : given)
-    if (face.findLandmark (landmark.name))
-      data.add (landmark.name, landmark.position);
-  if (static_cast<int> (data.size ()) < std::max (3, options_.min_landmarks))
-    throw InvalidInputError ("fitting needs at least " + std::to_string (std::max (3, options_.min_landmarks)) +
-                             " landmarks the template knows; " + std::to_string (data.size ()) + " of the " +
-                             std::to_string (given.size ()) + " given are template landmarks");
-  if (options_.max_landmark_surface_distance > 0.0) {
-    std::ostringstream far;
-    int count = 0;
-    for (const Landmark& landmark : data) {
-      const double distance = std::sqrt (target.nearest (landmark.position).squared_distance);
-      if (distance > options_.max_landmark_surface_distance)
-        far << (count++ ? ", " : "") << landmark.name << " (" << std::round (distance * 10.0) / 10.0 << " mm)";
-    }
-    if (count > 0)
-      throw InvalidInputError (std::to_string (count) + " landmark(s) lie farther than " +
-                               std::to_string (options_.max_landmark_surface_distance).substr (0, 5) +
-                               " mm from every scan point: " + far.str ());
-  }
-  const auto modelLandmarks = [&] (const Eigen::Matrix3Xd& shape) {
+  const auto modelLandmarks = [&] (const LandmarkSet& names, const Eigen::Matrix3Xd& shape) {
     LandmarkSet result;
-    for (const Landmark& landmark : data)
+    for (const Landmark& landmark : names)
       result.add (landmark.name, face.landmarkPosition (landmark.name, shape));
     return result;
   };
-  if (options_.correct_mirrored_landmarks && data.size () >= 4) {
-    const MirroredLabellingResult mirror =
-      detectMirroredLabelling (modelLandmarks (model.meanShape ()), data, templateLeftRightSwaps ());
-    if (mirror.determined && mirror.mirrored) {
-      report.warnings.push_back ("the landmarks look mirrored (left and right swapped); using the exchanged labels");
-      report.mirrored_landmarks_corrected = true;
-      data = swapLabels (data, templateLeftRightSwaps ());
-    }
-  }
+  fitting_detail::CheckedLandmarks checked = fitting_detail::checkLandmarks (
+    face, target, given, options_, std::max (3, options_.min_landmarks),
+    [&] (const LandmarkSet& names) { return modelLandmarks (names, model.meanShape ()); });
+  report.warnings = std::move (checked.warnings);
+  report.mirrored_landmarks_corrected = checked.mirrored;
+  const LandmarkSet data = std::move (checked.data);
   std::vector<LandmarkTerm> landmarks;
   for (const Landmark& landmark : data)
     landmarks.push_back ({landmark.name, face.findLandmark (landmark.name)->weights, landmark.position});
@@ -223,7 +202,7 @@ GlobalMultilinearFitter::fit (const FittingTarget& target, const LandmarkSet& gi
   double similarity_rms = 0.0;
   Eigen::Matrix3Xd shape = model.evaluate (identity, expression);
   const auto solveSimilarity = [&] {
-    const SimilarityFit fit = SimilarityEstimation::estimate (modelLandmarks (shape), data);
+    const SimilarityFit fit = SimilarityEstimation::estimate (modelLandmarks (data, shape), data);
     similarity = fit.transform;
     similarity_rms = fit.rms_error;
   };
@@ -235,43 +214,40 @@ GlobalMultilinearFitter::fit (const FittingTarget& target, const LandmarkSet& gi
   };
 
   const int unmasked = static_cast<int> (face.numUnmasked ());
-  const double landmark_weight = options_.landmark_weight * unmasked / static_cast<double> (landmarks.size ());
+  const auto landmarkWeight = [&] (FittingStage stage) {
+    const double rho = stage == FittingStage::Surface ? options_.surface_landmark_weight : options_.landmark_weight;
+    return rho * unmasked / static_cast<double> (landmarks.size ());
+  };
   const unsigned threads = detail::workerCount (options_.threads);
   Eigen::VectorXd reference_identity = identity, reference_expression = expression;
 
   const auto solve = [&] (FittingStage stage, int pass, const std::vector<SurfaceTerm>& surface) {
     const auto t = Clock::now ();
     ceres::Problem problem;
-    problem.AddResidualBlock (new GlobalFitCost (model, similarity, surface, 1.0, landmarks, landmark_weight, threads),
+    problem.AddResidualBlock (new GlobalFitCost (model, similarity, surface, 1.0, landmarks, landmarkWeight (stage), threads),
                               nullptr, identity.data (), expression.data ());
     const double lambda =
-      stage == FittingStage::Initialisation ? options_.landmark_box_half_width : options_.surface_box_half_width;
+      stage == FittingStage::Initialisation ? options_.landmark_box_half_width : options_.surfaceBoxHalfWidth (0);
+    fitting_detail::BoxPrior box;
+    int free_parameters = 0;
     const auto bound = [&] (Eigen::VectorXd& weights, const Eigen::VectorXd& reference,
                             const GlobalMultilinearModel::WeightStatistics& stats) {
       if (!(stats.stddev.maxCoeff () > 0.0)) {
         problem.SetParameterBlockConstant (weights.data ());
         return;
       }
-      for (Eigen::Index j = 0; j < weights.size (); ++j) {
-        const fitting_detail::WeightBounds bounds =
-          fitting_detail::boxBounds (stats.mean[j], stats.stddev[j], lambda, reference[j], weights[j]);
-        problem.SetParameterLowerBound (weights.data (), static_cast<int> (j), bounds.lower);
-        problem.SetParameterUpperBound (weights.data (), static_cast<int> (j), bounds.upper);
-      }
+      free_parameters += box.bound (problem, weights.data (), static_cast<int> (weights.size ()), stats.mean.data (),
+                                    stats.stddev.data (), reference.data (), lambda,
+                                    std::vector<bool> (static_cast<std::size_t> (weights.size ()), true));
     };
     bound (identity, reference_identity, identity_stats);
     bound (expression, reference_expression, expression_stats);
-    ceres::Solver::Options solver_options;
-    solver_options.minimizer_type = ceres::TRUST_REGION;
-    solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-    solver_options.linear_solver_type = ceres::DENSE_QR;  // m2 + m3 parameters: a small dense problem
-    solver_options.max_num_iterations = options_.max_solver_iterations;
-    solver_options.num_threads = static_cast<int> (threads);
-    solver_options.logging_type = ceres::SILENT;
-    ceres::Solver::Summary summary;
-    ceres::Solve (solver_options, &problem, &summary);
-    if (summary.termination_type == ceres::FAILURE)
-      throw MlwException ("global fitting: the solver failed: " + summary.message);
+    // m2 + m3 parameters: a small dense problem.
+    const fitting_detail::SolveOutcome outcome =
+      free_parameters > 0 ? fitting_detail::solveBounded (problem, free_parameters, options_, threads,
+                                                          fitting_detail::LinearSolverChoice::Dense)
+                          : fitting_detail::SolveOutcome ();
+    box.restore ();
     shape = model.evaluate (identity, expression);
     FitPassReport pass_report;
     pass_report.stage = stage;
@@ -279,24 +255,18 @@ GlobalMultilinearFitter::fit (const FittingTarget& target, const LandmarkSet& gi
     pass_report.free_coefficients = 1;
     pass_report.surface_terms = static_cast<int> (surface.size ());
     pass_report.landmark_terms = static_cast<int> (landmarks.size ());
-    pass_report.initial_cost = summary.initial_cost;
-    pass_report.final_cost = summary.final_cost;
-    pass_report.iterations = static_cast<int> (summary.iterations.size ()) - 1;
-    pass_report.converged = summary.termination_type == ceres::CONVERGENCE;
+    pass_report.initial_cost = outcome.initial_cost;
+    pass_report.final_cost = outcome.final_cost;
+    pass_report.iterations = outcome.iterations;
+    pass_report.unsuccessful_steps = outcome.unsuccessful_steps;
+    pass_report.converged = outcome.converged;
+    pass_report.last_relative_decrease = outcome.last_relative_decrease;
+    pass_report.similarity_scale = similarity.scale;
     pass_report.landmark_rms = landmarkRms ();
     pass_report.seconds = secondsSince (t);
     report.solve_seconds += pass_report.seconds;
     report.passes.push_back (pass_report);
   };
-
-  // Initialisation: the similarity and the landmark term alone, alternately.
-  const std::vector<SurfaceTerm> no_surface;
-  for (int pass = 0; pass < options_.landmark_passes; ++pass) {
-    solveSimilarity ();
-    solve (FittingStage::Initialisation, pass, no_surface);
-  }
-  solveSimilarity ();
-  report.similarity_landmark_rms = similarity_rms;
 
   // Surface passes: nearest neighbours of the fitted vertices, then all weights at once.
   std::vector<int> correspondence;
@@ -309,10 +279,44 @@ GlobalMultilinearFitter::fit (const FittingTarget& target, const LandmarkSet& gi
     distances = std::move (found.distances);
     report.correspondence_seconds += secondsSince (t);
   };
-  reference_identity = identity;
-  reference_expression = expression;
-  for (int pass = 0; pass < surface_passes_; ++pass) {
+  const auto refinePose = [&] {
+    Eigen::Matrix3Xd model_landmarks (3, static_cast<Eigen::Index> (landmarks.size ()));
+    Eigen::Matrix3Xd data_landmarks (3, model_landmarks.cols ());
+    for (std::size_t i = 0; i < landmarks.size (); ++i) {
+      model_landmarks.col (static_cast<Eigen::Index> (i)) = face.landmarkPosition (landmarks[i].name, shape);
+      data_landmarks.col (static_cast<Eigen::Index> (i)) = landmarks[i].target;
+    }
+    const SimilarityRefinementResult refined = fitting_detail::refineSurfaceSimilarity (
+      similarity, shape, correspondence, target, model_landmarks, data_landmarks, unmasked, options_);
+    if (!refined.refined)
+      return false;
+    similarity = refined.transform;
+    ++report.similarity_refinements;
+    return true;
+  };
+  // The schedule of a model of one level: initialisation (the similarity and the landmark term alone,
+  // alternately), then surface passes (nearest neighbours, the pose, all weights at once).
+  const std::vector<SurfaceTerm> no_surface;
+  bool surface_started = false;
+  const auto finishInitialisation = [&] {
+    solveSimilarity ();
+    report.similarity_landmark_rms = similarity_rms;
+    reference_identity = identity;
+    reference_expression = expression;
+  };
+  for (const fitting_detail::ScheduledPass& step : fitting_detail::buildSchedule (options_, 1, true, surface_passes_)) {
+    if (step.stage == FittingStage::Initialisation) {
+      solveSimilarity ();
+      solve (FittingStage::Initialisation, step.pass, no_surface);
+      continue;
+    }
+    if (!surface_started) {
+      surface_started = true;
+      finishInitialisation ();
+    }
     updateCorrespondences ();
+    if (step.refine_pose && refinePose ())
+      updateCorrespondences ();
     std::vector<SurfaceTerm> surface;
     for (std::size_t g = 0; g < correspondence.size (); ++g) {
       const int p = correspondence[g];
@@ -325,24 +329,16 @@ GlobalMultilinearFitter::fit (const FittingTarget& target, const LandmarkSet& gi
       term.normal = term.has_normal ? Eigen::Vector3d (target.normals ().col (p).normalized ()) : Eigen::Vector3d::Zero ();
       surface.push_back (term);
     }
-    solve (FittingStage::Surface, pass, surface);
+    solve (FittingStage::Surface, step.pass, surface);
   }
+  if (!surface_started)
+    finishInitialisation ();
   updateCorrespondences ();
   report.landmarks_used = static_cast<int> (landmarks.size ());
   report.total_seconds = secondsSince (start_time);
 
-  FitResult result;
-  result.model_shape = shape;
-  result.similarity = similarity;
-  result.fitted_vertices = similarity.apply (shape);
-  result.identity_weights = identity;
-  result.expression_weights = expression;
-  result.vertex_distances = distances;
-  result.vertex_has_correspondence.resize (correspondence.size ());
-  for (std::size_t g = 0; g < correspondence.size (); ++g)
-    result.vertex_has_correspondence[g] = correspondence[g] >= 0 ? 1 : 0;
-  result.report = std::move (report);
-  return result;
+  return fitting_detail::assembleFitResult (shape, similarity, identity, expression, distances, correspondence,
+                                            std::move (report));
 }
 
 } // namespace mlwave

@@ -1,5 +1,8 @@
 #include "../parallel_for.h"
 #include "../stopwatch.h"
+#include "bounded_solve.h"
+#include "fit_landmarks.h"
+#include "fit_schedule.h"
 #include "fitting_support.h"
 #include "bi_laplacian_smoothing_residual.h"
 #include "landmark_residual.h"
@@ -38,7 +41,22 @@ struct BuiltTerm
 {
   std::unique_ptr<ceres::CostFunction> cost;
   std::vector<double*> blocks;
+  ceres::LossFunction* loss = nullptr;  ///< owned by the run (shared by every surface term of a problem)
 };
+
+/** The Ceres loss of the surface term for residuals scaled by sqrt (term_weight): rho (w r^2) = w rho_k (r^2)
+  * needs the kernel's scale multiplied by sqrt (w). */
+std::unique_ptr<ceres::LossFunction>
+makeSurfaceLoss (SurfaceLoss loss, double scale_mm, double term_weight)
+{
+  const double scale = scale_mm * std::sqrt (term_weight);
+  switch (loss) {
+    case SurfaceLoss::None: return nullptr;
+    case SurfaceLoss::Huber: return std::make_unique<ceres::HuberLoss> (scale);
+    case SurfaceLoss::Cauchy: return std::make_unique<ceres::CauchyLoss> (scale);
+  }
+  return nullptr;
+}
 
 /** The dense sum sum_k weights[k] * values.col (coefficients[k]) of a term's contributions. */
 Eigen::Vector3d
@@ -185,53 +203,57 @@ public:
     for (std::size_t g = 0; g < vertex_level_.size (); ++g)
       vertex_level_[g] = hierarchy.coefficientLevel (model_.gridToHierarchy ()[g]);
     prepareLandmarks (landmarks);
+    surface_loss_ = makeSurfaceLoss (options_.surface_loss, options_.surface_loss_scale, 1.0);
   }
 
   FitResult
   execute ()
   {
     const auto start = Clock::now ();
-    const int levels = model_.getHierarchy ().numLevels ();
-    if (start_.run_initialisation) {
-      reference_weights_ = weights_;
-      const int last = std::min (options_.landmark_last_level, levels - 1);
-      for (int level = 0; level <= last; ++level)
-        for (int pass = 0; pass < options_.landmark_passes; ++pass) {
-          solveSimilarity ();
-          runPass (FittingStage::Initialisation, level, pass);
-        }
-      solveSimilarity ();
-      report_.similarity_landmark_rms = similarity_rms_;
-    }
+    const std::vector<fitting_detail::ScheduledPass> schedule =
+      fitting_detail::buildSchedule (options_, model_.getHierarchy ().numLevels (), start_.run_initialisation);
     reference_weights_ = weights_;
-    for (int level = 0; level < levels && level < static_cast<int> (options_.surface_passes.size ()); ++level)
-      for (int pass = 0; pass < options_.surface_passes[static_cast<std::size_t> (level)]; ++pass) {
+    bool surface_started = false;
+    for (const fitting_detail::ScheduledPass& step : schedule) {
+      if (step.stage == FittingStage::Initialisation)
+        solveSimilarity ();
+      else {
+        if (!surface_started) {
+          // The box of the surface stage widens to hold what initialisation reached.
+          surface_started = true;
+          finishInitialisation ();
+          reference_weights_ = weights_;
+        }
         const auto t = Clock::now ();
         updateCorrespondences ();
+        if (step.refine_pose && refinePose ())
+          updateCorrespondences ();
         report_.correspondence_seconds += secondsSince (t);
-        runPass (FittingStage::Surface, level, pass);
       }
+      runPass (step.stage, step.level, step.pass);
+    }
+    if (!surface_started)
+      finishInitialisation ();
     const auto t = Clock::now ();
     updateCorrespondences ();
     report_.correspondence_seconds += secondsSince (t);
     report_.landmarks_used = static_cast<int> (landmarks_.size ());
     report_.total_seconds = secondsSince (start);
-
-    FitResult result;
-    result.model_shape = shape ();
-    result.similarity = similarity_;
-    result.fitted_vertices = similarity_.apply (result.model_shape);
-    result.identity_weights = weights_.topRows (m2_);
-    result.expression_weights = weights_.bottomRows (m3_);
-    result.vertex_distances = distances_;
-    result.vertex_has_correspondence.resize (correspondence_.size ());
-    for (std::size_t g = 0; g < correspondence_.size (); ++g)
-      result.vertex_has_correspondence[g] = correspondence_[g] >= 0 ? 1 : 0;
-    result.report = std::move (report_);
-    return result;
+    return fitting_detail::assembleFitResult (shape (), similarity_, weights_.topRows (m2_), weights_.bottomRows (m3_),
+                                              distances_, correspondence_, std::move (report_));
   }
 
 private:
+  /** The similarity from the landmarks on the initialised shape (once, when there was an initialisation). */
+  void
+  finishInitialisation ()
+  {
+    if (!start_.run_initialisation)
+      return;
+    solveSimilarity ();
+    report_.similarity_landmark_rms = similarity_rms_;
+  }
+
   /** A landmark term: the template landmark's coefficient combination and the data position. */
   struct LandmarkTerm
   {
@@ -257,43 +279,14 @@ private:
   void
   prepareLandmarks (const LandmarkSet& given)
   {
-    LandmarkSet data;
-    for (const Landmark& landmark : given)
-      if (face_.findLandmark (landmark.name))
-        data.add (landmark.name, landmark.position);
     const bool need_landmarks = start_.run_initialisation || !start_.similarity;
-    if (need_landmarks && static_cast<int> (data.size ()) < options_.min_landmarks)
-      throw InvalidInputError ("fitting needs at least " + std::to_string (options_.min_landmarks) +
-                               " landmarks the template knows; " + std::to_string (data.size ()) + " of the " +
-                               std::to_string (given.size ()) + " given are template landmarks");
-    if (options_.max_landmark_surface_distance > 0.0) {
-      std::ostringstream far;
-      int count = 0;
-      for (const Landmark& landmark : data) {
-        const double distance = std::sqrt (target_.nearest (landmark.position).squared_distance);
-        if (distance > options_.max_landmark_surface_distance) {
-          far << (count++ ? ", " : "") << landmark.name << " (" << std::round (distance * 10.0) / 10.0 << " mm)";
-        }
-      }
-      if (count > 0)
-        throw InvalidInputError (std::to_string (count) + " landmark(s) lie farther than " +
-                                 std::to_string (options_.max_landmark_surface_distance).substr (0, 5) +
-                                 " mm from every scan point: " + far.str () +
-                                 " (wrong landmark file, or landmarks and scan in different units or frames?)");
-    }
-    if (options_.correct_mirrored_landmarks && data.size () >= 4) {
-      const MirroredLabellingResult mirror =
-        detectMirroredLabelling (fitter_.modelLandmarks (shape (), data), data, templateLeftRightSwaps ());
-      if (mirror.determined && mirror.mirrored) {
-        std::ostringstream warning;
-        warning << "the landmarks look mirrored (left and right swapped): the similarity fits with an RMS of "
-                << mirror.as_given.rms_error << " mm as labelled and " << mirror.swapped.rms_error
-                << " mm with left and right exchanged; using the exchanged labels";
-        report_.warnings.push_back (warning.str ());
-        report_.mirrored_landmarks_corrected = true;
-        data = swapLabels (data, templateLeftRightSwaps ());
-      }
-    }
+    fitting_detail::CheckedLandmarks checked = fitting_detail::checkLandmarks (
+      face_, target_, given, options_, need_landmarks ? options_.min_landmarks : 0,
+      [&] (const LandmarkSet& data) { return fitter_.modelLandmarks (shape (), data); });
+    for (std::string& warning : checked.warnings)
+      report_.warnings.push_back (std::move (warning));
+    report_.mirrored_landmarks_corrected = checked.mirrored;
+    const LandmarkSet& data = checked.data;
     for (const Landmark& landmark : data) {
       const GridLandmark* grid = face_.findLandmark (landmark.name);
       landmarks_.push_back ({landmark.name, fitter_.map_.contributions (grid->weights), landmark.position});
@@ -330,6 +323,26 @@ private:
     for (const LandmarkTerm& term : landmarks_)
       sum += (similarity_.apply (combination (term.contributions, values_)) - term.target).squaredNorm ();
     return std::sqrt (sum / static_cast<double> (landmarks_.size ()));
+  }
+
+  /** The pose step: the similarity refined from the current correspondences and the landmarks (true when it
+    * moved). */
+  bool
+  refinePose ()
+  {
+    Eigen::Matrix3Xd model_landmarks (3, static_cast<Eigen::Index> (landmarks_.size ()));
+    Eigen::Matrix3Xd data_landmarks (3, model_landmarks.cols ());
+    for (std::size_t i = 0; i < landmarks_.size (); ++i) {
+      model_landmarks.col (static_cast<Eigen::Index> (i)) = combination (landmarks_[i].contributions, values_);
+      data_landmarks.col (static_cast<Eigen::Index> (i)) = landmarks_[i].target;
+    }
+    const SimilarityRefinementResult refined = fitting_detail::refineSurfaceSimilarity (
+      similarity_, shape (), correspondence_, target_, model_landmarks, data_landmarks, unmasked_, options_);
+    if (!refined.refined)
+      return false;
+    similarity_ = refined.transform;
+    ++report_.similarity_refinements;
+    return true;
   }
 
   /** Nearest neighbours of every unmasked fitted vertex; beyond tau (or failing the normal test): none. */
@@ -374,11 +387,12 @@ private:
   }
 
   BuiltTerm
-  finish (std::unique_ptr<fitting_detail::ProjectedSynthesisCost> cost)
+  finish (std::unique_ptr<fitting_detail::ProjectedSynthesisCost> cost, ceres::LossFunction* loss = nullptr)
   {
     BuiltTerm built;
     built.blocks = cost->point ().parameterBlocks (weights_);
     built.cost = std::move (cost);
+    built.loss = loss;
     return built;
   }
 
@@ -396,8 +410,10 @@ private:
     const Eigen::Vector3d target = target_.points ().col (p) - similarity_.linear () * fixed;
     if (target_.hasNormal (p))
       return finish (std::make_unique<PointToPlaneResidual> (std::move (point), similarity_, target,
-                                                             target_.normals ().col (p), term_scale_));
-    return finish (std::make_unique<PointToPointResidual> (std::move (point), similarity_, target, term_scale_));
+                                                             target_.normals ().col (p), term_scale_),
+                     surface_loss_.get ());
+    return finish (std::make_unique<PointToPointResidual> (std::move (point), similarity_, target, term_scale_),
+                   surface_loss_.get ());
   }
 
   std::optional<BuiltTerm>
@@ -429,7 +445,8 @@ private:
     std::vector<CoefficientContribution> free = split (landmark.contributions, range, fixed);
     if (free.empty ())
       return std::nullopt;
-    const double weight = options_.landmark_weight * unmasked_ / static_cast<double> (landmarks_.size ());
+    const double rho = stage_ == FittingStage::Surface ? options_.surface_landmark_weight : options_.landmark_weight;
+    const double weight = rho * unmasked_ / static_cast<double> (landmarks_.size ());
     return finish (std::make_unique<LandmarkResidual> (SynthesisedPoint (model_, free, kLayout), similarity_,
                                                        landmark.target - similarity_.linear () * fixed, weight));
   }
@@ -446,91 +463,37 @@ private:
     return stage == FittingStage::Surface && options_.temporal_weight > 0.0 && start_.previous_shape.size () > 0;
   }
 
-  /** Outcome of one Ceres solve. */
-  struct SolveOutcome
-  {
-    double initial_cost = 0.0;
-    double final_cost = 0.0;
-    int iterations = 0;
-    int unsuccessful_steps = 0;
-    bool converged = true;
-  };
+  using SolveOutcome = fitting_detail::SolveOutcome;
 
-  /** Adds \a terms to a problem over the coefficients of \a range, bounds them, solves. */
+  /** Adds \a terms to a problem over the coefficients of \a range, bounds them by the box prior, solves. */
   SolveOutcome
   solve (std::vector<BuiltTerm>& terms, const FreeRange& range, FittingStage stage, unsigned threads)
   {
-    SolveOutcome outcome;
     if (terms.empty ())
-      return outcome;
+      return SolveOutcome ();
     ceres::Problem::Options problem_options;
     problem_options.enable_fast_removal = false;
+    problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     ceres::Problem problem (problem_options);
     for (BuiltTerm& term : terms)
-      problem.AddResidualBlock (term.cost.release (), nullptr, term.blocks);
+      problem.AddResidualBlock (term.cost.release (), term.loss, term.blocks);
     const double lambda =
-      stage == FittingStage::Initialisation ? options_.landmark_box_half_width : options_.surface_box_half_width;
+      stage == FittingStage::Initialisation ? options_.landmark_box_half_width : options_.surfaceBoxHalfWidth (level_);
+    std::vector<bool> fit (static_cast<std::size_t> (m2_ + m3_));
+    for (int j = 0; j < m2_ + m3_; ++j)
+      fit[static_cast<std::size_t> (j)] = j < m2_ ? start_.fit_identity : start_.fit_expression;
+    fitting_detail::BoxPrior box;
     int free_parameters = 0;
-    std::vector<std::pair<double*, int>> held;  // components kept at their value (restored after the solve)
-    std::vector<double> held_values;
     for (int c = range.begin; c < range.end; ++c) {
       double* block = weights_.col (c).data ();
-      if (!problem.HasParameterBlock (block))
-        continue;
-      int free_components = 0;
-      for (int j = 0; j < m2_ + m3_; ++j) {
-        const bool fit = j < m2_ ? start_.fit_identity : start_.fit_expression;
-        const fitting_detail::WeightBounds bounds = fitting_detail::boxBounds (
-          box_mean_ (j, c), box_stddev_ (j, c), lambda, reference_weights_ (j, c), weights_ (j, c), fit);
-        if (bounds.held) {
-          // Held: not fitted (tracking's identity) or never moved by the training; restored after the solve.
-          held.emplace_back (block, j);
-          held_values.push_back (weights_ (j, c));
-        }
-        else
-          ++free_components;
-        problem.SetParameterLowerBound (block, j, bounds.lower);
-        problem.SetParameterUpperBound (block, j, bounds.upper);
-      }
-      if (free_components == 0)
-        problem.SetParameterBlockConstant (block);
-      free_parameters += free_components;
+      if (problem.HasParameterBlock (block))
+        free_parameters += box.bound (problem, block, m2_ + m3_, box_mean_.col (c).data (), box_stddev_.col (c).data (),
+                                      reference_weights_.col (c).data (), lambda, fit);
     }
-    const auto restore_held = [&] {
-      for (std::size_t i = 0; i < held.size (); ++i)
-        held[i].first[held[i].second] = held_values[i];
-    };
     if (free_parameters == 0)
-      return outcome;
-    ceres::Solver::Options solver_options;
-    solver_options.minimizer_type = ceres::TRUST_REGION;
-    solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-    // A single coefficient (the paper scheme) is a tiny dense problem. A level couples thousands of blocks
-    // only through shared vertices: conjugate gradients on the normal equations with a block-Jacobi
-    // preconditioner never forms or factors J^T J (a sparse Cholesky took 10x longer on level 5).
-    if (free_parameters <= 12)
-      solver_options.linear_solver_type = ceres::DENSE_QR;
-    else {
-      solver_options.linear_solver_type = ceres::CGNR;
-      solver_options.preconditioner_type = ceres::JACOBI;
-      solver_options.max_linear_solver_iterations = options_.max_linear_solver_iterations;
-    }
-    solver_options.max_num_iterations = options_.max_solver_iterations;
-    solver_options.function_tolerance = options_.solver_function_tolerance;
-    solver_options.initial_trust_region_radius = options_.initial_trust_region_radius;
-    solver_options.num_threads = static_cast<int> (threads);
-    solver_options.logging_type = ceres::SILENT;
-    solver_options.minimizer_progress_to_stdout = false;
-    ceres::Solver::Summary summary;
-    ceres::Solve (solver_options, &problem, &summary);
-    restore_held ();
-    if (summary.termination_type == ceres::FAILURE)
-      throw MlwException ("fitting: the solver failed: " + summary.message);
-    outcome.initial_cost = summary.initial_cost;
-    outcome.final_cost = summary.final_cost;
-    outcome.iterations = static_cast<int> (summary.iterations.size ()) - 1;
-    outcome.unsuccessful_steps = summary.num_unsuccessful_steps;
-    outcome.converged = summary.termination_type == ceres::CONVERGENCE;
+      return SolveOutcome ();
+    const SolveOutcome outcome = fitting_detail::solveBounded (problem, free_parameters, options_, threads);
+    box.restore ();
     return outcome;
   }
 
@@ -539,6 +502,7 @@ private:
   {
     const auto start = Clock::now ();
     level_ = level;
+    stage_ = stage;
     const std::vector<int>& counts = model_.getHierarchy ().vertexCounts ();
     const FreeRange range {level == 0 ? 0 : counts[static_cast<std::size_t> (level - 1)],
                            counts[static_cast<std::size_t> (level)]};
@@ -558,7 +522,9 @@ private:
     pass_report.iterations = outcome.iterations;
     pass_report.unsuccessful_steps = outcome.unsuccessful_steps;
     pass_report.converged = outcome.converged;
+    pass_report.last_relative_decrease = outcome.last_relative_decrease;
     pass_report.landmark_rms = landmarkRms ();
+    pass_report.similarity_scale = similarity_.scale;
     pass_report.seconds = secondsSince (start);
     report_.solve_seconds += pass_report.seconds;
     report_.passes.push_back (pass_report);
@@ -582,6 +548,7 @@ private:
       sampled_unmasked += (sampled (g) && !face_.isMasked (g)) ? 1 : 0;
     const double scale = sampled_unmasked > 0 ? static_cast<double> (unmasked_) / sampled_unmasked : 1.0;
     term_scale_ = scale;
+    surface_loss_ = makeSurfaceLoss (options_.surface_loss, options_.surface_loss_scale, scale);
     constexpr int kBlock = 1024;
     const int blocks = (vertices + kBlock - 1) / kBlock;
     std::vector<std::vector<BuiltTerm>> built (static_cast<std::size_t> (blocks));
@@ -611,6 +578,7 @@ private:
         terms.push_back (std::move (*term));
     const SolveOutcome outcome = solve (terms, range, stage, detail::workerCount (options_.threads));
     term_scale_ = 1.0;
+    surface_loss_ = makeSurfaceLoss (options_.surface_loss, options_.surface_loss_scale, 1.0);
     for (int c = range.begin; c < range.end; ++c)
       updateValue (c);
     return outcome;
@@ -654,6 +622,7 @@ private:
       total.iterations += outcome.iterations;
       total.unsuccessful_steps += outcome.unsuccessful_steps;
       total.converged = total.converged && outcome.converged;
+      total.last_relative_decrease = std::max (total.last_relative_decrease, outcome.last_relative_decrease);
     }
     return total;
   }
@@ -690,6 +659,8 @@ private:
   double similarity_rms_ = 0.0;
   int unmasked_ = 0;
   int level_ = 0;            ///< level of the pass being solved
+  FittingStage stage_ = FittingStage::Initialisation;  ///< stage of the pass being solved
+  std::unique_ptr<ceres::LossFunction> surface_loss_;  ///< the surface terms' loss in the problem being built
   double term_scale_ = 1.0;  ///< weight factor of sampled vertex terms in the problem being built
   std::vector<LandmarkTerm> landmarks_;
   std::vector<int> correspondence_;  ///< per grid vertex: target point, or -1
@@ -704,6 +675,15 @@ MultilinearWaveletFitter::fit (const FittingTarget& target, const LandmarkSet& l
 {
   Run run (*this, target, landmarks, start);
   return run.execute ();
+}
+
+bool
+FitReport::settled (double relative_change) const
+{
+  if (passes.empty ())
+    return false;
+  const FitPassReport& last = passes.back ();
+  return last.converged || !(last.last_relative_decrease > relative_change);
 }
 
 bool

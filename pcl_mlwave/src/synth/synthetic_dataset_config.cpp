@@ -288,6 +288,16 @@ parseSyntheticConfig (std::string_view text, const std::string& source, const st
     handlers["mild_intensity"] = [&] (const YAML::Node& n, const std::string& k) {
       std::tie (scans.mild_intensity_min, scans.mild_intensity_max) = reader.range (n, k, 1.5);
     };
+    handlers["occluded_expressions"] = [&] (const YAML::Node& n, const std::string& k) {
+      scans.occluded_expressions = reader.names (n, k);
+    };
+    handlers["landmark_noise"] = [&] (const YAML::Node& n, const std::string& k) { scans.landmark_noise = reader.number (n, k, 0, 20); };
+    handlers["wide_identity_fraction"] = [&] (const YAML::Node& n, const std::string& k) {
+      scans.wide_identity_fraction = reader.number (n, k, 0, 1);
+    };
+    handlers["wide_identity_factor"] = [&] (const YAML::Node& n, const std::string& k) {
+      scans.wide_identity_factor = reader.number (n, k, 0.1, 10);
+    };
   }
   else {
     SequenceOptions& sequences = config.sequences;

@@ -13,6 +13,7 @@
 #include <pcl/mlwave/synth/synthetic_dataset_config.h>
 #include <pcl/mlwave/synth/synthetic_datasets.h>
 #include <pcl/mlwave/synth/training_database.h>
+#include <pcl/mlwave/synth/unseen_expressions.h>
 
 #include <Eigen/Geometry>
 
@@ -37,6 +38,8 @@ constexpr std::uint64_t kFacialHairStreams = 0x5EED'0001'0000'0000ULL;
 constexpr std::uint64_t kNoisyScanStreams = 0x5EED'0002'0000'0000ULL;
 constexpr std::uint64_t kOccludedScanStreams = 0x5EED'0003'0000'0000ULL;
 constexpr std::uint64_t kSequenceStreams = 0x5EED'0004'0000'0000ULL;
+constexpr std::uint64_t kWideIdentityStreams = 0x5EED'0005'0000'0000ULL;
+constexpr std::uint64_t kLandmarkNoiseStreams = 0x5EED'0006'0000'0000ULL;
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -223,7 +226,8 @@ SyntheticFaceSource::load (const Paths& paths, ExpressionCoupling coupling, int 
     throw FileError (paths.ict_dir, "ICT-FaceKit not found (no FaceXModel/generic_neutral_mesh.obj or .obj.gz)");
   IctFaceKit::Options options;
   options.identity_modes = identity_modes;
-  options.expressions = source.recipes.shapesUsed ();
+  // Every shape of the kit: the unseen evaluation expressions draw from all of them.
+  options.expressions.clear ();
   source.kit = std::make_shared<const IctFaceKit> (IctFaceKit::load (paths.ict_dir, options));
   for (int vertex : source.bnd_layout.vertices ())
     if (vertex >= source.kit->getNeutral ().numVertices ())
@@ -350,6 +354,7 @@ struct ScanRecord
   std::string code;
   double fraction = 0.0;
   std::string occlusion = "none";
+  std::string nearest_label;
   bool facial_hair = false;
   double scale = 1.0;
   Eigen::Affine3d pose = Eigen::Affine3d::Identity ();
@@ -381,11 +386,32 @@ generateScans (const SyntheticFaceSource& source, const ScanSetOptions& options)
   if (!(options.intensity_min >= 0.0 && options.intensity_min <= options.intensity_max) ||
       !(options.mild_intensity_min >= 0.0 && options.mild_intensity_min <= options.mild_intensity_max))
     throw InvalidInputError ("scans: intensity ranges must satisfy 0 <= min <= max");
-  for (const std::string& code : options.expressions)
-    if (code != "NE") {  // unknown codes fail before any work
+  if (!(options.landmark_noise >= 0.0) || !(options.wide_identity_fraction >= 0.0 && options.wide_identity_fraction <= 1.0) ||
+      !(options.wide_identity_factor > 0.0))
+    throw InvalidInputError ("scans: landmark_noise must be >= 0, wide_identity_fraction in [0, 1], wide_identity_factor > 0");
+  const UnseenExpressions unseen (source.recipes, source.kit->expressionNames ());
+  std::vector<std::string> checked = options.expressions;
+  checked.insert (checked.end (), options.occluded_expressions.begin (), options.occluded_expressions.end ());
+  for (const std::string& code : checked)
+    if (code != "NE" && !UnseenExpressions::isKind (code)) {  // unknown codes fail before any work
       source.recipes.expression (code);
       bosphorusExpression (code);
     }
+  // The generic displacement of every training label, to name the nearest one per scan.
+  const std::vector<std::string> labels = source.recipes.bu3dfeLabels ();
+  std::vector<Eigen::Matrix3Xd> label_deltas;
+  for (const std::string& label : labels) {
+    const auto [code, fraction] = source.recipes.parseLabel (label);
+    label_deltas.push_back (source.generator->expressionDelta (source.recipes.blendWeights (code, fraction)));
+  }
+  const auto nearestLabel = [&] (const BlendWeights& weights) {
+    const Eigen::Matrix3Xd delta = source.generator->expressionDelta (weights);
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < labels.size (); ++i)
+      if ((delta - label_deltas[i]).squaredNorm () < (delta - label_deltas[best]).squaredNorm ())
+        best = i;
+    return labels[best];
+  };
   std::vector<std::string> mild_codes;
   for (const ExpressionRecipes::Expression& expression : source.recipes.expressions ())
     mild_codes.push_back (expression.code);
@@ -412,34 +438,63 @@ generateScans (const SyntheticFaceSource& source, const ScanSetOptions& options)
     SeededRandom random = SeededRandom::stream (scan_seed, static_cast<std::uint64_t> (indices[s]) * 1024 + k);
     ScanRecord& record = records[item];
     std::optional<Occlusion> occlusion;
-    if (noisy) {
-      record.code = options.expressions[k];
-      if (record.code != "NE")
+    BlendWeights blend;
+    const auto drawExpression = [&] (const std::string& code) {
+      record.code = code;
+      if (UnseenExpressions::isKind (code)) {
+        record.fraction = 1.0;
+        blend = unseen.draw (code, random);
+        return;
+      }
+      if (code != "NE")
         record.fraction = random.uniform (options.intensity_min, options.intensity_max);
-    }
+      blend = source.recipes.blendWeights (record.code, record.fraction);
+    };
+    if (noisy)
+      drawExpression (options.expressions[k]);
     else {
       occlusion = options.occlusions[k];
       record.occlusion = toString (*occlusion);
       record.code = "NE";
-      if (random.uniform () < options.mild_expression_probability) {
+      if (!options.occluded_expressions.empty ())
+        drawExpression (options.occluded_expressions[k % options.occluded_expressions.size ()]);
+      else if (random.uniform () < options.mild_expression_probability) {
         record.code = mild_codes[static_cast<std::size_t> (random.uniform () * mild_codes.size ()) % mild_codes.size ()];
         record.fraction = random.uniform (options.mild_intensity_min, options.mild_intensity_max);
+        blend = source.recipes.blendWeights (record.code, record.fraction);
       }
     }
+    record.nearest_label = nearestLabel (blend);
     record.facial_hair = facial_hair[s];
-    record.stem = names[s] + "/" + bosphorusScanName (static_cast<int> (s), record.code, occlusion ? &*occlusion : nullptr);
+    const std::string name = UnseenExpressions::isKind (record.code) && !occlusion
+                               ? names[s] + "_CAU_" + record.code + "_" + std::to_string (k)
+                               : bosphorusScanName (static_cast<int> (s), record.code, occlusion ? &*occlusion : nullptr);
+    record.stem = names[s] + "/" + name;
 
-    const Eigen::VectorXd coefficients = syntheticIdentityCoefficients (options.seed, indices[s], modes);
-    const Mesh face =
-      faceMesh (source, source.generator->face (coefficients, source.recipes.blendWeights (record.code, record.fraction)));
+    Eigen::VectorXd coefficients = syntheticIdentityCoefficients (options.seed, indices[s], modes);
+    SeededRandom wide = SeededRandom::stream (purposeSeed (options.seed, kWideIdentityStreams), static_cast<std::uint64_t> (indices[s]));
+    if (wide.uniform () < options.wide_identity_fraction)
+      coefficients *= options.wide_identity_factor;
+    const Mesh face = faceMesh (source, source.generator->face (coefficients, blend));
     ScanSettings settings = options.scan;
     settings.facial_hair = record.facial_hair;
     SimulatedScan scan = simulateScan (face, source.bosphorusLandmarks (face.vertices), occlusion, settings, random);
     roundCoordinates (scan.ground_truth.vertices, options.decimals);
     LandmarkSet visible;
-    for (const Landmark& landmark : scan.landmarks)
-      visible.add (landmark.name, scan.ground_truth.vertices.col (landmark.vertex_index));
-    scan.bnt.image_file = bosphorusScanName (static_cast<int> (s), record.code, occlusion ? &*occlusion : nullptr) + ".png";
+    SeededRandom annotator =
+      SeededRandom::stream (purposeSeed (options.seed, kLandmarkNoiseStreams), static_cast<std::uint64_t> (indices[s]) * 1024 + k);
+    for (const Landmark& landmark : scan.landmarks) {
+      Eigen::Vector3d position = scan.ground_truth.vertices.col (landmark.vertex_index);
+      if (options.landmark_noise > 0.0) {
+        for (int axis = 0; axis < 3; ++axis)
+          position[axis] += annotator.normal (0.0, options.landmark_noise);
+        Eigen::Matrix3Xd rounded = position;
+        roundCoordinates (rounded, options.decimals);
+        position = rounded.col (0);
+      }
+      visible.add (landmark.name, position);
+    }
+    scan.bnt.image_file = name + ".png";
 
     out.write (record.stem + ".bnt", formatBnt (scan.bnt));
     out.write (record.stem + ".lm3", formatLm3 (visible));
@@ -458,10 +513,12 @@ generateScans (const SyntheticFaceSource& source, const ScanSetOptions& options)
   extra += "depth_sigma: " + number (options.scan.noise.depth_sigma) + "\n";
   extra += "max_rotation_deg: " + number (options.scan.max_rotation_deg) + "\n";
   extra += "target_valid_points: " + std::to_string (options.scan.target_valid_points) + "\n";
+  extra += "landmark_noise: " + number (options.landmark_noise) + "\n";
+  extra += "wide_identity_fraction: " + number (options.wide_identity_fraction) + "\n";
   out.write ("generation.yaml", generationYaml ("scans", options, source, extra));
   std::string manifest = "scan,landmarks,ground_truth,subject,identity_index,expression,fraction,occlusion,facial_hair,"
                          "valid_points,visible_landmarks,occluder_pixels,scale,rotation_deg,"
-                         "m00,m01,m02,m03,m10,m11,m12,m13,m20,m21,m22,m23\n";
+                         "m00,m01,m02,m03,m10,m11,m12,m13,m20,m21,m22,m23,nearest_label\n";
   for (std::size_t item = 0; item < records.size (); ++item) {
     const ScanRecord& record = records[item];
     const std::size_t s = item / per_subject;
@@ -470,7 +527,7 @@ generateScans (const SyntheticFaceSource& source, const ScanSetOptions& options)
                 ',' + (record.facial_hair ? "1" : "0") + ',' + std::to_string (record.valid_points) + ',' +
                 std::to_string (record.landmarks) + ',' + std::to_string (record.occluder_pixels) + ',' +
                 number (record.scale) + ',' + number (rotationDegrees (record.pose, record.scale)) + ',' +
-                poseNumbers (record.pose, ",") + '\n';
+                poseNumbers (record.pose, ",") + ',' + record.nearest_label + '\n';
   }
   out.write ("manifest.csv", manifest);
 

@@ -26,6 +26,11 @@ namespace mlwave {
   * has finite ones, estimated from neighbours where it has none; point-to-point is used where no normal can
   * be had. Without landmarks, the guess passed to align () must be the model -> target similarity.
   * Errors (too few landmarks, landmarks off the surface, no model) throw pcl::mlwave exceptions.
+  *
+  * The pcl::Registration knobs map onto the fitting options: setMaxCorrespondenceDistance () is tau
+  * (max_correspondence_distance, mm) and setMaximumIterations () the Levenberg-Marquardt iterations per solve
+  * (max_solver_iterations); setFittingOptions () sets both back. hasConverged () is FitReport::settled (): the
+  * last pass ended on the solver's convergence test, or its last iteration changed the cost by less than 0.01 %.
   */
 template <typename PointT>
 class MultilinearWaveletRegistration : public pcl::Registration<PointT, PointT, float>
@@ -90,4 +95,10 @@ private:
 
 #ifdef PCL_NO_PRECOMPILE
 #include <pcl/mlwave/impl/multilinear_wavelet_registration.hpp>
+#else
+#include <pcl/point_types.h>
+// Compiled once in the library for the shipped point types.
+extern template class pcl::mlwave::MultilinearWaveletRegistration<pcl::PointXYZ>;
+extern template class pcl::mlwave::MultilinearWaveletRegistration<pcl::PointNormal>;
+extern template class pcl::mlwave::MultilinearWaveletRegistration<pcl::PointXYZRGBNormal>;
 #endif

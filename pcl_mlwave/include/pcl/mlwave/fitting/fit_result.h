@@ -32,7 +32,11 @@ struct FitPassReport
   int iterations = 0;            ///< Levenberg-Marquardt iterations (summed over problems for "paper")
   int unsuccessful_steps = 0;    ///< of those, steps the trust region rejected
   bool converged = true;         ///< every solve ended by a convergence test, not the iteration cap
+  /** Cost decrease of the last successful solver iteration relative to the cost before it (the largest over the
+    * problems of a per-coefficient pass): small when more iterations would barely help. */
+  double last_relative_decrease = 0.0;
   double landmark_rms = 0.0;     ///< RMS landmark error after the pass (mm, scan frame)
+  double similarity_scale = 1.0; ///< the similarity's scale during the pass (refined from the surface or not)
   double seconds = 0.0;
 };
 
@@ -44,11 +48,15 @@ struct FitReport
   int landmarks_used = 0;
   bool mirrored_landmarks_corrected = false;
   double similarity_landmark_rms = 0.0;  ///< RMS of the similarity fit at the end of initialisation (mm)
+  int similarity_refinements = 0;        ///< pose steps from the surface correspondences
   double correspondence_seconds = 0.0;   ///< nearest-neighbour searches
   double solve_seconds = 0.0;            ///< building and solving problems
   double total_seconds = 0.0;
   /** \brief True when every pass converged. */
   bool converged () const;
+  /** \brief True when the fit came to rest: the last pass ended on the solver's convergence test, or its last
+    * iteration lowered the cost by less than \a relative_change (further iterations would barely move it). */
+  bool settled (double relative_change = 1e-4) const;
 };
 
 /** \brief A fitted face.

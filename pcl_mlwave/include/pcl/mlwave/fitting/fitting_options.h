@@ -1,5 +1,7 @@
 #pragma once
 
+#include <pcl/mlwave/fitting/similarity_refinement.h>
+
 #include <string>
 #include <vector>
 
@@ -60,6 +62,27 @@ struct FittingOptions
     * 180 disables the test, as in the reference MLW fitter). */
   double max_normal_angle_deg = 180.0;
 
+  /** Box half-width per surface level (index = level); levels beyond the list use surface_box_half_width.
+    * Empty: surface_box_half_width everywhere. */
+  std::vector<double> surface_box_half_width_per_level;
+  /** Robust loss of the surface term (Ceres loss in the weight solves, the same kernel in the pose refinement);
+    * None is the paper's plain squares inside tau. */
+  SurfaceLoss surface_loss = SurfaceLoss::None;
+  /** Scale of the robust loss (mm). */
+  double surface_loss_scale = 1.0;
+  /** rho_L during surface fitting (the paper keeps rho_L = 1 throughout): noisy annotations pull a detailed fit
+    * less when the dense surface carries the pose and shape. */
+  double surface_landmark_weight = 1.0;
+
+  /** Pose from the surface: before every surface pass of levels 0..this, the similarity (rotation, translation,
+    * scale) is refined from the dense robust point-to-plane correspondences with the landmarks as a term, and the
+    * correspondences are searched again; -1 keeps the landmark similarity fixed (the paper). */
+  int similarity_refinement_last_level = -1;
+  /** Gauss-Newton steps of each pose refinement. */
+  int similarity_refinement_iterations = 5;
+  /** Refine the scale too (false: rigid refinement only). */
+  bool similarity_refinement_scale = true;
+
   /** Vertex terms (surface, smoothing, temporal) of a level-l problem are taken at the grid vertices of
     * level l + this (weighted up to stand for all vertices): coarse coefficients are smooth, so a sparser
     * sample determines them at a fraction of the cost. -1 uses every vertex at every level, as the reference. */
@@ -94,6 +117,9 @@ struct FittingOptions
 
   /** \brief Throws InvalidInputError naming the first parameter out of its range. */
   void validate () const;
+
+  /** \brief The surface stage's box half-width at \a level. */
+  double surfaceBoxHalfWidth (int level) const;
 };
 
 /** \brief \a defaults with every key of the `fit:` section of \a config applied (keys named as the fields,

@@ -17,6 +17,8 @@ template <typename PointT>
 MultilinearWaveletRegistration<PointT>::MultilinearWaveletRegistration ()
 {
   this->reg_name_ = "MultilinearWaveletRegistration";
+  this->max_iterations_ = options_.max_solver_iterations;
+  this->corr_dist_threshold_ = options_.max_correspondence_distance;
 }
 
 template <typename PointT> void
@@ -44,6 +46,8 @@ MultilinearWaveletRegistration<PointT>::setFittingOptions (const FittingOptions&
 {
   options.validate ();
   options_ = options;
+  this->max_iterations_ = options_.max_solver_iterations;
+  this->corr_dist_threshold_ = options_.max_correspondence_distance;
   if (fitter_)
     fitter_->setOptions (options_);
 }
@@ -67,6 +71,12 @@ MultilinearWaveletRegistration<PointT>::computeTransformation (PointCloud& outpu
 {
   if (!fitter_)
     throw InvalidInputError ("MultilinearWaveletRegistration: setModel before align");
+  // pcl::Registration's own knobs, set since the options were: tau and the iterations per solve.
+  FittingOptions options = options_;
+  options.max_correspondence_distance = static_cast<double> (this->corr_dist_threshold_);
+  options.max_solver_iterations = this->max_iterations_;
+  options.validate ();
+  fitter_->setOptions (options);
   // The target as a FittingTarget: finite points, with the point type's normals when it has any.
   Eigen::Matrix3Xd points (3, static_cast<Eigen::Index> (target_->size ()));
   Eigen::Matrix3Xd normals;
@@ -120,7 +130,7 @@ MultilinearWaveletRegistration<PointT>::computeTransformation (PointCloud& outpu
     }
   output.header = target_->header;
   transformation_ = final_transformation_ = result_.similarity.matrix ().template cast<float> ();
-  converged_ = true;
+  converged_ = result_.report.settled ();
 }
 
 } // namespace mlwave

@@ -100,7 +100,8 @@ struct ScanSetOptions : SyntheticRunOptions
   ScanSet set = ScanSet::Noisy;
   ScanSettings scan;                                   ///< pose, camera and noise
   /** Noisy set: the expressions (BU codes, NE = neutral), each at an apex fraction uniform in
-    * [intensity_min, intensity_max] (1, 1 = apex). */
+    * [intensity_min, intensity_max] (1, 1 = apex), or kinds of UnseenExpressions (MIX, ASYM, SPEECH, HELD), each
+    * drawn fresh per scan. */
   std::vector<std::string> expressions = {"NE", "AN", "DI", "FE", "HA", "SA", "SU"};
   double intensity_min = 0.5;
   double intensity_max = 1.0;
@@ -111,6 +112,15 @@ struct ScanSetOptions : SyntheticRunOptions
   double mild_expression_probability = 0.5;
   double mild_intensity_min = 0.1;
   double mild_intensity_max = 0.3;
+  /** Occluded set: when not empty, occluder k goes over expression occluded_expressions[k % size] (a BU code at
+    * [intensity_min, intensity_max], or an unseen kind) instead of the mild random expression. */
+  std::vector<std::string> occluded_expressions;
+  /** Annotation noise of the .lm3 landmarks: Gaussian, this sigma per axis (mm; real annotators: 2-3 mm RMS). */
+  double landmark_noise = 0.0;
+  /** Share of identities whose N(0,1) coefficients are multiplied by wide_identity_factor: faces beyond the
+    * +/- 2 sigma of the identity space that training saw. */
+  double wide_identity_fraction = 0.0;
+  double wide_identity_factor = 1.6;
 };
 
 /** \brief The Bosphorus file stem of one scan: "bs003_E_HAPPY_0", "bs003_N_N_0", "bs003_O_EYE_0". */
@@ -120,7 +130,9 @@ bosphorusScanName (int subject, const std::string& expression_code, const Occlus
 /** \brief Writes the scans: OUT/bs000/bs000_E_HAPPY_0.bnt (the range image), .lm3 (the 22 Bosphorus labels
   * on the posed face, those an occluder hides absent) and _gt.obj (the posed face region the scan measures),
   * plus OUT/identities.csv, OUT/generation.yaml and, last, OUT/manifest.csv (identity, expression, intensity,
-  * occlusion, facial hair, scale, pose, valid points). */
+  * occlusion, facial hair, scale, pose, valid points, and the training label whose generic expression displacement
+  * is nearest to the scan's: what a label-given baseline is told). Unseen kinds are named bs000_CAU_MIX_k (k the
+  * scan's index within its subject). */
 SyntheticRunSummary
 generateScans (const SyntheticFaceSource& source, const ScanSetOptions& options);
 

@@ -1,0 +1,28 @@
+# The paper's own fitting schedule and constants (section 5, the reference implementation: FACTS.md section 1),
+# kept for comparison with the calibrated defaults of fit_static.yaml (docs/fitting/prior_calibration.md):
+#   build/apps/mlw_fit --scan data/sample/bs000_E_HAPPY_0.bnt.gz --landmarks data/sample/bs000_E_HAPPY_0.lm3 \
+#     --output fit.obj --config launch_configs/fit_paper.yaml
+# Pose from the landmarks only (fixed during surface fitting), a box of half a standard deviation, plain squares.
+fit:
+  solver: level                   # level: one Ceres problem per level; paper: each coefficient on its own
+  landmark_last_level: 2
+  landmark_passes: 4
+  landmark_smoothing_weight: 1000
+  landmark_box_half_width: 1.0    # lambda during initialisation (paper: 1)
+  surface_passes: [6, 5, 4, 3, 2, 1]
+  smoothing_weight: 0             # rho_S
+  surface_box_half_width: 0.5     # lambda (paper: 0.5), widened to hold the initialisation's values
+  surface_loss: none              # plain squares inside tau
+  surface_landmark_weight: 1.0    # rho_L during surface fitting (paper: the same 1)
+  similarity_refinement_last_level: -1   # -1: the similarity stays as the landmarks gave it
+  max_correspondence_distance: 10 # tau, mm
+  max_normal_angle_deg: 180
+  vertex_sampling_levels: 2
+  landmark_weight: 1.0            # rho_L
+  max_solver_iterations: 10
+  max_linear_solver_iterations: 20
+  initial_trust_region_radius: 0.1
+  threads: 0
+  min_landmarks: 4
+  max_landmark_surface_distance: 15
+  correct_mirrored_landmarks: true

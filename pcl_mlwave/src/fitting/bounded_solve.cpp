@@ -1,0 +1,79 @@
+#include "bounded_solve.h"
+#include "fitting_support.h"
+
+#include <pcl/mlwave/exceptions.h>
+
+#include <ceres/solver.h>
+
+namespace pcl {
+namespace mlwave {
+namespace fitting_detail {
+
+int
+BoxPrior::bound (ceres::Problem& problem, double* block, int size, const double* mean, const double* stddev,
+                 const double* reference, double lambda, const std::vector<bool>& fit)
+{
+  int free_components = 0;
+  for (int j = 0; j < size; ++j) {
+    const WeightBounds bounds = boxBounds (mean[j], stddev[j], lambda, reference[j], block[j], fit[static_cast<std::size_t> (j)]);
+    if (bounds.held)
+      held_.emplace_back (block + j, block[j]);
+    else
+      ++free_components;
+    problem.SetParameterLowerBound (block, j, bounds.lower);
+    problem.SetParameterUpperBound (block, j, bounds.upper);
+  }
+  if (free_components == 0)
+    problem.SetParameterBlockConstant (block);
+  return free_components;
+}
+
+void
+BoxPrior::restore () const
+{
+  for (const auto& [component, value] : held_)
+    *component = value;
+}
+
+SolveOutcome
+solveBounded (ceres::Problem& problem, int free_parameters, const FittingOptions& options, unsigned threads,
+              LinearSolverChoice choice)
+{
+  ceres::Solver::Options solver_options;
+  solver_options.minimizer_type = ceres::TRUST_REGION;
+  solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  if (choice == LinearSolverChoice::Dense || free_parameters <= 12)
+    solver_options.linear_solver_type = ceres::DENSE_QR;
+  else {
+    solver_options.linear_solver_type = ceres::CGNR;
+    solver_options.preconditioner_type = ceres::JACOBI;
+    solver_options.max_linear_solver_iterations = options.max_linear_solver_iterations;
+  }
+  solver_options.max_num_iterations = options.max_solver_iterations;
+  solver_options.function_tolerance = options.solver_function_tolerance;
+  solver_options.initial_trust_region_radius = options.initial_trust_region_radius;
+  solver_options.num_threads = static_cast<int> (threads);
+  solver_options.logging_type = ceres::SILENT;
+  solver_options.minimizer_progress_to_stdout = false;
+  ceres::Solver::Summary summary;
+  ceres::Solve (solver_options, &problem, &summary);
+  if (summary.termination_type == ceres::FAILURE)
+    throw MlwException ("fitting: the solver failed: " + summary.message);
+  SolveOutcome outcome;
+  outcome.initial_cost = summary.initial_cost;
+  outcome.final_cost = summary.final_cost;
+  outcome.iterations = static_cast<int> (summary.iterations.size ()) - 1;
+  outcome.unsuccessful_steps = summary.num_unsuccessful_steps;
+  outcome.converged = summary.termination_type == ceres::CONVERGENCE;
+  for (auto it = summary.iterations.rbegin (); it != summary.iterations.rend (); ++it)
+    if (it->iteration > 0 && it->step_is_successful) {
+      const double before = it->cost + it->cost_change;
+      outcome.last_relative_decrease = before > 0.0 ? it->cost_change / before : 0.0;
+      break;
+    }
+  return outcome;
+}
+
+} // namespace fitting_detail
+} // namespace mlwave
+} // namespace pcl

@@ -1,0 +1,58 @@
+#pragma once
+// Internal: the box prior as Ceres parameter bounds, and the one bounded Levenberg-Marquardt solve both fitters
+// run (Problem and Solver kept apart, as Ceres does: the fitters build problems, this solves them).
+
+#include <pcl/mlwave/fitting/fitting_options.h>
+
+#include <ceres/problem.h>
+
+#include <utility>
+#include <vector>
+
+namespace pcl {
+namespace mlwave {
+namespace fitting_detail {
+
+/** \brief The box prior of one problem: every weight component bounded to mean +/- lambda stddev, widened to hold
+  * its value when the stage began and now (boxBounds); components without room, or not fitted, are held at their
+  * value by a rounding-width box and restored exactly after the solve. */
+class BoxPrior
+{
+public:
+  /** \brief Bounds the \a size components of \a block (in \a problem) and returns how many are free; a block with
+    * none free is set constant. \a fit (size components) says which components may move. */
+  int bound (ceres::Problem& problem, double* block, int size, const double* mean, const double* stddev,
+             const double* reference, double lambda, const std::vector<bool>& fit);
+  /** \brief Puts the held components back to their values (the solver may move them by the rounding width). */
+  void restore () const;
+
+private:
+  std::vector<std::pair<double*, double>> held_;
+};
+
+/** \brief Outcome of one Ceres solve. */
+struct SolveOutcome
+{
+  double initial_cost = 0.0;
+  double final_cost = 0.0;
+  int iterations = 0;
+  int unsuccessful_steps = 0;
+  bool converged = true;
+  /** Cost decrease of the last successful iteration relative to the cost before it (0: none). */
+  double last_relative_decrease = 0.0;
+};
+
+/** \brief How to solve a problem of \a free_parameters parameters: small ones dense (DENSE_QR), large sparse ones by
+  * conjugate gradients on the normal equations with a block-Jacobi preconditioner (the level problems couple
+  * thousands of blocks only through shared vertices; a sparse Cholesky took 10x longer on level 5). */
+enum class LinearSolverChoice { Automatic, Dense };
+
+/** \brief Levenberg-Marquardt on \a problem with the options' iteration cap, function tolerance and initial trust
+  * region, on \a threads threads. Throws MlwException when Ceres fails. */
+SolveOutcome
+solveBounded (ceres::Problem& problem, int free_parameters, const FittingOptions& options, unsigned threads,
+              LinearSolverChoice choice = LinearSolverChoice::Automatic);
+
+} // namespace fitting_detail
+} // namespace mlwave
+} // namespace pcl
