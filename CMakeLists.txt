@@ -18,6 +18,7 @@ option(MLW_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(MLW_BUILD_APPS "Build the command-line tools" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
 include(MlwCompilerCache)
 include(MlwDependencies)
 
@@ -32,3 +33,5 @@ endif()
 if(MLW_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
+# The shipped data under share/pcl_mlwave, and `cpack -G DEB` (packages pcl-mlwave and pcl-mlwave-dev).
+include(MlwPackaging)

@@ -1,6 +1,7 @@
 # Thin command-line tools: parse flags and YAML, call the library, report.
 # Compile-time defaults, which flags and environment variables override: the ICT-FaceKit checkout beside this
-# one (as the tests use it) and this source tree (launch_configs/, the shipped model).
+# one (as the tests use it), and for the shipped data (launch_configs/, models/, data/sample) the install prefix
+# relative to the executable (bin/ -> share/pcl_mlwave), else this source tree (support/data_directory.h).
 get_filename_component(MLW_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
 set(MLW_ICT_DIR "${MLW_SHARED_DIR}/data/ict-facekit" CACHE PATH "ICT-FaceKit checkout (optional)")
 
@@ -9,16 +10,20 @@ file(GLOB app_support_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/sup
 add_library(mlw_app_support STATIC ${app_support_sources})
 target_include_directories(mlw_app_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/support")
 target_link_libraries(mlw_app_support PUBLIC pcl_mlwave CLI11::CLI11)
-target_compile_definitions(mlw_app_support PUBLIC
-  MLW_DEFAULT_ICT_DIR="${MLW_ICT_DIR}"
+target_compile_definitions(mlw_app_support PUBLIC MLW_DEFAULT_ICT_DIR="${MLW_ICT_DIR}")
+file(RELATIVE_PATH MLW_INSTALL_DATA_RELATIVE "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_DATADIR}/pcl_mlwave")
+target_compile_definitions(mlw_app_support PRIVATE
   MLW_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}"
-  MLW_DEFAULT_LAUNCH_CONFIG_DIR="${PROJECT_SOURCE_DIR}/launch_configs")
+  MLW_INSTALL_DATA_RELATIVE="${MLW_INSTALL_DATA_RELATIVE}")
 
+# Installed tools find libpcl_mlwave relative to themselves, so that any prefix, also a moved one, works.
+file(RELATIVE_PATH MLW_BIN_TO_LIB "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_LIBDIR}")
 function(mlw_add_app name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE mlw_app_support pcl_mlwave CLI11::CLI11 yaml-cpp)
   target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-  install(TARGETS ${name} RUNTIME DESTINATION bin)
+  set_target_properties(${name} PROPERTIES INSTALL_RPATH "\$ORIGIN/${MLW_BIN_TO_LIB}")
+  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
 endfunction()
 
 file(GLOB app_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")

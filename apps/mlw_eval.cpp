@@ -2,6 +2,8 @@
 // of the paper (global multilinear, local wavelet PCA) on one synthetic ICT database and writes their
 // compactness, generalization and specificity as Markdown, CSV and PNG charts. `mlw_eval fit` fits the MLW model
 // (one run per launch config) and both baselines to synthetic test scans and tabulates their accuracy.
+#include "app_support.h"
+
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/ict_face_template.h>
 #include <pcl/mlwave/io/file_bytes.h>
@@ -32,7 +34,7 @@ namespace {
 struct QualityArguments
 {
   std::string ict_dir = "../shared/data/ict-facekit";
-  std::string expressions = "launch_configs/synth/expressions.yaml";
+  std::string expressions = mlw_app::dataFile ("launch_configs/synth/expressions.yaml");
   std::string output;
   int identities = 99;
   std::uint64_t seed = 2014;
@@ -230,6 +232,7 @@ main (int argc, char** argv)
 {
   CLI::App app {"pcl_mlwave evaluation tools"};
   app.require_subcommand (1);
+  app.footer (mlw_app::standardFooter ());
 
   QualityArguments quality;
   CLI::App* quality_command = app.add_subcommand (
@@ -283,6 +286,7 @@ main (int argc, char** argv)
   quality_command->add_flag ("!--no-plots", quality.plots, "write no PNG charts");
 
   mlw_app::FitEvaluationArguments fit;
+  fit.train_config = mlw_app::dataFile ("launch_configs/train_default.yaml");
   std::string fit_configs = "fit_static.yaml,fit_smooth.yaml";
   bool fit_plots = true;
   CLI::App* fit_command = app.add_subcommand (
@@ -290,12 +294,12 @@ main (int argc, char** argv)
            "to `mlw_synth scans` test sets; error to ground truth and to the data (Markdown, CSV, PNG into --out)");
   fit_command->add_option ("--set", fit.sets, "test set directory (manifest.csv inside); repeatable")->required ();
   fit_command->add_option ("--out,-o", fit.output, "output directory (baselines are cached here)")->required ();
-  fit_command->add_option ("--model,-m", fit.model, "MLW model (default models/default.mlw.gz)");
+  fit_command->add_option ("--model,-m", fit.model, "MLW model (default " + mlw_app::dataFile ("models/default.mlw.gz") + ")");
   fit_command->add_option ("--global", fit.global_model,
                            "global multilinear model (default: OUT/global_multilinear.mlwg, trained when missing)");
   fit_command->add_option ("--local-pca", fit.local_pca,
                            "local wavelet PCA (default: OUT/local_wavelet_pca.mlwl, trained when missing)");
-  fit_command->add_option ("--configs", fit_configs, "MLW launch configs, comma separated (launch_configs/ unless a path)")
+  fit_command->add_option ("--configs", fit_configs, "MLW launch configs, comma separated (in " + mlw_app::dataFile ("launch_configs") + " unless a path)")
     ->capture_default_str ();
   fit_command->add_option ("--methods", fit.methods,
                            "only these methods (mlw_<config stem>, global, local_pca); default all");

@@ -20,7 +20,7 @@ main (int argc, char** argv)
   CLI::App app {"mlw_fit: fit the multilinear wavelet face model to a scan", "mlw_fit"};
   app.footer (std::string ("Outputs beside MESH (BASE = MESH without its extension): BASE.weights.txt, "
                            "BASE.transform.txt, BASE.distances.csv, BASE.landmarks.txt, BASE.report.yaml.\n") +
-              mlw_app::kExitCodeHelp);
+              mlw_app::standardFooter ());
   mlw_app::ScanFlags scan_flags;
   mlw_app::addScanFlags (app, scan_flags);
   std::string output, model_path = mlw_app::dataFile ("models/default.mlw.gz"), config_path, frame = "scan";
@@ -29,7 +29,8 @@ main (int argc, char** argv)
   app.add_option ("--output,-o", output, "fitted mesh (.obj, .ply, .off, .wrl; masked grid faces left out)")->required ();
   app.add_option ("--model,-m", model_path, "model file (.mlw[.gz])")->capture_default_str ();
   app.add_option ("--config,-c", config_path,
-                  "launch config (default launch_configs/fit_static.yaml; fit_smooth.yaml smooths with rho_S = 100)");
+                  "launch config (default " + mlw_app::dataFile ("launch_configs/fit_static.yaml") +
+                    "; fit_smooth.yaml beside it smooths with rho_S = 100)");
   app.add_option ("--frame", frame, "coordinates of the output mesh: scan (default) or model")
     ->check (CLI::IsMember ({"scan", "model"}));
   mlw_app::addFitFlags (app, fit_flags);

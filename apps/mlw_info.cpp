@@ -12,7 +12,7 @@ int
 main (int argc, char** argv)
 {
   CLI::App app {"mlw_info: summarise a pcl_mlwave model file", "mlw_info"};
-  app.footer (mlw_app::kExitCodeHelp);
+  app.footer (mlw_app::standardFooter ());
   std::string path;
   app.add_option ("model", path, "model file (.mlw or .mlw.gz)")->required ();
   CLI11_PARSE (app, argc, argv);

@@ -24,7 +24,7 @@ main (int argc, char** argv)
 {
   CLI::App app {"mlw_pcl_pipeline: filter a scan with PCL and fit the face model as a pcl::Registration",
                 "mlw_pcl_pipeline"};
-  app.footer (mlw_app::kExitCodeHelp);
+  app.footer (mlw_app::standardFooter ());
   mlw_app::ScanFlags scan_flags;
   mlw_app::addScanFlags (app, scan_flags);
   std::string output, model_path = mlw_app::dataFile ("models/default.mlw.gz");

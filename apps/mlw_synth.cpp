@@ -5,6 +5,8 @@
 //   mlw_synth sequences --out DIR [--seed N] [--count N] [--frames N] [--config YAML]
 //
 // The generation itself is pcl/mlwave/synth/synthetic_datasets.h; this file parses flags and the launch config.
+#include "app_support.h"
+
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/synth/synthetic_dataset_config.h>
 #include <pcl/mlwave/synth/synthetic_datasets.h>
@@ -43,7 +45,8 @@ addCommonFlags (CLI::App& command, CommonFlags& flags, const std::string& count_
   command.add_option ("--out", flags.out, "output directory (created if missing)")->required ();
   command.add_option ("--seed", flags.seed, "random seed: the same seed gives byte-identical files");
   command.add_option ("--count", flags.count, count_meaning)->check (CLI::PositiveNumber);
-  command.add_option ("--config", flags.config, "launch config YAML (default: launch_configs/synth/<set>.yaml)");
+  command.add_option ("--config", flags.config,
+                      "launch config YAML (default: " + mlw_app::dataFile ("launch_configs/synth") + "/<set>.yaml)");
   command.add_option ("--first-identity", flags.first_identity, "index of the first synthetic identity drawn for the seed");
   command.add_option ("--threads", flags.threads, "worker threads (0 = all cores; the output does not depend on it)");
   command.add_option ("--decimals", flags.decimals, "decimals of coordinates in text files (-1 = exact doubles)");
@@ -51,7 +54,7 @@ addCommonFlags (CLI::App& command, CommonFlags& flags, const std::string& count_
     ->check (CLI::IsMember ({"identity_dependent", "additive"}));
   command.add_option ("--ict", flags.ict, "ICT-FaceKit checkout (default: $MLW_ICT_DIR, else " MLW_DEFAULT_ICT_DIR ")");
   command.add_option ("--launch-configs", flags.launch_configs,
-                      "launch_configs folder with the tables (default: $MLW_LAUNCH_CONFIG_DIR, else " MLW_DEFAULT_LAUNCH_CONFIG_DIR ")");
+                      "launch_configs folder with the tables (default: " + mlw_app::dataFile ("launch_configs") + ")");
   command.add_flag ("--quiet", flags.quiet, "no progress bar");
 }
 
@@ -91,6 +94,7 @@ main (int argc, char** argv)
   CLI::App app ("mlw_synth: seeded synthetic face data sets from ICT-FaceKit, in the layouts of BU-3DFE "
                 "(database), Bosphorus (scans) and BU-4DFE (sequences)");
   app.require_subcommand (1);
+  app.footer (mlw_app::standardFooter ());
   CommonFlags flags;
 
   CLI::App* database = app.add_subcommand ("database", "BU-3DFE-shaped training database: identities x 25 expressions");
@@ -117,7 +121,7 @@ main (int argc, char** argv)
   try {
     const std::string set = database->parsed () ? "database" : scans->parsed () ? "scans" : "sequences";
     const std::string launch_configs =
-      fromEnvironment (flags.launch_configs, "MLW_LAUNCH_CONFIG_DIR", MLW_DEFAULT_LAUNCH_CONFIG_DIR);
+      flags.launch_configs.empty () ? mlw_app::dataFile ("launch_configs") : flags.launch_configs;
     std::string config_path = flags.config;
     if (config_path.empty ()) {
       const std::string file = set == "scans" ? "scans_" + scan_set.value_or ("noisy") + ".yaml" : set + ".yaml";

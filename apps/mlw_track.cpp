@@ -623,7 +623,8 @@ main (int argc, char** argv)
     "seconds,converged); OUTPUT/summary.yaml. A rerun resumes after the last frame in frames.csv (--no-resume "
     "starts over); frames that cannot be read or fitted are skipped and listed.\n"
     "Exit codes: 0 every sequence got at least one fitted frame, 1 usage error, 2 unreadable or malformed file "
-    "(model, config, frames.csv), 3 a sequence with no fitted frame, or invalid input or parameters, 4 other failure.");
+    "(model, config, frames.csv), 3 a sequence with no fitted frame, or invalid input or parameters, 4 other failure.\n" +
+    mlw_app::dataDirectoryHelp ());
   std::string input, output, landmarks_dir, ground_truth;
   TrackSettings settings;
   settings.model_path = mlw_app::dataFile ("models/default.mlw.gz");
@@ -633,7 +634,7 @@ main (int argc, char** argv)
   app.add_option ("--input,-i", input, "a sequence folder or a tree of subject/expression sequences")->required ();
   app.add_option ("--output,-o", output, "output folder (mirrors the input tree)")->required ();
   app.add_option ("--model,-m", settings.model_path, "model file (.mlw[.gz])")->capture_default_str ();
-  app.add_option ("--config,-c", settings.config_path, "launch config (default launch_configs/track_bu4dfe.yaml)");
+  app.add_option ("--config,-c", settings.config_path, "launch config (default " + mlw_app::dataFile ("launch_configs/track_bu4dfe.yaml") + ")");
   app.add_option ("--landmarks,-l", landmarks_dir, "landmark tree parallel to INPUT (default INPUT/landmarks)");
   app.add_option ("--ground-truth", ground_truth,
                   "ground-truth meshes NNN.obj in a tree parallel to INPUT, scan frame (default INPUT/ground_truth "

@@ -33,7 +33,7 @@ main (int argc, char** argv)
                 "Sources: an ICT-FaceKit database generated in memory (default), a BU-3DFE-layout folder or a CSV "
                 "manifest of meshes registered to the ICT topology.",
                 "mlw_train"};
-  app.footer (mlw_app::kExitCodeHelp);
+  app.footer (mlw_app::standardFooter ());
   std::string output, config_path, ict_flag, database, manifest, basis_name = "linear", coupling_name = "transfer";
   int identities = 100, identity_rank = 3, expression_rank = 3;
   std::uint64_t seed = 1;

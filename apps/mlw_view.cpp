@@ -150,7 +150,7 @@ main (int argc, char** argv)
               "explorer: j/J k/K choose the identity/expression component, i/I e/E move it, 0 the mean face\n\n"
               "Needs an X display, offscreen too: on a machine without one use\n"
               "  xvfb-run -a -s \"-screen 0 1280x1024x24\" mlw_view ...\n" +
-              mlw_app::kExitCodeHelp);
+              mlw_app::standardFooter ());
   Flags flags;
   app.add_option ("--scan", flags.files.scan, "scan or point cloud (.bnt .wrl .obj .ply .off .pcd .stl, .gz too)");
   app.add_option ("--fit", flags.files.fit, "fitted mesh, coloured by its distance to the ground truth or the scan");
@@ -164,7 +164,8 @@ main (int argc, char** argv)
   app.add_option ("--frame", flags.frame, "sequence frame number to show first (default: the first frame)")
     ->check (CLI::NonNegativeNumber);
   app.add_option ("--model", flags.model,
-                  "model file (default models/default.mlw.gz); without --fit: the shape-space explorer")
+                  "model file (default " + mlw_app::dataFile ("models/default.mlw.gz") +
+                    "); without --fit: the shape-space explorer")
     ->expected (0, 1);
   app.add_option ("--identity", flags.identity, "explorer: identity component J (1..rank) at T standard deviations");
   app.add_option ("--expression", flags.expression, "explorer: expression component J at T standard deviations");

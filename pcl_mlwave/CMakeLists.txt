@@ -33,25 +33,31 @@ target_link_libraries(pcl_mlwave
     yaml-cpp
     Threads::Threads)
 
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
+# Components: "runtime" (the shared library, the tools, the data) and "dev" (headers, CMake package), the two
+# Debian packages that cmake/MlwPackaging.cmake makes.
 install(TARGETS pcl_mlwave EXPORT pcl_mlwaveTargets
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT runtime NAMELINK_COMPONENT dev
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY include/pcl DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/pcl DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev)
 install(EXPORT pcl_mlwaveTargets
   NAMESPACE pcl_mlwave::
-  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_mlwave)
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_mlwave
+  COMPONENT dev)
+# pcl_mlwave_DATA_DIR in the package config: the installed models/, launch_configs/ and data/sample.
+set(MLW_INSTALL_DATADIR "${CMAKE_INSTALL_DATADIR}/pcl_mlwave")
 configure_package_config_file(
   "${PROJECT_SOURCE_DIR}/cmake/pcl_mlwaveConfig.cmake.in"
   "${CMAKE_CURRENT_BINARY_DIR}/pcl_mlwaveConfig.cmake"
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_mlwave)
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_mlwave
+  PATH_VARS MLW_INSTALL_DATADIR)
 write_basic_package_version_file(
   "${CMAKE_CURRENT_BINARY_DIR}/pcl_mlwaveConfigVersion.cmake"
   COMPATIBILITY SameMinorVersion)
 install(FILES
   "${CMAKE_CURRENT_BINARY_DIR}/pcl_mlwaveConfig.cmake"
   "${CMAKE_CURRENT_BINARY_DIR}/pcl_mlwaveConfigVersion.cmake"
-  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_mlwave)
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_mlwave
+  COMPONENT dev)

@@ -1,6 +1,8 @@
 #pragma once
 // What every pcl_mlwave tool shares: default locations and one way of turning errors into exit codes.
 
+#include "data_directory.h"
+
 #include <pcl/mlwave/exceptions.h>
 
 #include <CLI/CLI.hpp>
@@ -24,14 +26,6 @@ ictDirectory (const std::string& flag)
   if (const char* env = std::getenv ("MLW_ICT_DIR"))
     return env;
   return MLW_DEFAULT_ICT_DIR;
-}
-
-/** A file shipped with pcl_mlwave (launch configs, the default model): $MLW_DATA_DIR or the source tree. */
-inline std::string
-dataFile (const std::string& relative)
-{
-  const char* env = std::getenv ("MLW_DATA_DIR");
-  return (std::filesystem::path (env ? env : MLW_DEFAULT_DATA_DIR) / relative).string ();
 }
 
 /** Runs \a body, mapping errors to exit codes with one clear line on stderr. */
@@ -61,5 +55,12 @@ run (const char* tool, Body&& body)
 
 inline const char* kExitCodeHelp = "Exit codes: 0 success, 1 usage error, 2 unreadable or malformed file, "
                                    "3 invalid input or parameters, 4 other failure.";
+
+/** The end of every tool's --help: where its shipped data are found, then the exit codes. */
+inline std::string
+standardFooter ()
+{
+  return dataDirectoryHelp () + "\n" + kExitCodeHelp;
+}
 
 } // namespace mlw_app

@@ -24,8 +24,8 @@ addScanFlags (CLI::App& app, ScanFlags& flags)
   app.add_option ("--scan,-s", flags.scan, "scan: .bnt .wrl .obj .ply .off .stl .pcd (also .gz)")->required ();
   app.add_option ("--landmarks,-l", flags.landmarks, "landmarks: Bosphorus .lm3, BU .bnd, or text 'name x y z'")->required ();
   app.add_option ("--landmark-mapping", flags.landmark_mapping,
-                  "landmark name table (default: launch_configs/landmarks/bosphorus.yaml for .lm3, bu3dfe_bnd.yaml "
-                  "for .bnd; 'none': the file uses template names)");
+                  "landmark name table (default: " + dataFile ("launch_configs/landmarks/bosphorus.yaml") +
+                    " for .lm3, bu3dfe_bnd.yaml beside it for .bnd; 'none': the file uses template names)");
   app.add_option ("--unit", flags.unit, "unit of scan and landmarks: mm (default), cm, m, or auto")
     ->check (CLI::IsMember ({"mm", "cm", "m", "auto"}));
 }

@@ -3,3 +3,8 @@ project(mlw_consumer LANGUAGES C CXX)
 find_package(pcl_mlwave REQUIRED)
 add_executable(mlw_consumer main.cpp)
 target_link_libraries(mlw_consumer PRIVATE pcl_mlwave::pcl_mlwave)
+# The package config says where the installed model and launch configs are.
+if(NOT EXISTS "${pcl_mlwave_DATA_DIR}/models/default.mlw.gz" OR NOT EXISTS "${pcl_mlwave_DATA_DIR}/launch_configs/fit_static.yaml")
+  message(FATAL_ERROR "pcl_mlwave_DATA_DIR (${pcl_mlwave_DATA_DIR}) holds no models/default.mlw.gz and launch_configs/")
+endif()
+message(STATUS "pcl_mlwave data: ${pcl_mlwave_DATA_DIR}")

@@ -1,0 +1,47 @@
+# The shipped data and the Debian packages.
+#
+# Data: models/, launch_configs/ (with landmarks/ and synth/) and data/sample go to share/pcl_mlwave, where the
+# installed tools look first (apps/support/data_directory.h) and pcl_mlwave_DATA_DIR of the package config points.
+#
+# `cpack -G DEB` in the build folder makes two packages from the install components:
+#   pcl-mlwave_<version>_<arch>.deb      "runtime": libpcl_mlwave.so.N, the tools, the data
+#   pcl-mlwave-dev_<version>_<arch>.deb  "dev": headers, the .so link, the CMake package
+# Runtime dependencies are read off the binaries by dpkg-shlibdeps (dpkg-dev); install with
+# `apt-get install ./pcl-mlwave_<version>_<arch>.deb`.
+
+set(MLW_DATA_DESTINATION "${CMAKE_INSTALL_DATADIR}/pcl_mlwave")
+install(DIRECTORY "${PROJECT_SOURCE_DIR}/models" "${PROJECT_SOURCE_DIR}/launch_configs"
+  DESTINATION "${MLW_DATA_DESTINATION}" COMPONENT runtime)
+install(DIRECTORY "${PROJECT_SOURCE_DIR}/data/sample" DESTINATION "${MLW_DATA_DESTINATION}/data" COMPONENT runtime)
+
+set(CPACK_PACKAGE_NAME "pcl-mlwave")
+set(CPACK_PACKAGE_VERSION "${PROJECT_VERSION}")
+set(CPACK_PACKAGE_VENDOR "pcl_mlwave")
+set(CPACK_PACKAGE_CONTACT "pcl_mlwave maintainers <pcl-mlwave@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "multilinear wavelet face model: learn it and fit it to 3D face scans")
+set(CPACK_PACKAGE_DESCRIPTION
+  "pcl_mlwave learns the multilinear wavelet statistical shape space of human faces (Brunton, Bolkart, Wuhrer,\n"
+  "ECCV 2014) and fits it to noisy, holed and occluded scans and 4D sequences, as a PCL-style C++ library and\n"
+  "command-line tools (mlw_fit, mlw_track, mlw_train, mlw_info, mlw_view, ...).")
+set(CPACK_GENERATOR "DEB")
+set(CPACK_PACKAGING_INSTALL_PREFIX "/usr")
+set(CPACK_STRIP_FILES ON)
+
+set(CPACK_DEB_COMPONENT_INSTALL ON)
+set(CPACK_COMPONENTS_ALL runtime dev)
+set(CPACK_COMPONENT_RUNTIME_DISPLAY_NAME "pcl_mlwave library, tools and data")
+set(CPACK_COMPONENT_DEV_DISPLAY_NAME "pcl_mlwave headers and CMake package")
+set(CPACK_COMPONENT_DEV_DEPENDS runtime)
+
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION "science")
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_GENERATE_SHLIBS ON)  # a shlibs file and the ldconfig trigger for libpcl_mlwave
+set(CPACK_DEBIAN_ENABLE_COMPONENT_DEPENDS ON)   # pcl-mlwave-dev depends on pcl-mlwave (= version)
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_NAME "pcl-mlwave")
+set(CPACK_DEBIAN_DEV_PACKAGE_NAME "pcl-mlwave-dev")
+set(CPACK_DEBIAN_DEV_PACKAGE_SECTION "libdevel")
+# What pcl_mlwaveConfig.cmake finds again (find_dependency) and the public headers include.
+set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS "libpcl-dev (>= 1.12), libeigen3-dev (>= 3.3)")
+set(CPACK_DEBIAN_DEV_PACKAGE_SHLIBDEPS OFF)
+include(CPack)
