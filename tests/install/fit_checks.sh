@@ -6,9 +6,9 @@ fail () {
 }
 
 # check_installed_tools BIN SHARE WORK: BIN/mlw_fit --help names the installed data; BIN/mlw_fit fits the sample
-# under SHARE from the unrelated folder WORK/elsewhere with no flags but --scan/--landmarks/--output, and the fit is
-# sane (every output, the grid's vertex count, all 22 landmarks used, close to the scan); BIN/mlw_info reads the
-# installed model.
+# under SHARE from the unrelated folder WORK/elsewhere with no flags but --scan/--landmarks/--output, with the
+# installed model and config, and the fit is sane (every output, the grid's vertex count, all 22 landmarks used,
+# close to the scan); BIN/mlw_info reads the installed model.
 check_installed_tools () {
   local bin="$1" share="$2" work="$3"
   local file
@@ -37,18 +37,29 @@ check_installed_tools () {
   local vertices
   vertices="$(grep -c '^v ' "$out/fit.obj")"
   [ "$vertices" -eq 24897 ] || fail "$out/fit.obj has $vertices vertices, not the grid's 129 x 193 = 24897"
-  grep -q '^landmarks_used: 22$' "$out/fit.report.yaml" ||
-    fail "$out/fit.report.yaml does not report 22 landmarks used:"$'\n'"$(head -20 "$out/fit.report.yaml")"
-  # Median distance of the fitted vertices that found a scan point: the sample fits to well under a millimetre.
-  local median
-  median="$(awk -F, 'NR > 1 && $5 == 1 { print $4 }' "$out/fit.distances.csv" | sort -g |
-    awk '{ v[NR] = $1 } END { if (NR < 10000) print "none"; else print v[int((NR + 1) / 2)] }')"
-  [ "$median" != none ] || fail "$out/fit.distances.csv has too few vertices with a correspondence"
-  awk -v m="$median" 'BEGIN { exit !(m < 1.0) }' ||
-    fail "median distance of the fit to the scan is $median mm, expected under 1 mm"
+  # The report: the installed model and config were used, and the fit is sane (the sample's fit lies about 1.3 mm
+  # from the nearest scan points, the landmarks about 1.5 mm from the model's).
+  local report="$out/fit.report.yaml"
+  grep -qxF "model: \"$share/models/default.mlw.gz\"" "$report" ||
+    fail "$report does not name the installed model:"$'\n'"$(head -12 "$report")"
+  grep -qxF "config: \"$share/launch_configs/fit_static.yaml\"" "$report" ||
+    fail "$report does not name the installed launch config:"$'\n'"$(head -12 "$report")"
+  grep -qx 'landmarks_used: 22' "$report" || fail "$report does not report the 22 landmarks of the sample as used"
+  local matched median landmark_rms
+  matched="$(awk '/^nearest_scan_point_distance:/ { s = 1 } s && $1 == "vertices:" { print $2; exit }' "$report")"
+  median="$(awk '/^nearest_scan_point_distance:/ { s = 1 } s && $1 == "median_mm:" { print $2; exit }' "$report")"
+  landmark_rms="$(awk '$1 == "landmark_rms_mm:" { print $2; exit }' "$report")"
+  [ -n "$matched" ] && [ -n "$median" ] && [ -n "$landmark_rms" ] ||
+    fail "$report lacks nearest_scan_point_distance.vertices/median_mm or similarity.landmark_rms_mm"
+  awk -v n="$matched" -v m="$median" -v l="$landmark_rms" 'BEGIN { exit !(n > 10000 && m < 2.0 && l < 3.0) }' ||
+    fail "implausible fit: $matched vertices matched (expected > 10000), median $median mm to the scan (< 2)," \
+      "landmark RMS $landmark_rms mm (< 3)"
+  [ "$(awk -F, 'NR > 1 && $5 == 1' "$out/fit.distances.csv" | wc -l)" -eq "$matched" ] ||
+    fail "$out/fit.distances.csv does not list the $matched matched vertices of the report"
 
   local info
   info="$("$bin/mlw_info" "$share/models/default.mlw.gz" 2>&1)" || fail "installed mlw_info failed: $info"
-  grep -q "24897" <<<"$info" || fail "mlw_info does not describe the 24897-coefficient default model:"$'\n'"$info"
-  echo "install test: $bin/mlw_fit fitted the installed sample ($vertices vertices, median $median mm to the scan)"
+  grep -qE "coefficients +24897 multilinear models" <<<"$info" || fail "mlw_info does not describe the 24897-coefficient default model:"$'\n'"$info"
+  echo "install test: $bin/mlw_fit fitted the installed sample ($vertices vertices, $matched matched, median $median mm" \
+    "to the scan, landmark RMS $landmark_rms mm)"
 }

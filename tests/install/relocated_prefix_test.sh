@@ -18,7 +18,8 @@ prefix="$work/moved/prefix"
 [ ! -e "$work/staged" ] || fail "$work/staged still exists after the move"
 
 libraries="$(ldd "$prefix/bin/mlw_fit")"
-grep -qE "libpcl_mlwave\.so\.[0-9]+ => $prefix/lib" <<<"$libraries" ||
+loaded="$(awk '$1 ~ /^libpcl_mlwave\.so/ && $2 == "=>" { print $3 }' <<<"$libraries")"
+[ -n "$loaded" ] && [[ "$(realpath "$loaded")" == "$prefix"/lib/* ]] ||
   fail "$prefix/bin/mlw_fit does not load libpcl_mlwave from the moved prefix:"$'\n'"$libraries"
 if grep -qF "$work/staged" "$prefix/lib/cmake/pcl_mlwave/pcl_mlwaveConfig.cmake"; then
   fail "the package config names the prefix it was installed to, not a path relative to itself"
