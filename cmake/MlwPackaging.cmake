@@ -17,12 +17,21 @@ install(DIRECTORY "${PROJECT_SOURCE_DIR}/data/sample" DESTINATION "${MLW_DATA_DE
 set(CPACK_PACKAGE_NAME "pcl-mlwave")
 set(CPACK_PACKAGE_VERSION "${PROJECT_VERSION}")
 set(CPACK_PACKAGE_VENDOR "pcl_mlwave")
-set(CPACK_PACKAGE_CONTACT "pcl_mlwave maintainers <pcl-mlwave@localhost>")
+# Debian requires a maintainer; whoever builds packages for others sets theirs.
+set(MLW_PACKAGE_MAINTAINER "pcl_mlwave maintainers <pcl-mlwave@localhost>" CACHE STRING
+  "Maintainer field of the Debian packages (name <email>)")
+set(CPACK_PACKAGE_CONTACT "${MLW_PACKAGE_MAINTAINER}")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "multilinear wavelet face model: learn it and fit it to 3D face scans")
-set(CPACK_PACKAGE_DESCRIPTION
-  "pcl_mlwave learns the multilinear wavelet statistical shape space of human faces (Brunton, Bolkart, Wuhrer,\n"
-  "ECCV 2014) and fits it to noisy, holed and occluded scans and 4D sequences, as a PCL-style C++ library and\n"
-  "command-line tools (mlw_fit, mlw_track, mlw_train, mlw_info, mlw_view, ...).")
+set(MLW_PACKAGE_LONG_DESCRIPTION
+  "pcl_mlwave learns the multilinear wavelet statistical shape space of human faces (Brunton, Bolkart,\n"
+  "Wuhrer, ECCV 2014) and fits it to noisy, holed and occluded 3D scans and 4D sequences: a PCL-style C++\n"
+  "library with command-line tools.")
+string(CONCAT CPACK_COMPONENT_RUNTIME_DESCRIPTION
+  ${MLW_PACKAGE_LONG_DESCRIPTION} "\nThis package holds libpcl_mlwave, the tools (mlw_fit, mlw_track, mlw_train,\n"
+  "mlw_info, mlw_view, mlw_eval, mlw_synth, mlw_pcl_pipeline), the default model, the launch configs and a\n"
+  "sample scan (/usr/share/pcl_mlwave).")
+string(CONCAT CPACK_COMPONENT_DEV_DESCRIPTION
+  ${MLW_PACKAGE_LONG_DESCRIPTION} "\nThis package holds the headers and the CMake package (find_package(pcl_mlwave)).")
 set(CPACK_GENERATOR "DEB")
 set(CPACK_PACKAGING_INSTALL_PREFIX "/usr")
 set(CPACK_STRIP_FILES ON)
