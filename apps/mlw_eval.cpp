@@ -33,7 +33,7 @@ namespace {
 
 struct QualityArguments
 {
-  std::string ict_dir = "../shared/data/ict-facekit";
+  std::string ict_dir = mlw_app::ictDirectory ("");  // $MLW_ICT_DIR or the checkout beside this one
   std::string expressions = mlw_app::dataFile ("launch_configs/synth/expressions.yaml");
   std::string output;
   int identities = 99;
@@ -238,7 +238,9 @@ main (int argc, char** argv)
   CLI::App* quality_command = app.add_subcommand (
     "quality", "compactness, generalization and specificity of the MLW model and its two baselines on a synthetic ICT "
                "database (Markdown, CSV and PNG into --output)");
-  quality_command->add_option ("--ict", quality.ict_dir, "ICT-FaceKit checkout")->capture_default_str ();
+  quality_command
+    ->add_option ("--ict", quality.ict_dir, "ICT-FaceKit checkout (default: $MLW_ICT_DIR, else the one beside the source tree)")
+    ->capture_default_str ();
   quality_command->add_option ("--expressions", quality.expressions, "expression recipes (YAML)")->capture_default_str ();
   quality_command->add_option ("-o,--output", quality.output, "output directory")->required ();
   quality_command->add_option ("--identities", quality.identities, "synthetic identities (x 25 expressions)")
