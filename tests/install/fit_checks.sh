@@ -37,25 +37,25 @@ check_installed_tools () {
   local vertices
   vertices="$(grep -c '^v ' "$out/fit.obj")"
   [ "$vertices" -eq 24897 ] || fail "$out/fit.obj has $vertices vertices, not the grid's 129 x 193 = 24897"
-  # The report: the installed model and config were used, and the fit is sane (the sample's fit lies about 1.3 mm
-  # from the nearest scan points, the landmarks about 1.5 mm from the model's).
+  # The report: the installed model and config were used, and the fit is sane (the sample's fit lies well under
+  # 2 mm from the scan surface over its 19,506 unmasked vertices, the landmarks about 1.5 mm from the model's).
   local report="$out/fit.report.yaml"
   grep -qxF "model: \"$share/models/default.mlw.gz\"" "$report" ||
     fail "$report does not name the installed model:"$'\n'"$(head -12 "$report")"
   grep -qxF "config: \"$share/launch_configs/fit_static.yaml\"" "$report" ||
     fail "$report does not name the installed launch config:"$'\n'"$(head -12 "$report")"
   grep -qx 'landmarks_used: 22' "$report" || fail "$report does not report the 22 landmarks of the sample as used"
-  local matched median landmark_rms
-  matched="$(awk '/^nearest_scan_point_distance:/ { s = 1 } s && $1 == "vertices:" { print $2; exit }' "$report")"
-  median="$(awk '/^nearest_scan_point_distance:/ { s = 1 } s && $1 == "median_mm:" { print $2; exit }' "$report")"
+  local fitted median landmark_rms matched
+  fitted="$(awk '/^scan_distance:/ { s = 1 } s && $1 == "vertices:" { print $2; exit }' "$report")"
+  median="$(awk '/^scan_distance:/ { s = 1 } s && $1 == "median_mm:" { print $2; exit }' "$report")"
   landmark_rms="$(awk '$1 == "landmark_rms_mm:" { print $2; exit }' "$report")"
-  [ -n "$matched" ] && [ -n "$median" ] && [ -n "$landmark_rms" ] ||
-    fail "$report lacks nearest_scan_point_distance.vertices/median_mm or similarity.landmark_rms_mm"
-  awk -v n="$matched" -v m="$median" -v l="$landmark_rms" 'BEGIN { exit !(n > 10000 && m < 2.0 && l < 3.0) }' ||
-    fail "implausible fit: $matched vertices matched (expected > 10000), median $median mm to the scan (< 2)," \
-      "landmark RMS $landmark_rms mm (< 3)"
-  [ "$(awk -F, 'NR > 1 && $5 == 1' "$out/fit.distances.csv" | wc -l)" -eq "$matched" ] ||
-    fail "$out/fit.distances.csv does not list the $matched matched vertices of the report"
+  [ -n "$fitted" ] && [ -n "$median" ] && [ -n "$landmark_rms" ] ||
+    fail "$report lacks scan_distance.vertices/median_mm or similarity.landmark_rms_mm"
+  matched="$(awk -F, 'NR > 1 && $5 == 1' "$out/fit.distances.csv" | wc -l)"
+  awk -v n="$fitted" -v m="$median" -v l="$landmark_rms" -v c="$matched" \
+    'BEGIN { exit !(n > 15000 && m < 2.0 && l < 3.0 && c > 10000) }' ||
+    fail "implausible fit: $fitted vertices measured (expected > 15000), median $median mm to the scan (< 2)," \
+      "landmark RMS $landmark_rms mm (< 3), $matched vertices with a correspondence (> 10000)"
 
   local info
   info="$("$bin/mlw_info" "$share/models/default.mlw.gz" 2>&1)" || fail "installed mlw_info failed: $info"
