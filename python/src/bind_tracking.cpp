@@ -1,0 +1,107 @@
+// Tracking: SequenceTracker fits frame after frame, each from the previous one (paper section 5.3).
+#include "bindings.h"
+#include "fit_config.h"
+#include "fit_result.h"
+#include "numpy_arrays.h"
+
+#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
+#include <pcl/mlwave/tracking/sequence_tracker.h>
+
+#include <pybind11/stl.h>
+
+#include <mutex>
+#include <optional>
+
+namespace mlw_python {
+
+using namespace pcl::mlwave;
+using ModelPtr = std::shared_ptr<MultilinearWaveletModel>;
+
+namespace {
+
+class PythonTracker
+{
+public:
+  PythonTracker (ModelPtr model, py::handle config, std::optional<int> identity_frames)
+  : model_ (std::move (model))
+  {
+    if (!model_)
+      throw InvalidInputError ("SequenceTracker: model is None");
+    FittingOptions defaults;
+    defaults.temporal_weight = 1.0;  // as mlw_track
+    FitConfig options = loadFitConfig (config, "launch_configs/track_bu4dfe.yaml", defaults, true);
+    if (identity_frames)
+      options.track.identity_frames = *identity_frames;
+    fitter_ = std::make_unique<MultilinearWaveletFitter> (model_);
+    fitter_->setOptions (options.fit);
+    tracker_ = std::make_unique<SequenceTracker> (*fitter_, options.track);
+  }
+
+  PythonFitResult
+  track (py::handle points, py::handle landmarks, py::handle normals, py::handle faces)
+  {
+    Mesh scan = scanFromPython (points, normals, faces, "track");
+    const LandmarkSet data_landmarks = landmarksFromPython (landmarks, "track: landmarks");
+    if (!data_landmarks.empty ())
+      warnAboutUnits (*model_, data_landmarks, "track");
+    PythonFitResult out;
+    out.model = model_;
+    {
+      py::gil_scoped_release release;
+      const std::lock_guard<std::mutex> lock (mutex_);  // one frame at a time: each starts from the last
+      const FittingTarget target = FittingTarget::fromMesh (scan);
+      out.result = tracker_->track (target, data_landmarks);
+      out.fitted_landmarks = fitter_->modelLandmarks (out.result.fitted_vertices, data_landmarks);
+    }
+    warnAboutFit (out.result, "track");
+    return out;
+  }
+
+  const TrackingState& state () const { return tracker_->state (); }
+  const SequenceTracker& tracker () const { return *tracker_; }
+  const MultilinearWaveletFitter& fitter () const { return *fitter_; }
+  const ModelPtr& model () const { return model_; }
+
+private:
+  ModelPtr model_;
+  std::unique_ptr<MultilinearWaveletFitter> fitter_;  // before tracker_, which refers to it
+  std::unique_ptr<SequenceTracker> tracker_;
+  std::mutex mutex_;
+};
+
+} // namespace
+
+void
+bindTracking (py::module_& m)
+{
+  py::class_<PythonTracker> (m, "SequenceTracker",
+                             "Tracks a motion sequence frame by frame (paper section 5.3): the first frame is a full\n"
+                             "static fit; every later one starts from the previous frame's weights and similarity\n"
+                             "with the identity fixed, and the temporal term (fit.temporal_weight, rho_T) pulls it\n"
+                             "towards the previous shape.\n\n"
+                             "config: None (launch_configs/track_bu4dfe.yaml, mlw_track's default), a launch config\n"
+                             "path (as mlw_track --config), or a dict of fit keys (or {'fit': {...}, 'track':\n"
+                             "{'identity_frames': K}}) over the default. identity_frames overrides track.identity_frames:\n"
+                             "the identity is fitted on the first K frames, then fixed to their mean.")
+    .def (py::init<ModelPtr, py::handle, std::optional<int>> (), py::arg ("model"), py::arg ("config") = py::none (),
+          py::arg ("identity_frames") = py::none ())
+    .def ("track", &PythonTracker::track, py::arg ("frame_points"), py::arg ("landmarks") = py::none (),
+          py::arg ("normals") = py::none (), py::arg ("faces") = py::none (),
+          "Fits the next frame (points (N, 3) or a Mesh, mm) and advances the state. landmarks {template name: (x, y, z)}\n"
+          "re-solve the similarity; without them (None, later frames only) the previous one is kept. Returns the frame's\n"
+          "FitResult. A frame that raises leaves the state as it was, so the next frame starts from the last good one.")
+    .def_property_readonly ("frames_tracked", [] (const PythonTracker& self) { return self.state ().frames_tracked; },
+                            "Frames fitted so far (frames that raised do not count).")
+    .def_property_readonly ("identity_frames", [] (const PythonTracker& self) { return self.tracker ().getOptions ().identity_frames; })
+    .def_property_readonly ("temporal_weight", [] (const PythonTracker& self) { return self.fitter ().getOptions ().temporal_weight; })
+    .def_property_readonly ("identity_weights", [] (const PythonTracker& self) { return matrixToNumpy (self.state ().identity_weights); },
+                            "The identity the next frame starts from (a copy; empty before the first frame).")
+    .def_property_readonly ("expression_weights", [] (const PythonTracker& self) { return matrixToNumpy (self.state ().expression_weights); },
+                            "The last frame's expression weights (a copy).")
+    .def_property_readonly ("similarity", [] (const PythonTracker& self) { return matrixToNumpy (self.state ().similarity.matrix ()); },
+                            "The last frame's 4 x 4 similarity, model -> scan.")
+    .def_property_readonly ("model", &PythonTracker::model);
+}
+
+} // namespace mlw_python
