@@ -20,6 +20,8 @@ if(NOT Python3_FOUND OR NOT pybind11_FOUND OR MLW_NUMPY_MISSING)
 endif()
 
 set(MLW_PYTHON_PACKAGE_DIR "${CMAKE_CURRENT_BINARY_DIR}/pcl_mlwave")
+# No link-time optimisation (pybind11's default in Release): it makes the link minutes long on two cores.
+set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
 file(GLOB MLW_PYTHON_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
 pybind11_add_module(mlw_python_core MODULE ${MLW_PYTHON_SOURCES})
 target_link_libraries(mlw_python_core PRIVATE pcl_mlwave)

@@ -11,6 +11,7 @@ packages=(
   libpcl-dev libceres-dev libosd-dev libvtk9-dev libcgal-dev libeigen3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libnanoflann-dev libyaml-cpp-dev libcli11-dev zlib1g-dev
   clang-14 libclang-rt-14-dev
+  python3-dev python3-numpy python3-pytest pybind11-dev
   xvfb xauth
 )
 

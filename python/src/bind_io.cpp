@@ -4,6 +4,7 @@
 #include "numpy_arrays.h"
 #include "python_mesh.h"
 
+#include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/io/fit_result_io.h>
 #include <pcl/mlwave/io/mesh_io.h>
