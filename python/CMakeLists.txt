@@ -59,8 +59,8 @@ set(MLW_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION
   CACHE STRING "Python site directory relative to the install prefix")
 file(RELATIVE_PATH MLW_PYTHON_TO_LIB "/prefix/${MLW_PYTHON_INSTALL_DIR}/pcl_mlwave" "/prefix/${CMAKE_INSTALL_LIBDIR}")
 set_target_properties(mlw_python_core PROPERTIES INSTALL_RPATH "$ORIGIN/${MLW_PYTHON_TO_LIB}")
-install(TARGETS mlw_python_core LIBRARY DESTINATION "${MLW_PYTHON_INSTALL_DIR}/pcl_mlwave")
-install(FILES ${MLW_PYTHON_FILES} DESTINATION "${MLW_PYTHON_INSTALL_DIR}/pcl_mlwave")
+install(TARGETS mlw_python_core LIBRARY DESTINATION "${MLW_PYTHON_INSTALL_DIR}/pcl_mlwave" COMPONENT python)
+install(FILES ${MLW_PYTHON_FILES} DESTINATION "${MLW_PYTHON_INSTALL_DIR}/pcl_mlwave" COMPONENT python)
 
 if(MLW_BUILD_TESTS)
   add_subdirectory(tests)

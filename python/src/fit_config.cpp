@@ -73,11 +73,18 @@ loadFitConfig (py::handle config, const std::string& default_file, const Fitting
     rejectUnusedKeys (base);  // as mlw_track does for its config
   }
   if (!yaml.empty ()) {
-    const LaunchConfig overrides = LaunchConfig::parse (yaml, "config dict");
-    result.fit = loadFittingOptions (overrides, result.fit);
-    if (tracking)
-      applyTrackSection (overrides, result.track);
-    rejectUnusedKeys (overrides);
+    // The loader reports a bad key or value as a FileError of its config; a dict is an argument, not a file, so
+    // its problems are InvalidInputError (a ValueError in Python), with the same message.
+    try {
+      const LaunchConfig overrides = LaunchConfig::parse (yaml, "config dict");
+      result.fit = loadFittingOptions (overrides, result.fit);
+      if (tracking)
+        applyTrackSection (overrides, result.track);
+      rejectUnusedKeys (overrides);
+    }
+    catch (const FileError& error) {
+      throw InvalidInputError (error.what ());
+    }
   }
   result.fit.validate ();
   result.track.validate ();

@@ -5,7 +5,8 @@
 //   path        that launch config over the library defaults, as `mlw_fit --config PATH`;
 //   dict        keys of the `fit:` section ({"threads": 1, "smoothing_weight": 100}) or a whole config
 //               ({"fit": {...}, "track": {...}}), applied over the default launch config. The dict goes to the
-//               loader as YAML (JSON text, which YAML reads), so its errors are the loader's.
+//               loader as YAML (JSON text, which YAML reads), so its errors are the loader's (raised as
+//               InvalidInputError: the loader's FileError names a file, and a dict is none).
 
 #include <pcl/mlwave/fitting/fitting_options.h>
 #include <pcl/mlwave/tracking/sequence_tracker.h>

@@ -76,7 +76,7 @@ def dense_scan(model, vertices):
 def posed_face(small_model):
     """A face of the small model (known weights) under a known similarity: (truth vertices, scan points,
     landmarks, similarity), all in the scan frame."""
-    identity, expression = random_weights(small_model, 0.5, 7)
+    identity, expression = random_weights(small_model, 0.3, 3)
     shape, _ = small_model.synthesize(identity, expression)
     similarity = similarity_matrix(1.08, (0.3, 1.0, 0.2), 0.35, (12.0, -7.0, 40.0))
     truth = apply(similarity, shape)

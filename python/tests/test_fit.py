@@ -143,12 +143,20 @@ def test_fit_checks_array_shapes_and_dtypes(small_model, posed_face):
 
 def test_config_goes_through_the_launch_config_loader(small_model, posed_face, tmp_path):
     truth, points, landmarks, _ = posed_face
-    with pytest.raises(mlw.InvalidInputError, match="unknown key.*smoothnes"):
+    # the launch config loader's own messages; a dict's problems are InvalidInputError (a ValueError)
+    with pytest.raises(mlw.InvalidInputError, match="config dict: unknown fitting parameter 'fit.smoothnes'"):
         mlw.Fitter(small_model, {"smoothnes": 1.0})
-    with pytest.raises(mlw.InvalidInputError, match="threads"):
+    with pytest.raises(ValueError, match="'fit.threads' must be an integer"):
         mlw.Fitter(small_model, {"threads": "many"})
-    with pytest.raises(mlw.InvalidInputError, match="max_correspondence_distance"):
+    with pytest.raises(mlw.InvalidInputError, match="max_correspondence_distance must be finite and > 0"):
         mlw.Fitter(small_model, {"max_correspondence_distance": -1})
+    # a launch config file's problems are FileError naming the file, as in mlw_fit
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("fit:\n  smoothing_weight: 100\n  smoothnes: 1\n")
+    with pytest.raises(mlw.FileError, match="unknown fitting parameter 'fit.smoothnes'") as caught:
+        mlw.Fitter(small_model, bad)
+    assert caught.value.file == str(bad)
+    assert mlw.Fitter(small_model, {"solver": "paper", "surface_passes": [2, 1]}).threads == 0
     with pytest.raises(mlw.InvalidInputError, match="unknown key 'extra.key'"):
         mlw.Fitter(small_model, {"fit": {"threads": 1}, "extra": {"key": 1}})
     with pytest.raises(mlw.FileError, match="missing.yaml"):

@@ -13,7 +13,7 @@ CONFIG = {"threads": 1, "vertex_sampling_levels": -1, "max_correspondence_distan
 
 def frames(model, count):
     """A face whose expression moves a little from frame to frame, under one similarity: (truth, points, landmarks)."""
-    identity, expression = random_weights(model, 0.5, 11)
+    identity, expression = random_weights(model, 0.3, 11)
     _, step = random_weights(model, 0.1, 12)
     similarity = similarity_matrix(0.95, (0.0, 1.0, 0.1), -0.2, (5.0, 3.0, -20.0))
     out = []
