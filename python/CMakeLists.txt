@@ -47,16 +47,20 @@ foreach(file ${MLW_PYTHON_FILES})
 endforeach()
 add_custom_target(mlw_python ALL DEPENDS ${MLW_PYTHON_COPIES} mlw_python_core)
 
-# Install: <prefix>/lib/python3.X/dist-packages on Debian (on sys.path for the prefix /usr/local), site-packages
-# elsewhere. The module finds libpcl_mlwave through a relative RPATH.
+# Install: <prefix>/lib/python3.X/dist-packages on Debian (on sys.path for the prefix /usr/local; lib/python3/dist-packages
+# for the prefix /usr), site-packages elsewhere. The module finds libpcl_mlwave through a relative RPATH.
 include(GNUInstallDirs)
 if(Python3_SITEARCH MATCHES "dist-packages")
   set(MLW_PYTHON_SITE_NAME dist-packages)
 else()
   set(MLW_PYTHON_SITE_NAME site-packages)
 endif()
-set(MLW_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/${MLW_PYTHON_SITE_NAME}"
-  CACHE STRING "Python site directory relative to the install prefix")
+if(CMAKE_INSTALL_PREFIX STREQUAL "/usr" AND MLW_PYTHON_SITE_NAME STREQUAL "dist-packages")
+  set(MLW_PYTHON_SITE_DEFAULT "lib/python3/dist-packages")  # Debian's own packages' directory
+else()
+  set(MLW_PYTHON_SITE_DEFAULT "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/${MLW_PYTHON_SITE_NAME}")
+endif()
+set(MLW_PYTHON_INSTALL_DIR "${MLW_PYTHON_SITE_DEFAULT}" CACHE STRING "Python site directory relative to the install prefix")
 file(RELATIVE_PATH MLW_PYTHON_TO_LIB "/prefix/${MLW_PYTHON_INSTALL_DIR}/pcl_mlwave" "/prefix/${CMAKE_INSTALL_LIBDIR}")
 set_target_properties(mlw_python_core PROPERTIES INSTALL_RPATH "$ORIGIN/${MLW_PYTHON_TO_LIB}")
 install(TARGETS mlw_python_core LIBRARY DESTINATION "${MLW_PYTHON_INSTALL_DIR}/pcl_mlwave" COMPONENT python)
