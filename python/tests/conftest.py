@@ -23,6 +23,8 @@ def source_dir():
 
 @pytest.fixture(scope="session")
 def mlw_fit_tool():
+    if not os.environ.get("MLW_FIT") and os.environ.get("MLW_SOURCE_DIR"):
+        pytest.skip("mlw_fit is not built (configured with -DMLW_BUILD_APPS=OFF)")
     return _env_path("MLW_FIT")
 
 
