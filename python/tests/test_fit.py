@@ -166,3 +166,19 @@ def test_config_goes_through_the_launch_config_loader(small_model, posed_face, t
     assert mlw.Fitter(small_model, {"threads": np.int64(3)}).threads == 3  # numpy scalars are plain values
     assert mlw.Fitter(small_model, {"fit": {"threads": 2}}).threads == 2
     assert mlw.Fitter(small_model).threads == 0  # fit_static.yaml: all cores
+
+
+def test_the_library_warnings_are_python_warnings(small_model, posed_face):
+    truth, points, landmarks, _ = posed_face
+    swap = {"left": "right", "right": "left"}
+    mirrored = {"_".join(swap.get(part, part) for part in name.split("_")): p for name, p in landmarks.items()}
+    assert set(mirrored) == set(landmarks)
+    assert not np.array_equal(mirrored["eye_left_outer_corner"], landmarks["eye_left_outer_corner"])
+    with pytest.warns(UserWarning, match="fit: the landmarks look mirrored"):
+        result = mlw.fit(small_model, points, landmarks=mirrored, config=SMALL_MODEL_CONFIG)
+    assert result.report["mirrored_landmarks_corrected"] and len(result.report["warnings"]) == 1
+    assert rms(result.vertices, truth) < 0.15
+    # a scan in cm read as mm: the landmark spread gives it away, as mlw_fit warns
+    with pytest.warns(UserWarning, match="the data look like cm, not mm"):
+        mlw.fit(small_model, points * 0.1, landmarks={n: p * 0.1 for n, p in landmarks.items()},
+                config=SMALL_MODEL_CONFIG)
