@@ -67,5 +67,6 @@ install(TARGETS mlw_python_core LIBRARY DESTINATION "${MLW_PYTHON_INSTALL_DIR}/p
 install(FILES ${MLW_PYTHON_FILES} DESTINATION "${MLW_PYTHON_INSTALL_DIR}/pcl_mlwave" COMPONENT python)
 
 if(MLW_BUILD_TESTS)
-  add_subdirectory(tests)
+  # Built outside build/python, so that PYTHONPATH=build/python holds the package and nothing that imports as "tests".
+  add_subdirectory(tests "${PROJECT_BINARY_DIR}/python_tests")
 endif()
