@@ -72,7 +72,7 @@ namespace {
 class PythonFitter
 {
 public:
-  PythonFitter (ModelPtr model, py::handle config)
+  PythonFitter (ModelPtr model, py::object config)
   : model_ (std::move (model))
   {
     if (!model_)
@@ -83,7 +83,7 @@ public:
   }
 
   PythonFitResult
-  fit (py::handle points, py::handle normals, py::handle faces, py::handle landmarks) const
+  fit (py::object points, py::object normals, py::object faces, py::object landmarks) const
   {
     Mesh scan = scanFromPython (points, normals, faces, "fit");
     const LandmarkSet data_landmarks = landmarksFromPython (landmarks, "fit: landmarks");
@@ -221,7 +221,7 @@ bindFitting (py::module_& m)
                             "config (as mlw_fit --config), or a dict of `fit:` keys applied over the default config,\n"
                             "e.g. {'threads': 1, 'smoothing_weight': 100} (or a whole config {'fit': {...}}). Every\n"
                             "key of the launch config's fit section is accepted; unknown keys raise InvalidInputError.")
-    .def (py::init<ModelPtr, py::handle> (), py::arg ("model"), py::arg ("config") = py::none ())
+    .def (py::init<ModelPtr, py::object> (), py::arg ("model"), py::arg ("config") = py::none ())
     .def ("fit", &PythonFitter::fit, py::arg ("points"), py::arg ("normals") = py::none (), py::arg ("faces") = py::none (),
           py::arg ("landmarks") = py::none (),
           "Fits the model to a scan: points (N, 3) in mm with optional normals (N, 3) and faces (F, k), or a Mesh\n"
@@ -233,7 +233,7 @@ bindFitting (py::module_& m)
                             "Worker threads of a fit (0: all cores); results depend on the count.");
 
   m.def ("fit",
-         [] (ModelPtr model, py::handle points, py::handle normals, py::handle faces, py::handle landmarks, py::handle config) {
+         [] (ModelPtr model, py::object points, py::object normals, py::object faces, py::object landmarks, py::object config) {
            return PythonFitter (std::move (model), config).fit (points, normals, faces, landmarks);
          },
          py::arg ("model"), py::arg ("points"), py::arg ("normals") = py::none (), py::arg ("faces") = py::none (),

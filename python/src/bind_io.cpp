@@ -49,7 +49,7 @@ loadMeshPython (const std::filesystem::path& path, const std::string& unit)
 }
 
 void
-saveMeshPython (const std::filesystem::path& path, py::handle mesh_or_vertices, py::handle faces, py::handle normals,
+saveMeshPython (const std::filesystem::path& path, py::object mesh_or_vertices, py::object faces, py::object normals,
                 const std::string& unit)
 {
   Mesh mesh;
@@ -91,7 +91,7 @@ loadLandmarksPython (const std::filesystem::path& path, const std::string& unit,
 }
 
 void
-saveLandmarksPython (const std::filesystem::path& path, py::handle landmarks, const std::string& unit)
+saveLandmarksPython (const std::filesystem::path& path, py::object landmarks, const std::string& unit)
 {
   LandmarkSet set = landmarksFromPython (landmarks, "save_landmarks: landmarks");
   set.convertTo (parseLengthUnit (unit));
@@ -128,7 +128,7 @@ bindIo (py::module_& m)
          },
          py::arg ("path"), "Reads a weights file as mlw_fit writes it: (identity (m2, n), expression (m3, n)).");
   m.def ("save_fit_weights",
-         [] (const std::filesystem::path& path, py::handle identity, py::handle expression) {
+         [] (const std::filesystem::path& path, py::object identity, py::object expression) {
            FitWeights weights {matrixFromNumpy (identity, "save_fit_weights: identity", -1, -1),
                                matrixFromNumpy (expression, "save_fit_weights: expression", -1, -1)};
            saveFitWeights (path.string (), weights);

@@ -96,7 +96,7 @@ bindModel (py::module_& m)
     .def ("mean_face", [] (const MultilinearWaveletModel& self) { return withFaces (self, self.meanShape ()); },
           "The mean training face: (vertices (N, 3), faces (F, 4)).")
     .def ("synthesize",
-          [] (const MultilinearWaveletModel& self, py::handle identity, py::handle expression) {
+          [] (const MultilinearWaveletModel& self, py::object identity, py::object expression) {
             const auto& coefficients = self.getCoefficients ();
             const Eigen::MatrixXd w2 = weightsOrMean (identity, "synthesize: identity", coefficients.identity_mean);
             const Eigen::MatrixXd w3 = weightsOrMean (expression, "synthesize: expression", coefficients.expression_mean);
@@ -112,12 +112,12 @@ bindModel (py::module_& m)
           "identity is (identity_rank, num_coefficients), expression (expression_rank, num_coefficients), e.g. a\n"
           "FitResult's weights.")
     .def ("landmarks",
-          [] (const MultilinearWaveletModel& self, py::handle vertices) {
+          [] (const MultilinearWaveletModel& self, py::object vertices) {
             return landmarksToPython (self.getFaceTemplate ().landmarkPositions (gridVertices (self, vertices, "landmarks: vertices")));
           },
           py::arg ("vertices"), "The template landmarks on a face of this grid (N, 3): {name: array (3,)}.")
     .def ("mesh",
-          [] (const MultilinearWaveletModel& self, py::handle vertices) {
+          [] (const MultilinearWaveletModel& self, py::object vertices) {
             Mesh mesh = self.getFaceTemplate ().mesh (gridVertices (self, vertices, "mesh: vertices"));
             mesh.unit = self.getUnit ();
             return meshToPython (std::move (mesh));

@@ -23,7 +23,7 @@ namespace {
 class PythonTracker
 {
 public:
-  PythonTracker (ModelPtr model, py::handle config, std::optional<int> identity_frames)
+  PythonTracker (ModelPtr model, py::object config, std::optional<int> identity_frames)
   : model_ (std::move (model))
   {
     if (!model_)
@@ -39,7 +39,7 @@ public:
   }
 
   PythonFitResult
-  track (py::handle points, py::handle landmarks, py::handle normals, py::handle faces)
+  track (py::object points, py::object landmarks, py::object normals, py::object faces)
   {
     Mesh scan = scanFromPython (points, normals, faces, "track");
     const LandmarkSet data_landmarks = landmarksFromPython (landmarks, "track: landmarks");
@@ -84,7 +84,7 @@ bindTracking (py::module_& m)
                              "path (as mlw_track --config), or a dict of fit keys (or {'fit': {...}, 'track':\n"
                              "{'identity_frames': K}}) over the default. identity_frames overrides track.identity_frames:\n"
                              "the identity is fitted on the first K frames, then fixed to their mean.")
-    .def (py::init<ModelPtr, py::handle, std::optional<int>> (), py::arg ("model"), py::arg ("config") = py::none (),
+    .def (py::init<ModelPtr, py::object, std::optional<int>> (), py::arg ("model"), py::arg ("config") = py::none (),
           py::arg ("identity_frames") = py::none ())
     .def ("track", &PythonTracker::track, py::arg ("frame_points"), py::arg ("landmarks") = py::none (),
           py::arg ("normals") = py::none (), py::arg ("faces") = py::none (),
