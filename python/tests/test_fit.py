@@ -1,6 +1,7 @@
 """Fitting from Python on the small test model: recovery of a known face, agreement with mlw_fit, argument checks."""
 
 import subprocess
+import sys
 import threading
 
 import numpy as np
@@ -182,3 +183,31 @@ def test_the_library_warnings_are_python_warnings(small_model, posed_face):
     with pytest.warns(UserWarning, match="the data look like cm, not mm"):
         mlw.fit(small_model, points * 0.1, landmarks={n: p * 0.1 for n, p in landmarks.items()},
                 config=SMALL_MODEL_CONFIG)
+
+
+def test_a_fit_releases_the_gil(small_model, posed_face):
+    """While one thread fits, another Python thread runs. With the switch interval made huge, a thread waiting for the
+    GIL gets it only when the holder releases it: if fit() held it, the main thread could run again only after the
+    worker had finished all its fits."""
+    truth, points, landmarks, _ = posed_face
+    fitter = mlw.Fitter(small_model, SMALL_MODEL_CONFIG)
+    started = threading.Event()
+    state = {"finished": False}
+
+    def work():
+        started.set()
+        for _ in range(5):  # about 0.1 s each
+            fitter.fit(points, landmarks=landmarks)
+        state["finished"] = True
+
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(1000.0)
+    try:
+        worker = threading.Thread(target=work)
+        worker.start()
+        started.wait()
+        finished_when_this_thread_ran = state["finished"]
+        worker.join()
+    finally:
+        sys.setswitchinterval(interval)
+    assert state["finished"] and not finished_when_this_thread_ran
