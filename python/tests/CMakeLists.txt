@@ -28,9 +28,11 @@ endif()
 file(GLOB MLW_PYTHON_TEST_FILES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.py")
 foreach(file ${MLW_PYTHON_TEST_FILES})
   get_filename_component(name "${file}" NAME_WE)
-  # -p no:cacheprovider: no .pytest_cache in the source tree.
+  # -p no:cacheprovider: no .pytest_cache in the source tree; a scratch folder of its own per test, so that tests run
+  # in parallel (ctest -j) never share pytest's numbered temporary folders.
   add_test(NAME python_${name}
-    COMMAND "${Python3_EXECUTABLE}" -m pytest -q -p no:cacheprovider "${file}"
+    COMMAND "${Python3_EXECUTABLE}" -m pytest -q -p no:cacheprovider "--basetemp=${CMAKE_CURRENT_BINARY_DIR}/scratch/${name}"
+      "${file}"
     WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
   set_tests_properties(python_${name} PROPERTIES LABELS python ENVIRONMENT "${MLW_PYTHON_TEST_ENV}" TIMEOUT 600)
 endforeach()
