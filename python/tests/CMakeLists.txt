@@ -31,7 +31,7 @@ foreach(file ${MLW_PYTHON_TEST_FILES})
   # -p no:cacheprovider: no .pytest_cache in the source tree; a scratch folder of its own per test, so that tests run
   # in parallel (ctest -j) never share pytest's numbered temporary folders.
   add_test(NAME python_${name}
-    COMMAND "${Python3_EXECUTABLE}" -m pytest -q -p no:cacheprovider "--basetemp=${CMAKE_CURRENT_BINARY_DIR}/scratch/${name}"
+    COMMAND "${Python3_EXECUTABLE}" -m pytest -q -p no:cacheprovider "--basetemp=${CMAKE_CURRENT_BINARY_DIR}/scratch_${name}"
       "${file}"
     WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
   set_tests_properties(python_${name} PROPERTIES LABELS python ENVIRONMENT "${MLW_PYTHON_TEST_ENV}" TIMEOUT 600)
