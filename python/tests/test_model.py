@@ -36,7 +36,7 @@ def test_synthesis_is_the_grid_face_of_the_weights(small_model):
     a, _ = small_model.synthesize(identity, expression)
     b, _ = small_model.synthesize(identity, expression + 0.1 * small_model.expression_stddev)
     assert np.isfinite(a).all() and not np.allclose(a, b)
-    # integer and float32 weights are converted; the result is the same as for float64
+    # float32 weights are converted to float64, not rejected
     np.testing.assert_allclose(small_model.synthesize(identity.astype(np.float32))[0],
                                small_model.synthesize(identity.astype(np.float32).astype(np.float64))[0])
 
