@@ -42,6 +42,7 @@ else()
   target_compile_definitions(mlw_plot PRIVATE MLW_WITH_VTK=0)
 endif()
 target_link_libraries(mlw_eval PRIVATE mlw_plot)
+target_link_libraries(mlw_batch PRIVATE mlw_plot)
 
 # The viewer: its scenes, sequences and shape-space explorer in plain C++ (mlw_view_scene), and all of its VTK in
 # one translation unit behind the plain header render.h (mlw_view_render), as for the charts. The tests link both.

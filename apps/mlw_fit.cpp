@@ -54,21 +54,8 @@ main (int argc, char** argv)
     for (const std::string& warning : result.report.warnings)
       std::cerr << "mlw_fit: warning: " << warning << "\n";
 
-    const Eigen::Matrix3Xd& vertices = frame == "model" ? result.model_shape : result.fitted_vertices;
-    Mesh mesh = model->getFaceTemplate ().mesh (vertices);
-    mesh.unit = LengthUnit::Millimetre;
-    const std::filesystem::path parent = std::filesystem::path (output).parent_path ();
-    if (!parent.empty ())
-      std::filesystem::create_directories (parent);
-    const std::string base = mlw_app::outputBase (output);
-    // Sidecars first and the mesh last: a mesh on disk means the whole fit was written.
-    saveFitWeights (base + ".weights.txt", {result.identity_weights, result.expression_weights});
-    saveSimilarity (base + ".transform.txt", result.similarity);
-    mlw_app::saveVertexDistances (base + ".distances.csv", result, model->getFaceTemplate ().grid ().cols);
-    LandmarkSet fitted_landmarks = fitter.modelLandmarks (vertices, input.landmarks);
-    saveLandmarks (base + ".landmarks.txt", fitted_landmarks);
-    mlw_app::saveFitReport (base + ".report.yaml", scan_flags, model_path, config_file, options, result);
-    saveMesh (output, mesh);
+    mlw_app::saveFitOutputs (output, fitter, result, input.landmarks, frame == "model", scan_flags, model_path, config_file,
+                             options);
     if (!quiet)
       mlw_app::printFitSummary (std::cout, output, result);
     return mlw_app::kOk;

@@ -51,13 +51,27 @@ foreach(module ${MLW_TEST_MODULES})
         MLW_SYNTH_EXECUTABLE="$<TARGET_FILE:mlw_synth>")
       add_dependencies(${target} mlw_track mlw_synth)
     endif()
+    if(module STREQUAL "batch" OR module STREQUAL "slurm")
+      # mlw_batch end to end on scans of the small fitting-test model.
+      target_compile_definitions(${target} PRIVATE MLW_BATCH_EXECUTABLE="$<TARGET_FILE:mlw_batch>")
+      add_dependencies(${target} mlw_batch)
+    endif()
     target_compile_definitions(${target} PRIVATE
       MLW_TEST_DATA_DIR="${MLW_TEST_DATA_DIR}"
       MLW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       MLW_ICT_DIR="${MLW_ICT_DIR}")
-    gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST
-      WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
-      PROPERTIES LABELS ${module})
+    if(module STREQUAL "slurm")
+      # One ctest beside a private Slurm cluster that tests/slurm/with_slurm.sh starts and stops (as root with
+      # Debian's munge and slurm packages; otherwise the test says why and is reported skipped).
+      add_test(NAME ${target} COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/slurm/with_slurm.sh" $<TARGET_FILE:${target}>
+        WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+      set_tests_properties(${target} PROPERTIES LABELS slurm TIMEOUT 900 RUN_SERIAL TRUE
+        SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+    else()
+      gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST
+        WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
+        PROPERTIES LABELS ${module})
+    endif()
   endforeach()
 endforeach()
 

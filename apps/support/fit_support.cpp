@@ -3,7 +3,9 @@
 
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/multilinear_wavelet_model.h>
+#include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
 #include <pcl/mlwave/fitting/unit_check.h>
+#include <pcl/mlwave/io/fit_result_io.h>
 #include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/io/mesh_io.h>
 #include <pcl/mlwave/landmark_mapping.h>
@@ -206,6 +208,27 @@ saveFitReport (const std::string& path, const ScanFlags& scan, const std::string
         << ", converged: " << (pass.converged ? "true" : "false") << ", landmark_rms_mm: " << pass.landmark_rms
         << ", seconds: " << pass.seconds << "}\n";
   writeFileAtomically (path, out.str ());
+}
+
+void
+saveFitOutputs (const std::string& output, const MultilinearWaveletFitter& fitter, const FitResult& result,
+                const LandmarkSet& data_landmarks, bool model_frame, const ScanFlags& scan, const std::string& model_path,
+                const std::string& config_path, const FittingOptions& options)
+{
+  const MultilinearWaveletModel& model = fitter.getModel ();
+  const Eigen::Matrix3Xd& vertices = model_frame ? result.model_shape : result.fitted_vertices;
+  Mesh mesh = model.getFaceTemplate ().mesh (vertices);
+  mesh.unit = LengthUnit::Millimetre;
+  const std::filesystem::path parent = std::filesystem::path (output).parent_path ();
+  if (!parent.empty ())
+    std::filesystem::create_directories (parent);
+  const std::string base = outputBase (output);
+  saveFitWeights (base + ".weights.txt", {result.identity_weights, result.expression_weights});
+  saveSimilarity (base + ".transform.txt", result.similarity);
+  saveVertexDistances (base + ".distances.csv", result, model.getFaceTemplate ().grid ().cols);
+  saveLandmarks (base + ".landmarks.txt", fitter.modelLandmarks (vertices, data_landmarks));
+  saveFitReport (base + ".report.yaml", scan, model_path, config_path, options, result);
+  saveMesh (output, mesh);
 }
 
 void

@@ -17,6 +17,7 @@
 namespace pcl {
 namespace mlwave {
 class MultilinearWaveletModel;
+class MultilinearWaveletFitter;
 }
 } // namespace pcl
 
@@ -85,6 +86,16 @@ saveVertexDistances (const std::string& path, const pcl::mlwave::FitResult& resu
 void
 saveFitReport (const std::string& path, const ScanFlags& scan, const std::string& model, const std::string& config,
                const pcl::mlwave::FittingOptions& options, const pcl::mlwave::FitResult& result);
+
+/** Every output of one fit, as mlw_fit writes them: the sidecars BASE.weights.txt, BASE.transform.txt,
+  * BASE.distances.csv, BASE.landmarks.txt, BASE.report.yaml (BASE = \a output without its extension), then the
+  * mesh \a output last, so that a mesh on disk means the whole fit was written. Each file atomically; the
+  * mesh in the scan frame, or the model frame when \a model_frame. */
+void
+saveFitOutputs (const std::string& output, const pcl::mlwave::MultilinearWaveletFitter& fitter,
+                const pcl::mlwave::FitResult& result, const pcl::mlwave::LandmarkSet& data_landmarks, bool model_frame,
+                const ScanFlags& scan, const std::string& model_path, const std::string& config_path,
+                const pcl::mlwave::FittingOptions& options);
 
 /** Median and fraction under 1 mm of the distances of vertices with a correspondence. */
 struct DistanceSummary

@@ -1,0 +1,591 @@
+// The sequence tracking of mlw_track, shared with mlw_batch: sequence discovery (BU-4DFE layout), resumable
+// frame-by-frame tracking with SequenceTracker into one output folder, and the per-sequence summary.
+#include "sequence_tracking.h"
+#include "app_support.h"
+#include "fit_support.h"
+
+#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/fitting/fitting_target.h>
+#include <pcl/mlwave/io/file_bytes.h>
+#include <pcl/mlwave/io/fit_result_io.h>
+#include <pcl/mlwave/io/mesh_io.h>
+#include <pcl/mlwave/launch_config.h>
+#include <pcl/mlwave/progress_bar.h>
+#include <pcl/mlwave/tracking/sequence_tracker.h>
+#include <pcl/mlwave/triangle_mesh_search.h>
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cstdlib>
+#include <cmath>
+#include <csignal>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+using namespace pcl::mlwave;
+namespace fs = std::filesystem;
+
+namespace mlw_app {
+
+const char* const kFramesHeader = "frame,file,status,rms_mm,median_mm,below_1mm,landmarks,seconds,converged";
+
+namespace {
+
+
+
+/** The frame number of "000.wrl" / "12.obj.gz", or -1 for anything that is not a readable frame mesh. */
+int
+frameNumber (const std::string& name, std::string& stem)
+{
+  const std::size_t dot = name.find ('.');
+  if (dot == 0 || dot == std::string::npos || dot > 9 ||
+      !std::all_of (name.begin (), name.begin () + static_cast<long> (dot), [] (unsigned char c) { return std::isdigit (c); }))
+    return -1;
+  const std::string extension = formatExtension (name);
+  std::string rest = name.substr (dot);
+  std::transform (rest.begin (), rest.end (), rest.begin (), [] (unsigned char c) { return std::tolower (c); });
+  const auto readable = readableMeshExtensions ();
+  if (std::find (readable.begin (), readable.end (), extension) == readable.end () ||
+      (rest != extension && rest != extension + ".gz"))
+    return -1;
+  stem = name.substr (0, dot);
+  return std::stoi (stem);
+}
+
+} // namespace
+
+/** The frame meshes directly inside \a folder, sorted by number; two files for one number is an error. */
+std::vector<FrameFile>
+framesIn (const fs::path& folder)
+{
+  std::vector<FrameFile> frames;
+  for (const fs::directory_entry& entry : fs::directory_iterator (folder)) {
+    if (!entry.is_regular_file ())
+      continue;
+    FrameFile frame;
+    frame.number = frameNumber (entry.path ().filename ().string (), frame.stem);
+    if (frame.number < 0)
+      continue;
+    frame.path = entry.path ();
+    frames.push_back (frame);
+  }
+  std::sort (frames.begin (), frames.end (), [] (const FrameFile& a, const FrameFile& b) { return a.number < b.number; });
+  for (std::size_t k = 1; k < frames.size (); ++k)
+    if (frames[k].number == frames[k - 1].number)
+      throw InvalidInputError (folder.string () + ": two files for frame " + std::to_string (frames[k].number) + ": " +
+                               frames[k - 1].path.filename ().string () + " and " + frames[k].path.filename ().string ());
+  return frames;
+}
+
+/** Every folder under \a root holding frames (root itself when it does), leaving out the landmark, ground-truth
+  * and output trees. */
+std::vector<SequenceInput>
+findSequences (const fs::path& root, const std::vector<fs::path>& excluded)
+{
+  if (!fs::is_directory (root))
+    throw InvalidInputError (root.string () + ": not a folder");
+  std::vector<SequenceInput> sequences;
+  std::vector<fs::path> pending = {root};
+  while (!pending.empty ()) {
+    const fs::path folder = pending.back ();
+    pending.pop_back ();
+    std::vector<FrameFile> frames = framesIn (folder);
+    if (!frames.empty ()) {
+      sequences.push_back ({fs::relative (folder, root), std::move (frames)});
+      if (sequences.back ().relative == ".")
+        sequences.back ().relative.clear ();
+      continue;
+    }
+    for (const fs::directory_entry& entry : fs::directory_iterator (folder)) {
+      if (!entry.is_directory ())
+        continue;
+      const fs::path canonical = fs::weakly_canonical (entry.path ());
+      if (std::find (excluded.begin (), excluded.end (), canonical) == excluded.end ())
+        pending.push_back (entry.path ());
+    }
+  }
+  std::sort (sequences.begin (), sequences.end (),
+             [] (const SequenceInput& a, const SequenceInput& b) { return a.relative < b.relative; });
+  if (sequences.empty ())
+    throw InvalidInputError (root.string () + ": no frames (meshes named by frame number: 000.wrl, 001.wrl, ...)");
+  return sequences;
+}
+
+namespace {
+
+/** The landmark file of a frame: in \a landmark_dirs or next to the frame; empty when none. */
+std::string
+findLandmarkFile (const FrameFile& frame, const std::vector<fs::path>& landmark_dirs)
+{
+  std::vector<fs::path> folders = landmark_dirs;
+  folders.push_back (frame.path.parent_path ());
+  for (const fs::path& folder : folders)
+    for (const char* extension : {".bnd", ".lm3", ".txt"}) {
+      const fs::path candidate = folder / (frame.stem + extension);
+      if (fs::is_regular_file (candidate))
+        return candidate.string ();
+    }
+  return std::string ();
+}
+
+std::string
+csvField (const std::string& text)
+{
+  if (text.find_first_of (",\"\n") == std::string::npos)
+    return text;
+  std::string quoted = "\"";
+  for (char c : text)
+    quoted += c == '"' ? std::string ("\"\"") : std::string (1, c == '\n' ? ' ' : c);
+  return quoted + "\"";
+}
+
+std::vector<std::string>
+splitCsvRow (const std::string& line)
+{
+  std::vector<std::string> fields (1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size (); ++i) {
+    const char c = line[i];
+    if (quoted && c == '"' && i + 1 < line.size () && line[i + 1] == '"')
+      fields.back () += line[++i];
+    else if (c == '"')
+      quoted = !quoted;
+    else if (c == ',' && !quoted)
+      fields.emplace_back ();
+    else
+      fields.back () += c;
+  }
+  return fields;
+}
+
+/** One row of frames.csv: the fields the tracker needs back on a restart, and the row as written. */
+struct FrameRow
+{
+  int frame = 0;
+  std::string status;
+  double seconds = 0.0;
+  std::string line;
+  bool ok () const { return status == "ok"; }
+};
+
+} // namespace
+
+std::string
+formatNumber (double value, int precision)
+{
+  if (!std::isfinite (value))
+    return "nan";
+  std::ostringstream out;
+  out << std::setprecision (precision) << value;
+  return out.str ();
+}
+
+namespace {
+
+/** Reads a frames.csv written by mlw_track (FileError naming the line otherwise). */
+std::vector<FrameRow>
+loadFrameRows (const std::string& path)
+{
+  const std::string text = readFileBytes (path);
+  std::istringstream in (text);
+  std::string line;
+  std::vector<FrameRow> rows;
+  int number = 0;
+  while (std::getline (in, line)) {
+    ++number;
+    if (!line.empty () && line.back () == '\r')
+      line.pop_back ();
+    if (number == 1) {
+      if (line != kFramesHeader)
+        throw FileError::atLine (path, 1, "not an mlw_track frames.csv header");
+      continue;
+    }
+    if (line.empty ())
+      continue;
+    const std::vector<std::string> fields = splitCsvRow (line);
+    if (fields.size () != 9)
+      throw FileError::atLine (path, number, std::to_string (fields.size ()) + " fields where the header has 9");
+    FrameRow row;
+    try {
+      std::size_t used = 0;
+      row.frame = std::stoi (fields[0], &used);
+      if (used != fields[0].size ())
+        throw std::invalid_argument ("frame");
+      row.seconds = std::stod (fields[7]);
+    }
+    catch (const std::exception&) {
+      throw FileError::atLine (path, number, "frame '" + fields[0] + "' or seconds '" + fields[7] + "' is not a number");
+    }
+    row.status = fields[2];
+    row.line = line;
+    rows.push_back (row);
+  }
+  if (number == 0)
+    throw FileError (path, "empty file");
+  return rows;
+}
+
+void
+saveFrameRows (const std::string& path, const std::vector<FrameRow>& rows)
+{
+  std::string text = std::string (kFramesHeader) + "\n";
+  for (const FrameRow& row : rows)
+    text += row.line + "\n";
+  writeFileAtomically (path, text);
+}
+
+
+
+double
+median (std::vector<double> values)
+{
+  if (values.empty ())
+    return std::nan ("");
+  std::sort (values.begin (), values.end ());
+  return values[values.size () / 2];
+}
+
+/** Ground-truth error, jitter and identity drift of a sequence's fitted frames, from the files on disk (so that
+  * a resumed run measures all of them). */
+void
+measureSequence (SequenceSummary& summary, const MultilinearWaveletModel& model, const fs::path& out_dir,
+                 const std::vector<FrameFile>& frames, const std::vector<FrameRow>& rows, const fs::path& gt_dir)
+{
+  const FaceTemplate& face = model.getFaceTemplate ();
+  std::vector<Eigen::Index> unmasked;
+  for (Eigen::Index g = 0; g < static_cast<Eigen::Index> (face.mask ().size ()); ++g)
+    if (!face.isMasked (g))
+      unmasked.push_back (g);
+  const auto select = [&] (const Eigen::Matrix3Xd& vertices) {
+    Eigen::Matrix3Xd chosen (3, static_cast<Eigen::Index> (unmasked.size ()));
+    for (std::size_t k = 0; k < unmasked.size (); ++k)
+      chosen.col (static_cast<Eigen::Index> (k)) = vertices.col (unmasked[k]);
+    return chosen;
+  };
+  std::map<int, const FrameFile*> by_number;
+  for (const FrameFile& frame : frames)
+    by_number[frame.number] = &frame;
+
+  std::vector<int> numbers;
+  std::vector<Eigen::Matrix3Xd> fitted;
+  std::vector<Eigen::Matrix3Xd> identity_shapes;
+  std::vector<Eigen::Matrix3Xd> truths;  // ground-truth vertices per fitted frame (empty where none)
+  const Eigen::MatrixXd& neutral_expression = model.getCoefficients ().expression_mean;
+  summary.has_ground_truth = !gt_dir.empty ();
+  for (const FrameRow& row : rows) {
+    if (!row.ok ())
+      continue;
+    const FrameFile& frame = *by_number.at (row.frame);
+    const std::string base = (out_dir / frame.stem).string ();
+    const FitWeights weights = loadFitWeights (base + ".weights.txt.gz");
+    const SimilarityTransform similarity = loadSimilarity (base + ".transform.txt");
+    numbers.push_back (row.frame);
+    fitted.push_back (select (similarity.apply (model.synthesise (weights.identity, weights.expression))));
+    identity_shapes.push_back (select (model.synthesise (weights.identity, neutral_expression)));
+    truths.emplace_back ();
+    if (!summary.has_ground_truth)
+      continue;
+    FrameMeasure measure;
+    measure.frame = row.frame;
+    const fs::path gt = gt_dir / (frame.stem + ".obj");
+    if (fs::is_regular_file (gt)) {
+      const Mesh truth = loadMesh (gt.string ());
+      truths.back () = truth.vertices;
+      const TriangleMeshSearch search (truth);
+      const Eigen::VectorXd distances = search.distances (fitted.back ());
+      measure.gt_rms = std::sqrt (distances.squaredNorm () / static_cast<double> (distances.size ()));
+      measure.gt_median = median (std::vector<double> (distances.data (), distances.data () + distances.size ()));
+    }
+    summary.measures.push_back (measure);
+  }
+  if (summary.has_ground_truth) {
+    double rms = 0.0, med = 0.0;
+    int count = 0;
+    for (const FrameMeasure& measure : summary.measures)
+      if (std::isfinite (measure.gt_rms)) {
+        rms += measure.gt_rms;
+        med += measure.gt_median;
+        ++count;
+      }
+    if (count > 0) {
+      summary.gt_rms_mean = rms / count;
+      summary.gt_median_mean = med / count;
+    }
+  }
+  double acceleration = 0.0;
+  int triples = 0;
+  for (std::size_t k = 1; k + 1 < fitted.size (); ++k)
+    if (numbers[k - 1] + 1 == numbers[k] && numbers[k] + 1 == numbers[k + 1]) {
+      acceleration += (fitted[k + 1] - 2.0 * fitted[k] + fitted[k - 1]).colwise ().norm ().mean ();
+      ++triples;
+    }
+  if (triples > 0)
+    summary.jitter_mm = acceleration / triples;
+  // The ground truth's own acceleration (head motion and expression), where its meshes share one vertex order.
+  double true_acceleration = 0.0;
+  int true_triples = 0;
+  for (std::size_t k = 1; k + 1 < truths.size (); ++k)
+    if (numbers[k - 1] + 1 == numbers[k] && numbers[k] + 1 == numbers[k + 1] && truths[k].cols () > 0 &&
+        truths[k - 1].cols () == truths[k].cols () && truths[k + 1].cols () == truths[k].cols ()) {
+      true_acceleration += (truths[k + 1] - 2.0 * truths[k] + truths[k - 1]).colwise ().norm ().mean ();
+      ++true_triples;
+    }
+  if (true_triples > 0)
+    summary.ground_truth_jitter_mm = true_acceleration / true_triples;
+  if (!identity_shapes.empty ()) {
+    Eigen::Matrix3Xd mean = Eigen::Matrix3Xd::Zero (3, identity_shapes.front ().cols ());
+    for (const Eigen::Matrix3Xd& shape : identity_shapes)
+      mean += shape;
+    mean /= static_cast<double> (identity_shapes.size ());
+    double squared = 0.0, largest = 0.0;
+    for (const Eigen::Matrix3Xd& shape : identity_shapes) {
+      const double rms = std::sqrt ((shape - mean).colwise ().squaredNorm ().mean ());
+      squared += rms * rms;
+      largest = std::max (largest, rms);
+    }
+    summary.identity_drift_rms_mm = std::sqrt (squared / static_cast<double> (identity_shapes.size ()));
+    summary.identity_drift_max_mm = largest;
+  }
+}
+
+
+} // namespace
+
+std::string
+yamlString (const std::string& text)
+{
+  std::string quoted = "\"";
+  for (char c : text)
+    quoted += c == '"' || c == '\\' ? std::string ("\\") + c : std::string (1, c);
+  return quoted + "\"";
+}
+
+namespace {
+
+/** The fit of one frame written: mesh last, so that a mesh on disk means the frame's files are complete. */
+void
+saveFrame (const fs::path& out_dir, const FrameFile& frame, const MultilinearWaveletFitter& fitter,
+           const FitResult& result, const LandmarkSet& landmarks)
+{
+  const std::string base = (out_dir / frame.stem).string ();
+  saveFitWeights (base + ".weights.txt.gz", {result.identity_weights, result.expression_weights});
+  saveSimilarity (base + ".transform.txt", result.similarity);
+  if (!landmarks.empty ())
+    saveLandmarks (base + ".landmarks.txt", fitter.modelLandmarks (result.fitted_vertices, landmarks));
+  Mesh mesh = fitter.getModel ().getFaceTemplate ().mesh (result.fitted_vertices);
+  mesh.unit = LengthUnit::Millimetre;
+  saveMesh (base + ".obj", mesh);
+}
+
+int frames_this_process = 0;  // frames fitted in this run, for --stop-after
+
+} // namespace
+
+SequenceSummary
+trackSequence (const SequenceInput& sequence, const fs::path& out_dir, const MultilinearWaveletFitter& fitter,
+               const TrackSettings& settings)
+{
+  const std::string& kTool = settings.tool;
+  SequenceSummary summary;
+  summary.name = sequence.name;
+  summary.frames = static_cast<int> (sequence.frames.size ());
+  fs::create_directories (out_dir);
+  const std::string csv_path = (out_dir / "frames.csv").string ();
+
+  SequenceTracker tracker (fitter, settings.track);
+  std::vector<FrameRow> rows;
+  std::size_t next = 0;
+  // What the results depend on besides the frames; a restart with other settings is allowed but not equal.
+  std::ostringstream settings_text;
+  settings_text << std::setprecision (17) << "model: " << yamlString (settings.model_path)
+                << "\nconfig: " << yamlString (settings.config_path) << "\ntemporal_weight: " << settings.fit.temporal_weight
+                << "\nidentity_frames: " << settings.track.identity_frames << "\nthreads: " << settings.fit.threads << "\n";
+  const std::string settings_path = (out_dir / "tracking.yaml").string ();
+  const bool resuming = settings.resume && fs::is_regular_file (csv_path);
+  if (resuming && fs::is_regular_file (settings_path) && readFileBytes (settings_path) != settings_text.str ())
+    std::cerr << kTool << ": warning: " << summary.name << ": resuming with other settings than " << settings_path
+              << " records; the frames fitted from now on will differ from an uninterrupted run\n";
+  writeFileAtomically (settings_path, settings_text.str ());
+  if (resuming) {
+    rows = loadFrameRows (csv_path);
+    // Rows are a prefix of the frame list; the state is rebuilt from the fitted frames' saved files.
+    std::vector<std::pair<Eigen::MatrixXd, Eigen::MatrixXd>> weights;
+    SimilarityTransform last_similarity;
+    for (const FrameRow& row : rows) {
+      while (next < sequence.frames.size () && sequence.frames[next].number != row.frame)
+        ++next;
+      if (next == sequence.frames.size ())
+        throw InvalidInputError (csv_path + ": frame " + std::to_string (row.frame) +
+                                 " is not an input frame, or out of order (use --no-resume to start over)");
+      if (row.ok ()) {
+        const std::string base = (out_dir / sequence.frames[next].stem).string ();
+        const FitWeights saved = loadFitWeights (base + ".weights.txt.gz");
+        weights.emplace_back (saved.identity, saved.expression);
+        last_similarity = loadSimilarity (base + ".transform.txt");
+      }
+      ++next;
+    }
+    tracker.restore (SequenceTracker::stateAfter (weights, last_similarity, settings.track));
+    if (!settings.quiet && !rows.empty ())
+      std::cout << kTool << ": " << summary.name << ": resuming after frame " << rows.back ().frame << " ("
+                << tracker.state ().frames_tracked << " fitted)\n";
+  }
+
+  const auto wall_start = std::chrono::steady_clock::now ();
+  {
+    ProgressBar progress (summary.name, sequence.frames.size () - next, "frames", !settings.quiet);
+    for (; next < sequence.frames.size (); ++next) {
+      const FrameFile& frame = sequence.frames[next];
+      FrameRow row;
+      row.frame = frame.number;
+      const auto frame_start = std::chrono::steady_clock::now ();
+      try {
+        Mesh scan = loadMesh (frame.path.string ());
+        if (scan.vertices.cols () == 0)
+          throw InvalidInputError (frame.path.string () + ": the scan has no points");
+        scan.convertTo (LengthUnit::Millimetre);
+        LandmarkSet landmarks;
+        const std::string landmark_file = findLandmarkFile (frame, sequence.landmark_dirs);
+        if (!landmark_file.empty ()) {
+          landmarks = mlw_app::mapLandmarks (loadLandmarks (landmark_file), landmark_file, settings.landmark_mapping);
+          landmarks.convertTo (LengthUnit::Millimetre);
+        }
+        const FittingTarget target = FittingTarget::fromMesh (scan);
+        FitResult result;
+        try {
+          result = tracker.track (target, landmarks);
+        }
+        catch (const InvalidInputError& error) {
+          // Bad landmarks on a later frame: track it from the previous similarity instead.
+          if (tracker.state ().empty () || landmarks.empty ())
+            throw;
+          std::cerr << kTool << ": warning: " << frame.path.string () << ": landmarks not used (" << error.what ()
+                    << ")\n";
+          landmarks = LandmarkSet ();
+          result = tracker.track (target, landmarks);
+        }
+        for (const std::string& warning : result.report.warnings)
+          std::cerr << kTool << ": warning: " << frame.path.string () << ": " << warning << "\n";
+        saveFrame (out_dir, frame, fitter, result, landmarks);
+        const mlw_app::DistanceSummary distances = mlw_app::summariseDistances (result);
+        double squared = 0.0;
+        for (Eigen::Index g = 0; g < result.vertex_distances.size (); ++g)
+          if (result.vertex_has_correspondence[static_cast<std::size_t> (g)])
+            squared += result.vertex_distances[g] * result.vertex_distances[g];
+        const double rms = distances.count > 0 ? std::sqrt (squared / distances.count) : std::nan ("");
+        row.status = "ok";
+        row.seconds = result.report.total_seconds;
+        row.line = std::to_string (frame.number) + "," + csvField (frame.path.filename ().string ()) + ",ok," +
+                   formatNumber (rms) + "," + formatNumber (distances.median) + "," +
+                   formatNumber (distances.below_1mm) + "," + std::to_string (result.report.landmarks_used) + "," +
+                   formatNumber (row.seconds, 4) + "," + (result.report.converged () ? "true" : "false");
+      }
+      catch (const std::bad_alloc&) {
+        throw;
+      }
+      catch (const std::exception& error) {
+        row.status = std::string ("skipped: ") + error.what ();
+        row.seconds =
+          std::chrono::duration<double> (std::chrono::steady_clock::now () - frame_start).count ();
+        std::cerr << "\n" << kTool << ": " << frame.path.string () << ": frame skipped: " << error.what () << "\n";
+        row.line = std::to_string (frame.number) + "," + csvField (frame.path.filename ().string ()) + "," +
+                   csvField (row.status) + ",nan,nan,nan,0," + formatNumber (row.seconds, 4) + ",false";
+      }
+      rows.push_back (row);
+      saveFrameRows (csv_path, rows);
+      ++summary.frames_this_run;
+      progress.advance ();
+      if (settings.stop_after > 0 && ++frames_this_process >= settings.stop_after)
+        std::raise (SIGKILL);  // testing the restart: dies as a killed process would
+    }
+  }
+  if (summary.frames_this_run > 0)
+    summary.wall_seconds_per_frame =
+      std::chrono::duration<double> (std::chrono::steady_clock::now () - wall_start).count () / summary.frames_this_run;
+
+  double fit_seconds = 0.0, median_sum = 0.0;
+  for (const FrameRow& row : rows)
+    if (row.ok ()) {
+      ++summary.fitted;
+      fit_seconds += row.seconds;
+      median_sum += std::strtod (splitCsvRow (row.line)[4].c_str (), nullptr);
+    }
+    else
+      summary.skipped.emplace_back (row.frame, row.status);
+  if (summary.fitted > 0) {
+    summary.fit_seconds_mean = fit_seconds / summary.fitted;
+    summary.median_mm_mean = median_sum / summary.fitted;
+  }
+  fs::path gt_dir;
+  if (!sequence.ground_truth_dir.empty () && fs::is_directory (sequence.ground_truth_dir))
+    gt_dir = sequence.ground_truth_dir;
+  measureSequence (summary, fitter.getModel (), out_dir, sequence.frames, rows, gt_dir);
+  return summary;
+}
+
+std::string
+formatSummary (const std::vector<SequenceSummary>& summaries, const TrackSettings& settings)
+{
+  std::ostringstream out;
+  out << "# mlw_track summary\nmodel: " << yamlString (settings.model_path) << "\nconfig: "
+      << yamlString (settings.config_path) << "\ntemporal_weight: " << settings.fit.temporal_weight
+      << "\nidentity_frames: " << settings.track.identity_frames << "\nsequences:\n";
+  for (const SequenceSummary& s : summaries) {
+    out << "  - name: " << yamlString (s.name) << "\n    frames: " << s.frames << "\n    fitted: " << s.fitted
+        << "\n    skipped:" << (s.skipped.empty () ? " []\n" : "\n");
+    for (const auto& [frame, status] : s.skipped)
+      out << "      - {frame: " << frame << ", status: " << yamlString (status) << "}\n";
+    out << "    fit_seconds_per_frame: " << formatNumber (s.fit_seconds_mean, 4)
+        << "\n    wall_seconds_per_frame: " << formatNumber (s.wall_seconds_per_frame, 4)
+        << "\n    frames_this_run: " << s.frames_this_run << "\n    jitter_mm: " << formatNumber (s.jitter_mm)
+        << "\n    identity_drift_rms_mm: " << formatNumber (s.identity_drift_rms_mm)
+        << "\n    identity_drift_max_mm: " << formatNumber (s.identity_drift_max_mm) << "\n";
+    if (s.has_ground_truth) {
+      out << "    ground_truth:\n      rms_mm_mean: " << formatNumber (s.gt_rms_mean)
+          << "\n      jitter_mm: " << formatNumber (s.ground_truth_jitter_mm)
+          << "\n      median_mm_mean: " << formatNumber (s.gt_median_mean) << "\n      per_frame:\n";
+      for (const FrameMeasure& m : s.measures)
+        out << "        - {frame: " << m.frame << ", rms_mm: " << formatNumber (m.gt_rms)
+            << ", median_mm: " << formatNumber (m.gt_median) << "}\n";
+    }
+  }
+  return out.str ();
+}
+
+void
+printSummary (std::ostream& out, const SequenceSummary& s, const std::string& kTool)
+{
+  out << kTool << ": " << s.name << ": " << s.fitted << " of " << s.frames << " frames fitted, "
+      << formatNumber (s.fit_seconds_mean, 3) << " s per fit";
+  if (std::isfinite (s.wall_seconds_per_frame))
+    out << " (" << formatNumber (s.wall_seconds_per_frame, 3) << " s per frame with I/O)";
+  out << "; jitter " << formatNumber (s.jitter_mm, 4) << " mm, identity drift " << formatNumber (s.identity_drift_rms_mm, 4)
+      << " mm";
+  if (s.has_ground_truth)
+    out << "; ground truth: RMS " << formatNumber (s.gt_rms_mean, 4) << " mm, median " << formatNumber (s.gt_median_mean, 4)
+        << " mm, jitter " << formatNumber (s.ground_truth_jitter_mm, 4) << " mm";
+  out << "\n";
+  for (const auto& [frame, status] : s.skipped)
+    out << kTool << ": " << s.name << ": frame " << frame << " " << status << "\n";
+}
+
+void
+loadTrackConfig (TrackSettings& settings)
+{
+  const LaunchConfig config = LaunchConfig::load (settings.config_path);
+  FittingOptions defaults;
+  defaults.temporal_weight = 1.0;
+  settings.fit = loadFittingOptions (config, defaults);
+  if (const auto frames = config.getInteger ("track.identity_frames"))
+    settings.track.identity_frames = static_cast<int> (*frames);
+  if (const auto mapping = config.getString ("track.landmark_mapping"))
+    settings.landmark_mapping = *mapping == "auto" ? std::string () : *mapping;
+  const std::vector<std::string> unused = config.unusedKeys ();
+  if (!unused.empty ())
+    throw InvalidInputError (config.source () + ": unknown key '" + unused.front () + "'");
+}
+
+} // namespace mlw_app

@@ -1,0 +1,126 @@
+#pragma once
+// The sequence tracking of mlw_track, shared with mlw_batch: motion sequences found in a BU-4DFE-style tree, each
+// tracked frame by frame (SequenceTracker) into one output folder, resumably, and summarised.
+
+#include <pcl/mlwave/fitting/fitting_options.h>
+#include <pcl/mlwave/tracking/sequence_tracker.h>
+
+#include <cmath>
+#include <filesystem>
+#include <ostream>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace pcl {
+namespace mlwave {
+class MultilinearWaveletFitter;
+}
+} // namespace pcl
+
+namespace mlw_app {
+
+/** The header of frames.csv. */
+extern const char* const kFramesHeader;
+
+/** One input frame: its number (the digits before the first dot) and file. */
+struct FrameFile
+{
+  int number = 0;
+  std::string stem;  ///< "000": names the outputs
+  std::filesystem::path path;
+};
+
+/** One sequence: frames in numeric order, where its landmarks and ground truth are, and its name. */
+struct SequenceInput
+{
+  /** The folder relative to the input root ("" for a single sequence). */
+  std::filesystem::path relative;
+  std::vector<FrameFile> frames;
+  /** Shown in messages and the summary: "F001/Happy". */
+  std::string name;
+  /** Folders searched for NNN.bnd/.lm3/.txt before the frame's own folder. */
+  std::vector<std::filesystem::path> landmark_dirs;
+  /** NNN.obj ground-truth meshes (scan frame); empty when there is none. */
+  std::filesystem::path ground_truth_dir;
+};
+
+/** The frame meshes directly inside \a folder, sorted by number (1 < 10); two files for one number is an error. */
+std::vector<FrameFile>
+framesIn (const std::filesystem::path& folder);
+
+/** Every folder under \a root holding frames (root itself when it does), sorted by relative path, leaving out
+  * \a excluded (canonical paths: landmark, ground-truth and output trees). Throws InvalidInputError when there is
+  * none. Only relative and frames are set. */
+std::vector<SequenceInput>
+findSequences (const std::filesystem::path& root, const std::vector<std::filesystem::path>& excluded);
+
+/** What the tool knows of one frame for its summary. */
+struct FrameMeasure
+{
+  int frame = 0;
+  double gt_rms = std::nan ("");
+  double gt_median = std::nan ("");
+};
+
+/** The summary of one sequence. */
+struct SequenceSummary
+{
+  std::string name;
+  int frames = 0;
+  int fitted = 0;
+  std::vector<std::pair<int, std::string>> skipped;  ///< frame, status
+  double fit_seconds_mean = 0.0;                    ///< the fits' own time, over fitted frames (all runs)
+  double wall_seconds_per_frame = std::nan ("");    ///< this run: load + fit + write
+  int frames_this_run = 0;
+  bool has_ground_truth = false;
+  std::vector<FrameMeasure> measures;
+  double gt_rms_mean = std::nan ("");
+  double gt_median_mean = std::nan ("");
+  double jitter_mm = std::nan ("");           ///< mean |x_{t+1} - 2 x_t + x_{t-1}| over unmasked vertices and frame triples
+  double ground_truth_jitter_mm = std::nan (""); ///< the same of the ground-truth meshes (the true motion's share)
+  double identity_drift_rms_mm = std::nan (""); ///< RMS over fitted frames of the identity shape's distance to their mean
+  double identity_drift_max_mm = std::nan ("");
+  double median_mm_mean = std::nan ("");       ///< mean over fitted frames of the median distance to the scan
+};
+
+struct TrackSettings
+{
+  std::string tool = "mlw_track";  ///< names the messages
+  std::string model_path;
+  std::string config_path;
+  pcl::mlwave::FittingOptions fit;
+  pcl::mlwave::TrackingOptions track;
+  std::string landmark_mapping;  ///< empty: by landmark format (fit_support's defaultLandmarkMapping)
+  bool resume = true;
+  bool quiet = false;
+  int stop_after = 0;  ///< testing: SIGKILL itself after this many frames of this process (0: never)
+};
+
+/** settings.fit and settings.track from the launch config settings.config_path (`fit:` with temporal_weight 1 by
+  * default, `track:` identity_frames and landmark_mapping); unknown keys are errors. */
+void
+loadTrackConfig (TrackSettings& settings);
+
+/** Tracks \a sequence into \a out_dir (NNN.obj, NNN.weights.txt.gz, NNN.transform.txt, NNN.landmarks.txt,
+  * frames.csv, tracking.yaml), resuming after the frames in frames.csv when settings.resume. */
+SequenceSummary
+trackSequence (const SequenceInput& sequence, const std::filesystem::path& out_dir,
+               const pcl::mlwave::MultilinearWaveletFitter& fitter, const TrackSettings& settings);
+
+/** summary.yaml of \a summaries. */
+std::string
+formatSummary (const std::vector<SequenceSummary>& summaries, const TrackSettings& settings);
+
+void
+printSummary (std::ostream& out, const SequenceSummary& summary, const std::string& tool = "mlw_track");
+
+/** \a text as a double-quoted YAML scalar. */
+std::string
+yamlString (const std::string& text);
+
+/** \a value with \a precision significant digits; "nan" for NaN and infinities. */
+std::string
+formatNumber (double value, int precision = 6);
+
+} // namespace mlw_app
