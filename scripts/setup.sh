@@ -12,6 +12,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libnanoflann-dev libyaml-cpp-dev libcli11-dev zlib1g-dev
   clang-14 libclang-rt-14-dev
   xvfb xauth
+  munge slurmctld slurmd slurm-client
 )
 
 missing=()

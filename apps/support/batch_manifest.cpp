@@ -269,8 +269,11 @@ loadUserManifest (const std::string& path)
     item.expression = row["expression"];
     item.id = row["item"];
     if (item.id.empty ()) {
-      const fs::path input (row["input"]);
-      item.id = withoutExtensions (input.is_absolute () ? fs::path (item.input).lexically_relative (base) : input.lexically_normal ());
+      // The input's path below the manifest's folder; an input elsewhere is named by its absolute path.
+      fs::path relative = fs::path (item.input).lexically_relative (base);
+      if (relative.empty () || *relative.begin () == "..")
+        relative = fs::path (item.input).relative_path ();
+      item.id = withoutExtensions (relative);
     }
     items.push_back (item);
   }

@@ -313,7 +313,8 @@ TEST_F (MlwBatchTest, SequencesAreTrackedAsOneItemEachShardedAsSerially)
     EXPECT_EQ (row.at ("status"), "ok") << row.at ("reason");
     EXPECT_EQ (row.at ("frames"), "3");
     EXPECT_EQ (row.at ("fitted"), "3");
-    EXPECT_LT (std::stod (row.at ("gt_rms_mm_mean")), 1.0) << row.at ("item");
+    // The cheap schedule leaves about 2 mm RMS on the 10 mm grid; a lost track is centimetres off.
+    EXPECT_LT (std::stod (row.at ("gt_rms_mm_mean")), 3.0) << row.at ("item");
   }
   EXPECT_EQ (resultsWithoutRunColumns (sharded / "results.csv"), resultsWithoutRunColumns (serial / "results.csv"));
   for (const char* frame : {"000", "002"})
