@@ -7,11 +7,12 @@
 # failure, a timeout or a killed node redoes only the items without a record; `mlw_batch collect --batch BATCH`
 # merges the results. The batch folder must be on a file system every node sees.
 #
-# Resource requests, per task, from measured costs (README "Batch runs"): a static fit of the default model takes
-# 5-10 s of 2 cores and peaks at about 0.6 GB; a tracked BU-4DFE frame 12-50 s. 2,500 BU-3DFE scans in 50
-# shards are 50 fits (about 8 minutes) per task; 606 BU-4DFE sequences of 100 frames in 606 shards are one
-# sequence (about 1-1.5 hours) per task. Set --time for the longest shard with a margin, and the plan's
-# --threads to --cpus-per-task (results are reproducible for one thread count).
+# Resource requests, per task, from measured costs (README "Batch runs on a cluster"): a static fit of the default
+# model took 18-21 s wall (8 s of CPU) on 2 shared cores with a peak of 315 MB resident; a tracked BU-4DFE frame
+# 12-50 s. 2,500 BU-3DFE scans in 50 shards are 50 fits (under 20 minutes) per task; 606 BU-4DFE sequences of 100
+# frames in 606 shards are one sequence (up to 1.5 hours) per task. Set --time for the longest shard with a
+# margin (override on the sbatch line), and the plan's --threads to --cpus-per-task (results are reproducible for
+# one thread count).
 #SBATCH --job-name=mlw_batch
 #SBATCH --cpus-per-task=2
 #SBATCH --mem=2G
