@@ -140,9 +140,16 @@ main (int argc, char** argv)
       settings.landmark_mapping = landmark_mapping;
       settings.unit = unit;
       writePlan (batch, settings, items, replace);
-      int without_landmarks = 0;
-      for (const BatchItem& item : items)
+      int without_landmarks = 0, absent = 0;
+      std::string first_absent;
+      for (const BatchItem& item : items) {
         without_landmarks += settings.kind == BatchKind::Fit && item.landmarks.empty () ? 1 : 0;
+        if (!fs::exists (item.input) && absent++ == 0)
+          first_absent = item.input;
+      }
+      if (absent > 0)
+        std::cerr << kTool << ": warning: " << absent << " input(s) do not exist (first: " << first_absent
+                  << "): those items will fail\n";
       std::cout << kTool << ": " << items.size () << " " << (settings.kind == BatchKind::Fit ? "scans" : "sequences")
                 << " (" << settings.layout << ") planned in " << batch << "/manifest.csv\n";
       if (without_landmarks > 0)

@@ -138,6 +138,7 @@ TEST_F (MlwBatchTest, PlanReadsBosphorusAndBu4dfeLayoutsAndUserManifests)
   EXPECT_EQ (items[0].at ("subject"), "S1");
   EXPECT_EQ (items[1].at ("item"), "abs/b");
   EXPECT_EQ (items[1].at ("input"), "/abs/b.ply");
+  EXPECT_NE (readText (root () / "own.log").find ("2 input(s) do not exist"), std::string::npos) << readText (root () / "own.log");
 }
 
 TEST_F (MlwBatchTest, PlanErrorsNameTheFileAndTheProblem)
