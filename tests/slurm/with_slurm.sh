@@ -36,7 +36,16 @@ chmod 755 "$dir"
 mkdir -p "$dir/munge" "$dir/munge-run" "$dir/state" "$dir/spool" "$dir/log"
 pids=""
 stop () {
-  # Each daemon by the pid it wrote (or was started with), never by name.
+  # Jobs still in this private cluster first (a failed test may leave some), then each daemon by the pid it
+  # wrote, never by name.
+  if [ -s "$dir/slurmctld.pid" ] && [ -n "$(squeue -h -o %A 2>/dev/null)" ]; then
+    scancel --quiet --user="$(id -un)" 2>/dev/null
+    tries=0
+    while [ -n "$(squeue -h -o %A 2>/dev/null)" ] && [ "$tries" -lt 50 ]; do
+      tries=$((tries + 1))
+      sleep 0.2
+    done
+  fi
   for pidfile in "$dir/slurmd.pid" "$dir/slurmctld.pid" "$dir/munge-run/munged.pid"; do
     if [ -s "$pidfile" ]; then
       pid=$(cat "$pidfile")
