@@ -65,7 +65,7 @@ foreach(module ${MLW_TEST_MODULES})
       # Debian's munge and slurm packages; otherwise the test says why and is reported skipped).
       add_test(NAME ${target} COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/slurm/with_slurm.sh" $<TARGET_FILE:${target}>
         WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
-      set_tests_properties(${target} PROPERTIES LABELS slurm TIMEOUT 900 RUN_SERIAL TRUE
+      set_tests_properties(${target} PROPERTIES LABELS slurm TIMEOUT 900
         SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
     else()
       gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST

@@ -160,6 +160,10 @@ TEST_F (MlwBatchTest, PlanErrorsNameTheFileAndTheProblem)
   EXPECT_EQ (runBatchTool ("plan --manifest " + quoted (root () / "m3.csv") + " --batch " + quoted (root () / "b_m3"), root () / "e4.log"), 3);
   EXPECT_NE (readText (root () / "e4.log").find ("'../up' is not a clean relative path"), std::string::npos)
     << readText (root () / "e4.log");
+  writeText (root () / "m5.csv", "item,input\nF0001,a.obj\nF0001/x,b.obj\n");
+  EXPECT_EQ (runBatchTool ("plan --manifest " + quoted (root () / "m5.csv") + " --batch " + quoted (root () / "b_m5"), root () / "e7.log"), 3);
+  EXPECT_NE (readText (root () / "e7.log").find ("item 'F0001/x' lies inside item 'F0001'"), std::string::npos)
+    << readText (root () / "e7.log");
   writeText (root () / "m4.csv", "input,landmarks\na.obj\n");
   EXPECT_EQ (runBatchTool ("plan --manifest " + quoted (root () / "m4.csv") + " --batch " + quoted (root () / "b_m4"), root () / "e5.log"), 2);
   EXPECT_NE (readText (root () / "e5.log").find ("m4.csv:2: 1 fields where the header has 2"), std::string::npos)
@@ -211,6 +215,11 @@ TEST_F (MlwBatchTest, ShardedRunsAfterAKillEqualTheSerialRunAndCountEveryItemOnc
     << readText (root () / "rerun1.log");
   EXPECT_NE (readText (root () / "rerun0.log").find ("4 items, 4 already recorded, 0 done now"), std::string::npos)
     << readText (root () / "rerun0.log");
+
+  // Records are per item, not per shard: another shard count later finds everything done.
+  EXPECT_EQ (runBatchTool ("run --batch " + quoted (sharded) + " --shard 4/5", root () / "reshard.log"), 0);
+  EXPECT_NE (readText (root () / "reshard.log").find ("2 items, 2 already recorded, 0 done now"), std::string::npos)
+    << readText (root () / "reshard.log");
 
   ASSERT_EQ (runBatchTool ("collect --batch " + quoted (sharded) + " --no-plots", root () / "sharded.collect.log"), 0)
     << readText (root () / "sharded.collect.log");

@@ -86,13 +86,13 @@ runuser -u munge -- munged --key-file="$dir/munge/munge.key" --socket="$socket" 
   --pid-file="$dir/munge-run/munged.pid" --log-file="$dir/munge/munged.log" --seed-file="$dir/munge/munged.seed" \
   > "$dir/log/munged.out" 2>&1
 host=$(hostname -s)
-# Ports of this cluster alone (another test run may have one up): from the shell's pid.
+# Everything on the loopback address (no reliance on the host name resolving); ports of this cluster alone (another test run may have one up): from the shell's pid.
 port=$((20000 + ($$ % 10000) * 2))
 cpus=$(nproc)
 memory=$(awk '/MemTotal/ { print int($2 / 1024) - 512 }' /proc/meminfo)
 cat > "$dir/slurm.conf" <<CONF
 ClusterName=mlwtest
-SlurmctldHost=$host
+SlurmctldHost=$host(127.0.0.1)
 SlurmUser=root
 SlurmdUser=root
 AuthType=auth/munge
@@ -120,7 +120,7 @@ SlurmdTimeout=30
 KillWait=2
 InactiveLimit=0
 MinJobAge=30
-NodeName=$host CPUs=$cpus RealMemory=$memory State=UNKNOWN
+NodeName=$host NodeAddr=127.0.0.1 CPUs=$cpus RealMemory=$memory State=UNKNOWN
 PartitionName=debug Nodes=$host Default=YES MaxTime=INFINITE State=UP
 CONF
 SLURM_CONF="$dir/slurm.conf"
