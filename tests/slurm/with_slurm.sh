@@ -88,7 +88,10 @@ runuser -u munge -- munged --key-file="$dir/munge/munge.key" --socket="$socket" 
 host=$(hostname -s)
 # Everything on the loopback address (no reliance on the host name resolving); ports of this cluster alone (another test run may have one up): from the shell's pid.
 port=$((20000 + ($$ % 10000) * 2))
+# At least 4 CPUs declared (config_overrides: slurmd takes the configured count), so that a test's array of 4
+# one-CPU tasks runs at once also on a 2-core machine.
 cpus=$(nproc)
+[ "$cpus" -lt 4 ] && cpus=4
 memory=$(awk '/MemTotal/ { print int($2 / 1024) - 512 }' /proc/meminfo)
 cat > "$dir/slurm.conf" <<CONF
 ClusterName=mlwtest
@@ -111,6 +114,7 @@ TaskPlugin=task/none
 SelectType=select/cons_tres
 SelectTypeParameters=CR_CPU
 ReturnToService=2
+SlurmdParameters=config_overrides
 SchedulerType=sched/backfill
 MpiDefault=none
 JobAcctGatherType=jobacct_gather/none
