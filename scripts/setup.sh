@@ -14,6 +14,7 @@ packages=(
   python3-dev python3-numpy python3-pytest pybind11-dev
   xvfb xauth
   dpkg-dev file
+  munge slurmctld slurmd slurm-client
 )
 
 missing=()
