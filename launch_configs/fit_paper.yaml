@@ -15,6 +15,7 @@ fit:
   surface_loss: none              # plain squares inside tau
   surface_landmark_weight: 1.0    # rho_L during surface fitting (paper: the same 1)
   similarity_refinement_last_level: -1   # -1: the similarity stays as the landmarks gave it
+  scale_prior_sigma: 0            # no prior on the scale
   max_correspondence_distance: 10 # tau, mm
   max_normal_angle_deg: 180
   vertex_sampling_levels: 2

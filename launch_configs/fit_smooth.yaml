@@ -1,7 +1,8 @@
-# mlw_fit / mlw_eval parameters: the paper's fit with smoothing (rho_S = 100), section 5.
+# mlw_fit / mlw_eval parameters: the smoothed fit (rho_S = 100, paper section 5) with the calibrated settings for faces, expressions and poses that
+# no training saw (docs/fitting/prior_calibration.md: chosen on the validation set, scripts/calibrate_prior.sh);
+# fit_paper.yaml keeps the paper's constants for comparison.
 #   build/apps/mlw_fit --scan data/sample/bs000_E_HAPPY_0.bnt.gz --landmarks data/sample/bs000_E_HAPPY_0.lm3 \
 #     --output fit.obj --config launch_configs/fit_smooth.yaml
-# Defaults are the reference implementation's schedule (FACTS.md section 1).
 fit:
   solver: level                   # level: one Ceres problem per level; paper: each coefficient on its own
   # Initialisation: landmarks + prior + smoothing on levels 0..2, similarity re-solved before every pass.
@@ -9,14 +10,23 @@ fit:
   landmark_passes: 4
   landmark_smoothing_weight: 1000
   landmark_box_half_width: 1.0    # lambda, in training standard deviations (paper: 1)
-  # Surface fitting: similarity fixed, nearest neighbours recomputed every pass; level j gets 6 - j passes.
+  # Surface fitting: nearest neighbours recomputed every pass; level j gets 6 - j passes.
   surface_passes: [6, 5, 4, 3, 2, 1]
-  smoothing_weight: 100           # rho_S
-  surface_box_half_width: 0.5     # lambda (paper: 0.5), widened to hold the initialisation's values
+  smoothing_weight: 100           # rho_S (the paper: 0 or 100)
+  surface_box_half_width: 3       # lambda (paper: 0.5), widened to hold the initialisation's values
+  surface_loss: none              # robust loss of the surface term in the weight solves (none, huber, cauchy)
+  surface_loss_scale: 1.0         # mm
+  surface_landmark_weight: 0.03   # rho_L during surface fitting (paper: 1): annotations are 2-3 mm off
+  # Pose from the surface: before every surface pass of levels 0..5 the similarity is refined from the dense
+  # point-to-plane correspondences (robust, Huber 1 mm) with the landmarks as a term.
+  similarity_refinement_last_level: 5
+  similarity_refinement_iterations: 5
+  similarity_refinement_scale: true
+  scale_prior_sigma: 0.02         # scans in mm hold faces at scale 1; the identity weights explain the size
   max_correspondence_distance: 10 # tau, mm
   max_normal_angle_deg: 180       # 180: no normal test (the reference MLW fitter has none)
   vertex_sampling_levels: 2       # level-l problems use the vertices of level l+2 (-1: all, the reference)
-  landmark_weight: 1.0            # rho_L
+  landmark_weight: 1.0            # rho_L during initialisation
   max_solver_iterations: 10      # Levenberg-Marquardt iterations per solve
   max_linear_solver_iterations: 20  # conjugate-gradient steps per iteration (level problems)
   initial_trust_region_radius: 0.1  # small: large steps projected onto the box bounds get rejected

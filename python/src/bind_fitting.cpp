@@ -124,6 +124,8 @@ passToPython (const FitPassReport& pass)
   out["unsuccessful_steps"] = pass.unsuccessful_steps;
   out["converged"] = pass.converged;
   out["landmark_rms"] = pass.landmark_rms;
+  out["similarity_scale"] = pass.similarity_scale;
+  out["last_relative_decrease"] = pass.last_relative_decrease;
   out["seconds"] = pass.seconds;
   return out;
 }
@@ -144,6 +146,8 @@ reportToPython (const FitReport& report)
   out["solve_seconds"] = report.solve_seconds;
   out["total_seconds"] = report.total_seconds;
   out["converged"] = report.converged ();
+  out["settled"] = report.settled ();
+  out["similarity_refinements"] = report.similarity_refinements;
   return out;
 }
 

@@ -2,6 +2,7 @@
 
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
+#include <pcl/mlwave/io/model_io.h>
 #include <pcl/mlwave/launch_config.h>
 
 #include <Eigen/Geometry>
@@ -237,6 +238,91 @@ TEST (MultilinearWaveletFitter, RejectsBadStartsOptionsAndTargets)
                 InvalidInputError);
 }
 
+/** Landmarks that a wrong similarity would give: \a truth scaled by 1.1 and turned by 5 degrees about their centroid. */
+LandmarkSet
+landmarksOfAWrongPose (const FaceTemplate& face, const Eigen::Matrix3Xd& shape, const SimilarityTransform& truth)
+{
+  const LandmarkSet exact = landmarksOn (face, shape, truth);
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero ();
+  for (const Landmark& landmark : exact)
+    centroid += landmark.position / static_cast<double> (exact.size ());
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd (5.0 * M_PI / 180.0, Eigen::Vector3d (0.2, 1.0, 0.3).normalized ()).toRotationMatrix ();
+  LandmarkSet wrong;
+  for (const Landmark& landmark : exact)
+    wrong.add (landmark.name, centroid + 1.1 * (turn * (landmark.position - centroid)));
+  return wrong;
+}
+
+TEST (MultilinearWaveletFitter, ThePoseFromTheSurfaceCorrectsLandmarksWithATenPercentScaleAndFiveDegreeError)
+{
+  // The shipped model's mean face (the small test model is nearly flat, which leaves in-plane scale unobservable
+  // by point-to-plane pairs) under a known pose, scanned as its triangulated surface; the landmarks say 10 % too
+  // large and 5 degrees off. The shape is held, so what the fit must find is the pose.
+  const auto model = std::make_shared<const MultilinearWaveletModel> (loadModel (MLW_SOURCE_DIR "/models/default.mlw.gz"));
+  const FaceTemplate& face = model->getFaceTemplate ();
+  const Eigen::Matrix3Xd shape = model->meanShape ();
+  SimilarityTransform similarity;
+  similarity.rotation = Eigen::AngleAxisd (0.3, Eigen::Vector3d (0.2, 1.0, 0.1).normalized ()).toRotationMatrix ();
+  similarity.translation = Eigen::Vector3d (4.0, -8.0, 650.0);
+  Mesh scan = face.mesh (similarity.apply (shape));
+  const FittingTarget target = FittingTarget::fromMesh (scan);
+  const LandmarkSet wrong = landmarksOfAWrongPose (face, shape, similarity);
+  FittingOptions options;
+  options.max_landmark_surface_distance = 0.0;  // the wrong landmarks float off the scan
+  options.surface_landmark_weight = 0.03;
+  options.threads = 2;
+  FittingStart start;
+  start.fit_identity = false;
+  start.fit_expression = false;
+  MultilinearWaveletFitter fitter (model);
+
+  // The paper's schedule keeps the landmarks' similarity: about 10 % too large.
+  options.similarity_refinement_last_level = -1;
+  fitter.setOptions (options);
+  const FitResult fixed = fitter.fit (target, wrong, start);
+  EXPECT_GT (std::abs (fixed.similarity.scale - 1.0), 0.08);
+  EXPECT_EQ (fixed.report.similarity_refinements, 0);
+
+  // Refined from the surface: scale within 1 %, the rotation error cut from 5 to under 1.5 degrees (the rest is the
+  // wrong landmarks' pull on the in-plane rotation, which point-to-plane pairs constrain least), the face error
+  // to under a third.
+  options.similarity_refinement_last_level = 5;
+  fitter.setOptions (options);
+  const FitResult refined = fitter.fit (target, wrong, start);
+  EXPECT_LT (std::abs (refined.similarity.scale - 1.0), 0.01) << refined.similarity.scale;
+  EXPECT_LT (Eigen::AngleAxisd (refined.similarity.rotation.transpose () * similarity.rotation).angle () * 180.0 / M_PI, 1.5);
+  EXPECT_GT (Eigen::AngleAxisd (fixed.similarity.rotation.transpose () * similarity.rotation).angle () * 180.0 / M_PI, 4.0);
+  EXPECT_LT (rmsVertexError (refined.fitted_vertices, similarity.apply (shape)), 1.5);
+  EXPECT_LT (rmsVertexError (refined.fitted_vertices, similarity.apply (shape)),
+             rmsVertexError (fixed.fitted_vertices, similarity.apply (shape)) / 3.0);
+  EXPECT_GT (refined.report.similarity_refinements, 0);
+}
+
+TEST (MultilinearWaveletFitter, AScalePriorHoldsTheScaleOfAMetricScanWhenTheShapeIsFree)
+{
+  const auto model = landmarkedModel ();
+  const Truth truth = truthOf (*model, 0.3, 32);
+  SimilarityTransform similarity = knownSimilarity ();
+  similarity.scale = 1.0;  // a scan in mm of a face the model can hold
+  const FittingTarget target = cleanScan (model->getFaceTemplate (), truth.shape, similarity);
+  const LandmarkSet wrong = landmarksOfAWrongPose (model->getFaceTemplate (), truth.shape, similarity);
+  FittingOptions options = smallModelOptions ();
+  options.max_landmark_surface_distance = 0.0;
+  options.surface_landmark_weight = 0.03;
+  options.similarity_refinement_last_level = 2;
+  MultilinearWaveletFitter fitter (model);
+  fitter.setOptions (options);
+  const FitResult free_scale = fitter.fit (target, wrong);
+  options.scale_prior_sigma = 0.005;
+  fitter.setOptions (options);
+  const FitResult prior = fitter.fit (target, wrong);
+  // Without the prior the shape space and the pose share the 10 % the landmarks got wrong.
+  EXPECT_GT (std::abs (free_scale.similarity.scale - 1.0), 0.03) << free_scale.similarity.scale;
+  EXPECT_LT (std::abs (prior.similarity.scale - 1.0), 0.01) << prior.similarity.scale;
+  EXPECT_LT (rmsVertexError (prior.fitted_vertices, similarity.apply (truth.shape)),
+             rmsVertexError (free_scale.fitted_vertices, similarity.apply (truth.shape)));
+}
+
 TEST (FittingOptions, LaunchConfigKeysOverrideDefaultsAndUnknownKeysAreErrors)
 {
   const LaunchConfig config = LaunchConfig::parse (
@@ -259,6 +345,23 @@ TEST (FittingOptions, LaunchConfigKeysOverrideDefaultsAndUnknownKeysAreErrors)
   EXPECT_THROW (loadFittingOptions (LaunchConfig::parse ("fit:\n  solver: fast\n", "s.yaml")), FileError);
   EXPECT_THROW (loadFittingOptions (LaunchConfig::parse ("fit:\n  surface_passes: [1, x]\n", "p.yaml")), FileError);
   EXPECT_THROW (loadFittingOptions (LaunchConfig::parse ("fit:\n  max_correspondence_distance: 0\n", "t.yaml")), FileError);
+
+  const FittingOptions v2 = loadFittingOptions (LaunchConfig::parse (
+    "fit:\n  surface_loss: cauchy\n  surface_loss_scale: 0.5\n  surface_landmark_weight: 0.1\n"
+    "  similarity_refinement_last_level: 3\n  scale_prior_sigma: 0.02\n  surface_box_half_width_per_level: [4, 3, 2]\n"
+    "  surface_box_half_width: 1.5\n",
+    "v2.yaml"));
+  EXPECT_EQ (v2.surface_loss, SurfaceLoss::Cauchy);
+  EXPECT_EQ (v2.surface_loss_scale, 0.5);
+  EXPECT_EQ (v2.surface_landmark_weight, 0.1);
+  EXPECT_EQ (v2.similarity_refinement_last_level, 3);
+  EXPECT_EQ (v2.scale_prior_sigma, 0.02);
+  EXPECT_EQ (v2.surfaceBoxHalfWidth (0), 4.0);
+  EXPECT_EQ (v2.surfaceBoxHalfWidth (2), 2.0);
+  EXPECT_EQ (v2.surfaceBoxHalfWidth (5), 1.5);
+  EXPECT_THROW (loadFittingOptions (LaunchConfig::parse ("fit:\n  surface_loss: tukey\n", "l.yaml")), FileError);
+  EXPECT_THROW (loadFittingOptions (LaunchConfig::parse ("fit:\n  surface_box_half_width_per_level: [1, -2]\n", "b.yaml")),
+                FileError);
 }
 
 TEST (FittingOptions, TheShippedLaunchConfigsLoad)
@@ -269,8 +372,24 @@ TEST (FittingOptions, TheShippedLaunchConfigsLoad)
   EXPECT_EQ (fit_smooth.smoothing_weight, 100.0);
   EXPECT_EQ (fit_static.surface_passes, (std::vector<int> {6, 5, 4, 3, 2, 1}));
   EXPECT_EQ (fit_static.max_correspondence_distance, 10.0);
-  EXPECT_EQ (fit_static.surface_box_half_width, 0.5);
   EXPECT_EQ (fit_static.landmark_box_half_width, 1.0);
+  // fit_static.yaml is the calibrated fit that recommendedFittingOptions () gives in code; fit_paper.yaml the
+  // paper's constants, FittingOptions' own defaults.
+  const FittingOptions recommended = recommendedFittingOptions ();
+  EXPECT_EQ (fit_static.surface_box_half_width, recommended.surface_box_half_width);
+  EXPECT_EQ (fit_static.surface_landmark_weight, recommended.surface_landmark_weight);
+  EXPECT_EQ (fit_static.similarity_refinement_last_level, recommended.similarity_refinement_last_level);
+  EXPECT_EQ (fit_static.scale_prior_sigma, recommended.scale_prior_sigma);
+  EXPECT_EQ (fit_static.surface_loss, recommended.surface_loss);
+  EXPECT_EQ (fit_smooth.surface_box_half_width, recommended.surface_box_half_width);
+  EXPECT_EQ (fit_smooth.similarity_refinement_last_level, recommended.similarity_refinement_last_level);
+  const FittingOptions fit_paper = loadFittingOptions (LaunchConfig::load (MLW_SOURCE_DIR "/launch_configs/fit_paper.yaml"));
+  const FittingOptions paper;
+  EXPECT_EQ (fit_paper.surface_box_half_width, 0.5);
+  EXPECT_EQ (fit_paper.surface_box_half_width, paper.surface_box_half_width);
+  EXPECT_EQ (fit_paper.similarity_refinement_last_level, -1);
+  EXPECT_EQ (fit_paper.surface_landmark_weight, paper.surface_landmark_weight);
+  EXPECT_EQ (fit_paper.scale_prior_sigma, paper.scale_prior_sigma);
 }
 
 } // namespace

@@ -76,6 +76,8 @@ TEST (MultilinearWaveletRegistration, WithoutLandmarksTheGuessIsTheSimilarity)
   const FittingTarget target = fitting_test::cleanScan (model->getFaceTemplate (), shape, similarity);
   MultilinearWaveletRegistration<pcl::PointNormal> registration;
   registration.setModel (model);
+  // The paper's schedule keeps the guess (the recommended options would refine it from the surface).
+  registration.setFittingOptions (FittingOptions ());
   registration.setInputTarget (cloudOf<pcl::PointNormal> (target));  // zero normals: estimated instead
   pcl::PointCloud<pcl::PointNormal> output;
   registration.align (output, similarity.matrix ().cast<float> ());

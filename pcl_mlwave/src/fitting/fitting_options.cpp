@@ -59,6 +59,7 @@ FittingOptions::validate () const
   require (surface_loss_scale > 0.0 && std::isfinite (surface_loss_scale), "surface_loss_scale must be finite and > 0 (mm)");
   require (nonNegative (surface_landmark_weight), "surface_landmark_weight must be finite and >= 0");
   require (similarity_refinement_last_level >= -1, "similarity_refinement_last_level must be -1 (off) or a level");
+  require (nonNegative (scale_prior_sigma), "scale_prior_sigma must be finite and >= 0 (0: no prior)");
   require (similarity_refinement_iterations >= 1, "similarity_refinement_iterations must be >= 1");
   require (max_correspondence_distance > 0.0 && std::isfinite (max_correspondence_distance),
            "max_correspondence_distance must be finite and > 0 (mm)");
@@ -74,6 +75,17 @@ FittingOptions::validate () const
   require (max_linear_solver_iterations >= 1, "max_linear_solver_iterations must be >= 1");
   require (min_landmarks >= 3, "min_landmarks must be >= 3 (a similarity needs 3 points)");
   require (nonNegative (max_landmark_surface_distance), "max_landmark_surface_distance must be finite and >= 0");
+}
+
+FittingOptions
+recommendedFittingOptions ()
+{
+  FittingOptions options;
+  options.surface_box_half_width = 3.0;
+  options.surface_landmark_weight = 0.03;
+  options.similarity_refinement_last_level = 5;
+  options.scale_prior_sigma = 0.02;
+  return options;
 }
 
 double
@@ -119,6 +131,7 @@ loadFittingOptions (const LaunchConfig& config, FittingOptions options)
   number ("surface_landmark_weight", options.surface_landmark_weight);
   integer ("similarity_refinement_last_level", options.similarity_refinement_last_level);
   integer ("similarity_refinement_iterations", options.similarity_refinement_iterations);
+  number ("scale_prior_sigma", options.scale_prior_sigma);
   if (const auto value = config.getBool ("fit.similarity_refinement_scale"))
     options.similarity_refinement_scale = *value;
   if (const auto widths = config.getStringList ("fit.surface_box_half_width_per_level")) {

@@ -107,6 +107,8 @@ refineSurfaceSimilarity (const SimilarityTransform& similarity, const Eigen::Mat
   problem.data_landmarks = data_landmarks;
   problem.landmark_weight =
     model_landmarks.cols () > 0 ? options.surface_landmark_weight * unmasked / static_cast<double> (model_landmarks.cols ()) : 0.0;
+  if (options.scale_prior_sigma > 0.0)
+    problem.scale_prior_weight = 2.0 * unmasked / (options.scale_prior_sigma * options.scale_prior_sigma);
   SimilarityRefinementOptions refinement;
   refinement.iterations = options.similarity_refinement_iterations;
   // The pose is refined robustly even when the weight solves use plain squares: a few spikes or an occluder

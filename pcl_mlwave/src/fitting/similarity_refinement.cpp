@@ -113,6 +113,7 @@ refineSimilarity (const SimilarityTransform& start, const SimilarityRefinementPr
     for (Eigen::Index j = 0; j < problem.model_landmarks.cols (); ++j)
       sum += landmark_weight *
              (transform.apply (Eigen::Vector3d (problem.model_landmarks.col (j))) - problem.data_landmarks.col (j)).squaredNorm ();
+    sum += problem.scale_prior_weight * std::pow (std::log (transform.scale), 2);
     return 0.5 * sum;
   };
 
@@ -161,6 +162,9 @@ refineSimilarity (const SimilarityTransform& start, const SimilarityRefinementPr
       const Eigen::Vector3d y = result.transform.apply (Eigen::Vector3d (problem.model_landmarks.col (j)));
       accumulate (jacobianAt (y), y - problem.data_landmarks.col (j), nullptr, landmark_weight);
     }
+    // The scale prior on ln s: s' = s e^ds, so d (ln s') / d ds = 1.
+    normal_matrix (0, 0) += problem.scale_prior_weight;
+    gradient[0] += problem.scale_prior_weight * std::log (result.transform.scale);
     if (!options.fit_scale) {
       normal_matrix.row (0).setZero ();
       normal_matrix.col (0).setZero ();

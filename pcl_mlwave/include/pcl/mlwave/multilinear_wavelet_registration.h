@@ -84,7 +84,7 @@ private:
 
   MultilinearWaveletModel::ConstPtr model_;
   std::shared_ptr<MultilinearWaveletFitter> fitter_;
-  FittingOptions options_;
+  FittingOptions options_ = recommendedFittingOptions ();
   LandmarkSet landmarks_;
   int normal_neighbours_ = 12;
   FitResult result_;

@@ -82,6 +82,10 @@ struct FittingOptions
   int similarity_refinement_iterations = 5;
   /** Refine the scale too (false: rigid refinement only). */
   bool similarity_refinement_scale = true;
+  /** Prior on the refined scale: sigma of ln s (0.02: 2 %); 0 leaves the scale free. Scans in known units hold faces
+    * at scale 1, so a size the landmarks misjudge is better explained by identity weights than by the similarity. The
+    * term costs |X| (ln s / sigma)^2 mm^2, as if every vertex were 1 mm off at one sigma. */
+  double scale_prior_sigma = 0.0;
 
   /** Vertex terms (surface, smoothing, temporal) of a level-l problem are taken at the grid vertices of
     * level l + this (weighted up to stand for all vertices): coarse coefficients are smooth, so a sparser
@@ -121,6 +125,13 @@ struct FittingOptions
   /** \brief The surface stage's box half-width at \a level. */
   double surfaceBoxHalfWidth (int level) const;
 };
+
+/** \brief The calibrated static fit (launch_configs/fit_static.yaml, docs/fitting/prior_calibration.md): the
+  * defaults above, which are the paper's, with the pose refined from the surface on every level, a scale prior of
+  * 2 %, a box of 3 standard deviations and rho_L = 0.03 during surface fitting. The registration class starts
+  * from these. */
+FittingOptions
+recommendedFittingOptions ();
 
 /** \brief \a defaults with every key of the `fit:` section of \a config applied (keys named as the fields,
   * solver as "level"/"paper"); throws InvalidInputError naming the file and key for a value of the wrong

@@ -40,6 +40,9 @@ struct SimilarityRefinementProblem
   Eigen::Matrix3Xd model_landmarks;
   Eigen::Matrix3Xd data_landmarks;
   double landmark_weight = 0.0;
+  /** A prior on the scale, w (ln s)^2 / 2 added to the cost (0: none): scans in known units hold faces at scale 1,
+    * and the model's identity space, not the similarity, should explain a face's size. */
+  double scale_prior_weight = 0.0;
 };
 
 /** \brief How the refinement runs. */
