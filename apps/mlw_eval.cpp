@@ -236,16 +236,17 @@ main (int argc, char** argv)
 {
   CLI::App app {"mlw_eval: pcl_mlwave evaluation tools", "mlw_eval"};
   app.require_subcommand (1);
-  app.footer (mlw_app::kExitCodeHelp);
+  app.footer (mlw_app::standardFooter ());
 
   QualityArguments quality;
   CLI::App* quality_command = app.add_subcommand (
     "quality", "compactness, generalization and specificity of the MLW model and its two baselines on a synthetic ICT "
                "database (Markdown, CSV and PNG into --output)");
-  quality_command->footer (mlw_app::kExitCodeHelp);
+  quality_command->footer (mlw_app::standardFooter ());
   mlw_app::addIctOption (*quality_command, quality.ict_dir);
   quality_command->add_option ("--expressions", quality.expressions,
-                               "expression recipes (YAML; default: the shipped launch_configs/synth/expressions.yaml)");
+                               "expression recipes (YAML; default: " +
+                                 mlw_app::dataFile ("launch_configs/synth/expressions.yaml") + ")");
   mlw_app::addOutputOption (*quality_command, quality.output, "output directory");
   quality_command->add_option ("--identities", quality.identities, "synthetic identities (x 25 expressions)")
     ->check (CLI::Range (3, 100000))
@@ -290,20 +291,21 @@ main (int argc, char** argv)
   quality_command->add_flag ("!--no-plots", quality.plots, "write no PNG charts");
 
   mlw_app::FitEvaluationArguments fit;
+  fit.train_config = mlw_app::dataFile ("launch_configs/train_default.yaml");
   std::string fit_configs = "fit_static.yaml,fit_smooth.yaml";
   bool fit_plots = true;
   CLI::App* fit_command = app.add_subcommand (
     "fit", "fit the MLW model (one run per launch config), the global multilinear and the local wavelet PCA baselines "
            "to `mlw_synth scans` test sets; error to ground truth and to the data (Markdown, CSV, PNG into --out)");
-  fit_command->footer (mlw_app::kExitCodeHelp);
+  fit_command->footer (mlw_app::standardFooter ());
   fit_command->add_option ("--set", fit.sets, "test set directory (manifest.csv inside); repeatable")->required ();
   mlw_app::addOutputOption (*fit_command, fit.output, "output directory (baselines are cached here)", "--out");
-  mlw_app::addModelOption (*fit_command, fit.model, "MLW model (default models/default.mlw.gz)");
+  mlw_app::addModelOption (*fit_command, fit.model, "MLW model (default " + mlw_app::dataFile ("models/default.mlw.gz") + ")");
   fit_command->add_option ("--global", fit.global_model,
                            "global multilinear model (default: OUT/global_multilinear.mlwg, trained when missing)");
   fit_command->add_option ("--local-pca", fit.local_pca,
                            "local wavelet PCA (default: OUT/local_wavelet_pca.mlwl, trained when missing)");
-  fit_command->add_option ("--configs", fit_configs, "MLW launch configs, comma separated (launch_configs/ unless a path)")
+  fit_command->add_option ("--configs", fit_configs, "MLW launch configs, comma separated (in " + mlw_app::dataFile ("launch_configs") + " unless a path)")
     ->capture_default_str ();
   fit_command->add_option ("--methods", fit.methods,
                            "only these methods (mlw_<config stem>, global, local_pca); default all");

@@ -23,7 +23,7 @@ main (int argc, char** argv)
   app.footer (std::string ("Outputs beside MESH (BASE = MESH without its extension): BASE.weights.txt, "
                            "BASE.transform.txt, BASE.distances.csv, BASE.landmarks.txt, BASE.report.yaml; written as one set, the mesh "
                            "last (a mesh on disk means the files beside it are of its fit).\n") +
-              mlw_app::kExitCodeHelp);
+              mlw_app::standardFooter ());
   mlw_app::ScanFlags scan_flags;
   mlw_app::addScanFlags (app, scan_flags);
   std::string output, model_path = mlw_app::dataFile ("models/default.mlw.gz"), config_path, frame = "scan";
@@ -34,7 +34,8 @@ main (int argc, char** argv)
                             "fitted mesh: " + mlw_app::writableMeshExtensionList () + "; masked grid faces left out");
   mlw_app::addModelOption (app, model_path)->capture_default_str ();
   mlw_app::addConfigOption (app, config_path,
-                            "launch config (default launch_configs/fit_static.yaml; fit_smooth.yaml smooths with rho_S = 100)");
+                            "launch config (default " + mlw_app::dataFile ("launch_configs/fit_static.yaml") +
+                              "; fit_smooth.yaml beside it smooths with rho_S = 100)");
   app.add_option ("--frame", frame, "coordinates of the output mesh: scan (default) or model")
     ->check (CLI::IsMember ({"scan", "model"}));
   mlw_app::addFitFlags (app, fit_flags);
@@ -46,12 +47,7 @@ main (int argc, char** argv)
 
   return mlw_app::run ("mlw_fit", [&] {
     // Every output is checked before the fit, so that a bad path fails at once and not after it.
-    const std::string base = mlw_app::outputBase (output);
-    const std::vector<std::string> outputs = {base + ".weights.txt", base + ".transform.txt", base + ".distances.csv",
-                                              base + ".landmarks.txt", base + ".report.yaml", output};
-    mlw_app::checkMeshOutputPath (output);
-    for (const std::string& path : outputs)
-      mlw_app::checkOutputPath (path);
+    mlw_app::checkFitOutputs (output);
     const auto model = std::make_shared<const MultilinearWaveletModel> (loadModel (model_path));
     const std::string config_file = config_path.empty () ? mlw_app::dataFile ("launch_configs/fit_static.yaml") : config_path;
     const FittingOptions options = mlw_app::applyFitFlags (loadFittingOptions (LaunchConfig::load (config_file)), fit_flags);
@@ -69,25 +65,17 @@ main (int argc, char** argv)
     for (const std::string& warning : result.report.warnings)
       std::cerr << "mlw_fit: warning: " << warning << "\n";
 
-    const Eigen::Matrix3Xd& vertices = frame == "model" ? result.model_shape : result.fitted_vertices;
-    Mesh mesh = model->getFaceTemplate ().mesh (vertices);
-    mesh.unit = LengthUnit::Millimetre;
-    // One set (apps/support/output_set.h): a mesh on disk means that the files beside it are of its fit.
-    mlw_app::OutputSet set (outputs);
-    saveFitWeights (set.staged (0), {result.identity_weights, result.expression_weights});
-    saveSimilarity (set.staged (1), result.similarity);
-    mlw_app::saveVertexDistances (set.staged (2), result, model->getFaceTemplate ().grid ().cols);
-    LandmarkSet fitted_landmarks = fitter.modelLandmarks (vertices, input.landmarks);
-    saveLandmarks (set.staged (3), fitted_landmarks);
-    mlw_app::saveFitReport (set.staged (4), scan_flags, model_path, config_file, options, result);
-    saveMesh (set.staged (5), mesh);
     int moved = 0;
-    set.commit ([&] (const std::string&) {
-      if (stop_after_files > 0 && ++moved >= stop_after_files)
-        std::raise (SIGKILL);  // testing an interrupted write: dies as a killed process would
-    });
+    const FitQuality quality = mlw_app::saveFitOutputs (
+      output, fitter, result, input.landmarks, frame == "model", scan_flags, model_path, config_file, options,
+      input.scan, [&] (const std::string&) {
+        if (stop_after_files > 0 && ++moved >= stop_after_files)
+          std::raise (SIGKILL);  // testing an interrupted write: dies as a killed process would
+      });
+    for (const std::string& warning : quality.warnings)
+      std::cerr << "mlw_fit: warning: " << warning << "\n";
     if (!quiet)
-      mlw_app::printFitSummary (std::cout, output, result);
+      mlw_app::printFitSummary (std::cout, output, result, quality);
     return mlw_app::kOk;
   });
 }

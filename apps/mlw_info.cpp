@@ -12,7 +12,7 @@ int
 main (int argc, char** argv)
 {
   CLI::App app {"mlw_info: summarise a pcl_mlwave model file", "mlw_info"};
-  app.footer (mlw_app::kExitCodeHelp);
+  app.footer (mlw_app::standardFooter ());
   std::string path, positional;
   CLI::Option* model = mlw_app::addModelOption (app, path);
   // The model as the one positional argument too, as in `mlw_info models/default.mlw.gz`.

@@ -41,19 +41,20 @@ struct CommonFlags
 void
 addCommonFlags (CLI::App& command, CommonFlags& flags, const std::string& count_meaning)
 {
-  command.footer (mlw_app::kExitCodeHelp);
+  command.footer (mlw_app::standardFooter ());
   // --out: the spelling before the common flag table, still read.
   mlw_app::addOutputOption (command, flags.out, "output directory (created if missing)", "--out");
   command.add_option (mlw_app::flag::kSeed.names, flags.seed, "random seed: the same seed gives byte-identical files");
   command.add_option ("--count", flags.count, count_meaning)->check (mlw_app::atLeast (1));
-  mlw_app::addConfigOption (command, flags.config, "launch config YAML (default: launch_configs/synth/<set>.yaml)");
+  mlw_app::addConfigOption (command, flags.config,
+                            "launch config YAML (default: " + mlw_app::dataFile ("launch_configs/synth") + "/<set>.yaml)");
   command.add_option ("--first-identity", flags.first_identity, "index of the first synthetic identity drawn for the seed");
   mlw_app::addThreadsOption (command, flags.threads, "worker threads (0: all cores; the output does not depend on it)");
   command.add_option ("--decimals", flags.decimals, "decimals of coordinates in text files (-1 = exact doubles)");
   mlw_app::addCouplingOption (command, flags.coupling);
   mlw_app::addIctOption (command, flags.ict);
   command.add_option ("--launch-configs", flags.launch_configs,
-                      "launch_configs folder with the tables (default: $MLW_LAUNCH_CONFIG_DIR, else " MLW_DEFAULT_LAUNCH_CONFIG_DIR ")");
+                      "launch_configs folder with the tables (default: " + mlw_app::dataFile ("launch_configs") + ")");
   mlw_app::addQuietFlag (command, flags.quiet);
 }
 
@@ -93,7 +94,7 @@ main (int argc, char** argv)
   CLI::App app ("mlw_synth: seeded synthetic face data sets from ICT-FaceKit, in the layouts of BU-3DFE "
                 "(database), Bosphorus (scans) and BU-4DFE (sequences)", "mlw_synth");
   app.require_subcommand (1);
-  app.footer (mlw_app::kExitCodeHelp);
+  app.footer (mlw_app::standardFooter ());
   CommonFlags flags;
 
   CLI::App* database = app.add_subcommand ("database", "BU-3DFE-shaped training database: identities x 25 expressions");
@@ -105,8 +106,11 @@ main (int argc, char** argv)
 
   std::optional<std::string> scan_set;
   std::optional<double> depth_sigma;
-  scans->add_option ("--set", scan_set, "noisy (expressions, noise, facial hair) or occluded (hands, glasses, hair)")
-    ->check (CLI::IsMember ({"noisy", "occluded"}));
+  scans->add_option ("--set", scan_set,
+                     "noisy (expressions, noise, facial hair), occluded (hands, glasses, hair), or unseen_noisy / "
+                     "unseen_occluded: expressions, identities, landmark noise and poses no training saw "
+                     "(launch_configs/synth/scans_<set>.yaml)")
+    ->check (CLI::IsMember ({"noisy", "occluded", "unseen_noisy", "unseen_occluded", "validation"}));
   for (CLI::App* command : {scans, sequences})
     command->add_option ("--depth-sigma", depth_sigma, "depth noise along the rays, mm (default 0.3)")
       ->check (CLI::NonNegativeNumber);
@@ -121,7 +125,7 @@ main (int argc, char** argv)
   return mlw_app::run ("mlw_synth", [&] {
     const std::string set = database->parsed () ? "database" : scans->parsed () ? "scans" : "sequences";
     const std::string launch_configs =
-      fromEnvironment (flags.launch_configs, "MLW_LAUNCH_CONFIG_DIR", MLW_DEFAULT_LAUNCH_CONFIG_DIR);
+      flags.launch_configs.empty () ? mlw_app::dataFile ("launch_configs") : flags.launch_configs;
     std::string config_path = flags.config;
     if (config_path.empty ()) {
       const std::string file = set == "scans" ? "scans_" + scan_set.value_or ("noisy") + ".yaml" : set + ".yaml";
@@ -132,7 +136,8 @@ main (int argc, char** argv)
       throw InvalidInputError (config_path + " is a config for '" + config.set + "', not for '" + set + "'");
     applyCommonFlags (flags, config);
     if (scan_set)
-      config.scans.set = parseScanSet (*scan_set);
+      config.scans.set = *scan_set == "validation" ? ScanSet::Noisy
+                         : parseScanSet (scan_set->rfind ("unseen_", 0) == 0 ? scan_set->substr (7) : *scan_set);
     if (depth_sigma)
       (set == "scans" ? config.scans.scan : config.sequences.scan).noise.depth_sigma = *depth_sigma;
     if (frames)

@@ -13,7 +13,7 @@ find_program(MLW_XVFB Xvfb)
 
 file(GLOB MLW_TEST_MODULES LIST_DIRECTORIES true RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}/*")
 foreach(module ${MLW_TEST_MODULES})
-  if(NOT IS_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/${module}" OR module MATCHES "^(data|fuzz|consumer)$")
+  if(NOT IS_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/${module}" OR module MATCHES "^(data|fuzz|consumer|install)$")
     continue()
   endif()
   if(module STREQUAL "view" AND NOT TARGET mlw_view_render)
@@ -35,9 +35,9 @@ foreach(module ${MLW_TEST_MODULES})
       # Tests of the command-line tools run the built executables.
       # Every tool, and the common flag table they share (apps/support/common_flags.h).
       target_compile_definitions(${target} PRIVATE MLW_APPS_DIR="$<TARGET_FILE_DIR:mlw_fit>")
-      target_include_directories(${target} PRIVATE "${PROJECT_SOURCE_DIR}/apps/support")
-      target_link_libraries(${target} PRIVATE CLI11::CLI11)
-      add_dependencies(${target} mlw_fit mlw_pcl_pipeline mlw_track mlw_train mlw_synth mlw_eval mlw_info mlw_view)
+      target_link_libraries(${target} PRIVATE mlw_app_support)
+      add_dependencies(${target} mlw_fit mlw_pcl_pipeline mlw_track mlw_train mlw_synth mlw_eval mlw_info mlw_view
+        mlw_batch)
     endif()
     if(module STREQUAL "view")
       target_link_libraries(${target} PRIVATE mlw_view_render)
@@ -54,14 +54,29 @@ foreach(module ${MLW_TEST_MODULES})
         MLW_SYNTH_EXECUTABLE="$<TARGET_FILE:mlw_synth>")
       add_dependencies(${target} mlw_track mlw_synth)
     endif()
+    if(module STREQUAL "batch" OR module STREQUAL "slurm")
+      # mlw_batch end to end on scans of the small fitting-test model.
+      target_compile_definitions(${target} PRIVATE MLW_BATCH_EXECUTABLE="$<TARGET_FILE:mlw_batch>")
+      add_dependencies(${target} mlw_batch)
+    endif()
     target_compile_definitions(${target} PRIVATE
       MLW_TEST_DATA_DIR="${MLW_TEST_DATA_DIR}"
       MLW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       MLW_ICT_DIR="${MLW_ICT_DIR}")
-    gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST
-      WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
-      PROPERTIES LABELS ${module})
+    if(module STREQUAL "slurm")
+      # One ctest beside a private Slurm cluster that tests/slurm/with_slurm.sh starts and stops (as root with
+      # Debian's munge and slurm packages; otherwise the test says why and is reported skipped).
+      add_test(NAME ${target} COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/slurm/with_slurm.sh" $<TARGET_FILE:${target}>
+        WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+      set_tests_properties(${target} PROPERTIES LABELS slurm TIMEOUT 900
+        SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+    else()
+      gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST
+        WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
+        PROPERTIES LABELS ${module})
+    endif()
   endforeach()
 endforeach()
 
 add_subdirectory(consumer)
+add_subdirectory(install)

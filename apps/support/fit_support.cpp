@@ -1,9 +1,12 @@
 #include "fit_support.h"
 #include "app_support.h"
+#include "output_set.h"
 
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/multilinear_wavelet_model.h>
+#include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
 #include <pcl/mlwave/fitting/unit_check.h>
+#include <pcl/mlwave/io/fit_result_io.h>
 #include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/io/mesh_io.h>
 #include <pcl/mlwave/landmark_mapping.h>
@@ -23,7 +26,9 @@ addScanFlags (CLI::App& app, ScanFlags& flags)
 {
   app.add_option ("--scan,-s", flags.scan, "scan: .bnt .wrl .obj .ply .off .stl .pcd (also .gz)")->required ();
   app.add_option ("--landmarks,-l", flags.landmarks, "landmarks: Bosphorus .lm3, BU .bnd, or text 'name x y z'")->required ();
-  addLandmarkMappingOption (app, flags.landmark_mapping);
+  addLandmarkMappingOption (app, flags.landmark_mapping,
+                            "landmark name table (YAML; default: " + dataFile ("launch_configs/landmarks/bosphorus.yaml") +
+                              " for .lm3, bu3dfe_bnd.yaml beside it for .bnd; 'none': the file uses template names)");
   app.add_option ("--unit", flags.unit, "unit of scan and landmarks: mm (default), cm, m, or auto")
     ->check (CLI::IsMember ({"mm", "cm", "m", "auto"}));
 }
@@ -150,14 +155,14 @@ outputBase (const std::string& path)
 }
 
 void
-saveVertexDistances (const std::string& path, const FitResult& result, int grid_columns)
+saveVertexDistances (const std::string& path, const FitResult& result, const FitQuality& quality, int grid_columns)
 {
   std::ostringstream out;
   out << "vertex,row,col,distance_mm,correspondence\n" << std::setprecision (9);
-  for (Eigen::Index g = 0; g < result.vertex_distances.size (); ++g) {
+  for (Eigen::Index g = 0; g < quality.vertex_distances.size (); ++g) {
     out << g << ',' << g / grid_columns << ',' << g % grid_columns << ',';
-    if (std::isfinite (result.vertex_distances[g]))
-      out << result.vertex_distances[g];
+    if (std::isfinite (quality.vertex_distances[g]))
+      out << quality.vertex_distances[g];
     out << ',' << int (result.vertex_has_correspondence[static_cast<std::size_t> (g)]) << '\n';
   }
   writeFileAtomically (path, out.str ());
@@ -189,9 +194,8 @@ summariseDistances (const FitResult& result)
 
 void
 saveFitReport (const std::string& path, const ScanFlags& scan, const std::string& model, const std::string& config,
-               const FittingOptions& options, const FitResult& result)
+               const FittingOptions& options, const FitResult& result, const FitQuality& quality)
 {
-  const DistanceSummary distances = summariseDistances (result);
   const FitReport& report = result.report;
   std::ostringstream out;
   out << std::setprecision (9);
@@ -204,14 +208,21 @@ saveFitReport (const std::string& path, const ScanFlags& scan, const std::string
       << "mirrored_landmarks_corrected: " << (report.mirrored_landmarks_corrected ? "true" : "false") << "\n"
       << "similarity:\n  scale: " << result.similarity.scale << "\n  landmark_rms_mm: " << report.similarity_landmark_rms
       << "\n"
-      << "# distance from each fitted vertex with a correspondence to its nearest scan point (not the surface)\n"
-      << "nearest_scan_point_distance:\n  vertices: " << distances.count << "\n  median_mm: " << distances.median
-      << "\n  mean_mm: " << distances.mean << "\n  below_1mm: " << distances.below_1mm << "\n"
+      << "similarity_refinements: " << report.similarity_refinements << "\n"
+      << "# exact distance from every unmasked fitted vertex to the scan surface (nearest point for a cloud)\n"
+      << "scan_distance:\n  exact_surface: " << (quality.exact_surface ? "true" : "false")
+      << "\n  vertices: " << quality.vertices << "\n  median_mm: " << quality.median_mm << "\n  mean_mm: " << quality.mean_mm
+      << "\n  below_1mm: " << quality.below_1mm << "\n  beyond_tau: " << quality.beyond_tau << "\n"
+      << "coverage:\n  face_with_correspondence: " << quality.face_coverage
+      << "\n  near_scan_points: " << quality.near_scan_points << "\n  near_points_on_fit: " << quality.near_points_on_fit << "\n"
       << "converged: " << (report.converged () ? "true" : "false") << "\n"
+      << "settled: " << (report.settled () ? "true" : "false") << "\n"
       << "seconds:\n  total: " << report.total_seconds << "\n  nearest_neighbours: " << report.correspondence_seconds
       << "\n  solve: " << report.solve_seconds << "\n"
-      << "warnings:" << (report.warnings.empty () ? " []\n" : "\n");
+      << "warnings:" << (report.warnings.empty () && quality.warnings.empty () ? " []\n" : "\n");
   for (const std::string& warning : report.warnings)
+    out << "  - \"" << warning << "\"\n";
+  for (const std::string& warning : quality.warnings)
     out << "  - \"" << warning << "\"\n";
   out << "passes:\n";
   for (const FitPassReport& pass : report.passes)
@@ -220,19 +231,62 @@ saveFitReport (const std::string& path, const ScanFlags& scan, const std::string
         << ", surface_terms: " << pass.surface_terms << ", initial_cost: " << pass.initial_cost
         << ", final_cost: " << pass.final_cost << ", iterations: " << pass.iterations << ", rejected_steps: " << pass.unsuccessful_steps
         << ", converged: " << (pass.converged ? "true" : "false") << ", landmark_rms_mm: " << pass.landmark_rms
+        << ", scale: " << pass.similarity_scale
         << ", seconds: " << pass.seconds << "}\n";
   writeFileAtomically (path, out.str ());
 }
 
-void
-printFitSummary (std::ostream& out, const std::string& output, const FitResult& result)
+std::vector<std::string>
+fitOutputPaths (const std::string& output)
 {
-  const DistanceSummary distances = summariseDistances (result);
+  const std::string base = outputBase (output);
+  return {base + ".weights.txt", base + ".transform.txt", base + ".distances.csv", base + ".landmarks.txt",
+          base + ".report.yaml", output};
+}
+
+void
+checkFitOutputs (const std::string& output)
+{
+  checkMeshOutputPath (output);
+  for (const std::string& path : fitOutputPaths (output))
+    checkOutputPath (path);
+}
+
+FitQuality
+saveFitOutputs (const std::string& output, const MultilinearWaveletFitter& fitter, const FitResult& result,
+                const LandmarkSet& data_landmarks, bool model_frame, const ScanFlags& scan, const std::string& model_path,
+                const std::string& config_path, const FittingOptions& options, const Mesh& scan_mesh,
+                const std::function<void (const std::string&)>& moved)
+{
+  const MultilinearWaveletModel& model = fitter.getModel ();
+  const Eigen::Matrix3Xd& vertices = model_frame ? result.model_shape : result.fitted_vertices;
+  Mesh mesh = model.getFaceTemplate ().mesh (vertices);
+  mesh.unit = LengthUnit::Millimetre;
+  const FitQuality quality =
+    assessFitQuality (model.getFaceTemplate (), result, scan_mesh, options.max_correspondence_distance);
+  // One set (output_set.h), in the order of fitOutputPaths: a mesh on disk means that the files beside it are of
+  // its fit.
+  OutputSet set (fitOutputPaths (output));
+  saveFitWeights (set.staged (0), {result.identity_weights, result.expression_weights});
+  saveSimilarity (set.staged (1), result.similarity);
+  saveVertexDistances (set.staged (2), result, quality, model.getFaceTemplate ().grid ().cols);
+  saveLandmarks (set.staged (3), fitter.modelLandmarks (vertices, data_landmarks));
+  saveFitReport (set.staged (4), scan, model_path, config_path, options, result, quality);
+  saveMesh (set.staged (5), mesh);
+  set.commit (moved);
+  return quality;
+}
+
+void
+printFitSummary (std::ostream& out, const std::string& output, const FitResult& result, const FitQuality& quality)
+{
   out << "mlw_fit: wrote " << output << " in " << std::fixed << std::setprecision (2) << result.report.total_seconds
       << " s; similarity scale " << std::setprecision (4) << result.similarity.scale << ", landmark RMS "
-      << std::setprecision (2) << result.report.similarity_landmark_rms << " mm; distance to the nearest scan point: median "
-      << distances.median << " mm, " << std::setprecision (1) << 100.0 * distances.below_1mm << " % under 1 mm ("
-      << distances.count << " vertices)\n";
+      << std::setprecision (2) << result.report.similarity_landmark_rms << " mm; distance to the scan "
+      << (quality.exact_surface ? "surface" : "points") << " over all " << quality.vertices << " fitted vertices: median "
+      << quality.median_mm << " mm, " << std::setprecision (1) << 100.0 * quality.below_1mm << " % under 1 mm, "
+      << quality.beyond_tau << " beyond tau (" << std::setprecision (0) << quality.tau_mm << " mm); "
+      << std::setprecision (1) << 100.0 * quality.face_coverage << " % of the face with a correspondence\n";
 }
 
 } // namespace mlw_app

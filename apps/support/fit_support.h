@@ -2,6 +2,7 @@
 // What mlw_fit, mlw_track and mlw_eval share: scan + landmark loading (mapping tables, units), fitting
 // flags on top of a launch config, and the fit's side outputs.
 
+#include <pcl/mlwave/fitting/fit_quality.h>
 #include <pcl/mlwave/fitting/fit_result.h>
 #include <pcl/mlwave/fitting/fitting_options.h>
 #include <pcl/mlwave/landmark_set.h>
@@ -9,6 +10,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <functional>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -17,6 +19,7 @@
 namespace pcl {
 namespace mlwave {
 class MultilinearWaveletModel;
+class MultilinearWaveletFitter;
 }
 } // namespace pcl
 
@@ -84,14 +87,40 @@ applyFitFlags (pcl::mlwave::FittingOptions options, const FitFlags& flags);
 std::string
 outputBase (const std::string& path);
 
-/** CSV "vertex,row,col,distance_mm,correspondence" for every grid vertex (empty distance where masked). */
+/** CSV "vertex,row,col,distance_mm,correspondence" for every grid vertex: the exact distance to the scan surface
+  * (FitQuality::vertex_distances; empty where masked) and whether the final surface term used the vertex. */
 void
-saveVertexDistances (const std::string& path, const pcl::mlwave::FitResult& result, int grid_columns);
+saveVertexDistances (const std::string& path, const pcl::mlwave::FitResult& result,
+                     const pcl::mlwave::FitQuality& quality, int grid_columns);
 
 /** The fit report as YAML: inputs, options, similarity, distance statistics, per-pass convergence, timing. */
 void
 saveFitReport (const std::string& path, const ScanFlags& scan, const std::string& model, const std::string& config,
-               const pcl::mlwave::FittingOptions& options, const pcl::mlwave::FitResult& result);
+               const pcl::mlwave::FittingOptions& options, const pcl::mlwave::FitResult& result,
+               const pcl::mlwave::FitQuality& quality);
+
+/** The outputs of one fit, as mlw_fit writes them: the sidecars BASE.weights.txt, BASE.transform.txt,
+  * BASE.distances.csv, BASE.landmarks.txt, BASE.report.yaml (BASE = \a output without its extension), then the
+  * mesh \a output last. */
+std::vector<std::string>
+fitOutputPaths (const std::string& output);
+
+/** Checks, before a fit, that every one of fitOutputPaths (\a output) can be written and that \a output is a mesh
+  * format saveMesh writes (output_set.h); throws InvalidInputError naming the path otherwise. */
+void
+checkFitOutputs (const std::string& output);
+
+/** Every output of one fit (fitOutputPaths), written as one set (output_set.h): staged in a hidden folder beside
+  * them and moved into place with the mesh \a output last, so that a mesh on disk means that the files beside it
+  * are of its fit. The mesh in the scan frame, or the model frame when \a model_frame. Distances are the FitQuality
+  * of the fit against \a scan_mesh (scan frame, mm), which is returned. \a moved (testing) is called after each
+  * file is moved into place, with its final path. */
+pcl::mlwave::FitQuality
+saveFitOutputs (const std::string& output, const pcl::mlwave::MultilinearWaveletFitter& fitter,
+                const pcl::mlwave::FitResult& result, const pcl::mlwave::LandmarkSet& data_landmarks, bool model_frame,
+                const ScanFlags& scan, const std::string& model_path, const std::string& config_path,
+                const pcl::mlwave::FittingOptions& options, const pcl::mlwave::Mesh& scan_mesh,
+                const std::function<void (const std::string&)>& moved = {});
 
 /** Median and fraction under 1 mm of the distances of vertices with a correspondence. */
 struct DistanceSummary
@@ -105,7 +134,9 @@ struct DistanceSummary
 DistanceSummary
 summariseDistances (const pcl::mlwave::FitResult& result);
 
+/** One line: time, similarity, landmark RMS and the FitQuality distances (exact, every fitted vertex). */
 void
-printFitSummary (std::ostream& out, const std::string& output, const pcl::mlwave::FitResult& result);
+printFitSummary (std::ostream& out, const std::string& output, const pcl::mlwave::FitResult& result,
+                 const pcl::mlwave::FitQuality& quality);
 
 } // namespace mlw_app
