@@ -50,7 +50,7 @@ TEST (MlwEval, FitChecksEverySetFirstAndFindsTheTrainingConfigFromAnyFolder)
   // A valid (empty) set: training the global baseline reads launch_configs/train_default.yaml from the source tree,
   // and then stops at the missing ICT-FaceKit.
   std::filesystem::create_directories (dir.file ("set"));
-  dir.write ("set/manifest.csv", "scan,landmarks,ground_truth,expression,fraction,occlusion\n");
+  dir.write ("set/manifest.csv", "scan,landmarks,ground_truth,expression,fraction,occlusion,scale\n");
   EXPECT_EQ (runEval (dir, "fit --set set -o out --methods global --ict " + dir.file ("no_ict")), 2);
   err = readAll (dir.file ("err.txt"));
   EXPECT_NE (err.find (dir.file ("no_ict")), std::string::npos) << err;
