@@ -41,13 +41,15 @@ main (int argc, char** argv)
 {
   CLI::App app {"mlw_batch: fit or track a whole data set, split into items for a Slurm job array", kTool};
   app.require_subcommand (1);
-  app.footer (
+  const std::string footer =
     "A batch folder holds batch.yaml (the settings), manifest.csv (the items), items/<id>/ (each item's outputs and, "
     "written last, item.yaml: its record) and results.{csv,yaml} (collect). A killed run loses at most the item it "
     "was on; a rerun skips recorded items.\nSlurm: sbatch --array=0-$((N-1))%K scripts/slurm/mlw_batch.sbatch BATCH N "
     "(N shards). GNU parallel: parallel --joblog BATCH/joblog --resume mlw_batch run --batch BATCH --shard {}/N "
     "::: $(seq 0 $((N-1))).\nExit codes: 0 success, 1 usage error, 2 unreadable or malformed file, 3 invalid input, "
-    "or (run, collect) an item failed or (collect) is missing, 4 other failure.");
+    "or (run, collect) an item failed or (collect) is missing, 4 other failure.\n" +
+    dataDirectoryHelp ();
+  app.footer (footer);
 
   // plan
   CLI::App* plan = app.add_subcommand ("plan", "write the work list of a data set (one item per scan or sequence)");
@@ -62,17 +64,18 @@ main (int argc, char** argv)
                                             "CSV with a header: input (required), item, landmarks, ground_truth, "
                                             "subject, expression; relative paths from the manifest's folder");
   input_option->excludes (manifest_option);
+  plan->footer (footer);
   plan->add_option ("--batch,-b", batch, "batch folder to write")->required ();
   plan->add_option ("--layout", layout, "auto (default), bu3dfe, bosphorus or bu4dfe")
     ->check (CLI::IsMember ({"auto", "bu3dfe", "bosphorus", "bu4dfe"}));
   plan->add_option ("--kind", kind, "fit (static scans) or track (sequences); default: track for BU-4DFE, else fit")
     ->check (CLI::IsMember ({"fit", "track"}));
-  plan->add_option ("--model,-m", model_path, "model file (.mlw[.gz])")->capture_default_str ();
-  plan->add_option ("--config,-c", config_path,
-                    "launch config (default launch_configs/fit_static.yaml, or track_bu4dfe.yaml for track)");
-  plan->add_option ("--threads", plan_threads,
-                    "threads per item (overrides the config; results are reproducible for one count)");
-  plan->add_option ("--landmark-mapping", landmark_mapping, "landmark name table (default: by landmark format)");
+  addModelOption (*plan, model_path)->capture_default_str ();
+  addConfigOption (*plan, config_path,
+                   "launch config (default " + dataFile ("launch_configs/fit_static.yaml") +
+                     ", or track_bu4dfe.yaml beside it for track)");
+  addThreadsOption (*plan, plan_threads, "threads per item (overrides the config; results are reproducible for one count)");
+  addLandmarkMappingOption (*plan, landmark_mapping);
   plan->add_option ("--unit", unit, "unit of the scans and landmarks (fit): mm (default), cm, m or auto")
     ->check (CLI::IsMember ({"mm", "cm", "m", "auto"}));
   plan->add_flag ("--replace", replace, "overwrite another plan in BATCH (its item records no longer match)");
@@ -83,13 +86,14 @@ main (int argc, char** argv)
   int shards = 0;
   RunOptions run_options;
   std::string hold;
+  run_command->footer (footer);
   run_command->add_option ("--batch,-b", run_batch, "batch folder written by plan")->required ();
   run_command->add_option ("--shard", shard, "I/N: items k with k mod N = I (default: from $SLURM_ARRAY_TASK_ID)");
   run_command->add_option ("--shards", shards, "N, with I from $SLURM_ARRAY_TASK_ID (what the job script passes)")
-    ->check (CLI::PositiveNumber);
-  run_command->add_option ("--threads", run_options.threads, "threads per item (overrides batch.yaml)");
+    ->check (atLeast (1));
+  addThreadsOption (*run_command, run_options.threads, "threads per item (overrides batch.yaml)");
   run_command->add_flag ("--retry-failed", run_options.retry_failed, "redo items recorded as failed");
-  run_command->add_flag ("--quiet,-q", run_options.quiet, "print warnings, failures and the summary only");
+  run_command->add_flag (flag::kQuiet.names, run_options.quiet, "print warnings, failures and the summary only");
   run_command->add_option ("--stop-after", run_options.stop_after, "testing: die by SIGKILL after N items")->group ("");
   run_command->add_option ("--hold", hold, "testing: SHARD:ITEM stays inside its ITEM-th item until killed")->group ("");
 
@@ -97,11 +101,13 @@ main (int argc, char** argv)
   CLI::App* collect = app.add_subcommand ("collect", "merge the item records into results.csv and results.yaml");
   std::string collect_batch, collect_output;
   bool no_plots = false;
+  collect->footer (footer);
   collect->add_option ("--batch,-b", collect_batch, "batch folder")->required ();
-  collect->add_option ("--output,-o", collect_output, "folder for the results (default: BATCH)");
+  collect->add_option (flag::kOutput.names, collect_output, "folder for the results (default: BATCH)");
   collect->add_flag ("--no-plots", no_plots, "tables only");
 
-  CLI11_PARSE (app, argc, argv);
+  if (const auto done = mlw_app::parse (app, argc, argv))
+    return *done;
 
   return mlw_app::run (kTool, [&] {
     if (plan->parsed ()) {

@@ -2,6 +2,7 @@
 #include "sequence_tracking.h"
 
 #include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/io/csv.h>
 #include <pcl/mlwave/io/file_bytes.h>
 
 #include <algorithm>
@@ -161,36 +162,6 @@ scanDataset (const fs::path& given_root, DatasetLayout layout, DatasetLayout& ch
   return items;
 }
 
-std::vector<std::string>
-splitCsvLine (const std::string& line)
-{
-  std::vector<std::string> fields (1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size (); ++i) {
-    const char c = line[i];
-    if (quoted && c == '"' && i + 1 < line.size () && line[i + 1] == '"')
-      fields.back () += line[++i];
-    else if (c == '"')
-      quoted = !quoted;
-    else if (c == ',' && !quoted)
-      fields.emplace_back ();
-    else
-      fields.back () += c;
-  }
-  return fields;
-}
-
-std::string
-csvQuoted (const std::string& text)
-{
-  if (text.find_first_of (",\"\n\r") == std::string::npos)
-    return text;
-  std::string quoted = "\"";
-  for (char c : text)
-    quoted += c == '"' ? std::string ("\"\"") : std::string (1, c == '\n' || c == '\r' ? ' ' : c);
-  return quoted + "\"";
-}
-
 namespace {
 
 const std::vector<std::string> kColumns = {"item", "input", "landmarks", "ground_truth", "subject", "expression"};
@@ -209,7 +180,7 @@ readCsv (const std::string& path, std::vector<std::string>& header, std::vector<
       line.pop_back ();
     if (line.empty () || line[0] == '#')
       continue;
-    const std::vector<std::string> fields = splitCsvLine (line);
+    const std::vector<std::string> fields = splitCsvRow (line, path, static_cast<std::size_t> (number));
     if (header.empty ()) {
       header = fields;
       continue;
@@ -286,8 +257,8 @@ formatManifest (const std::vector<BatchItem>& items)
 {
   std::string text = "item,input,landmarks,ground_truth,subject,expression\n";
   for (const BatchItem& item : items)
-    text += csvQuoted (item.id) + "," + csvQuoted (item.input) + "," + csvQuoted (item.landmarks) + "," +
-            csvQuoted (item.ground_truth) + "," + csvQuoted (item.subject) + "," + csvQuoted (item.expression) + "\n";
+    text += csvField (item.id) + "," + csvField (item.input) + "," + csvField (item.landmarks) + "," +
+            csvField (item.ground_truth) + "," + csvField (item.subject) + "," + csvField (item.expression) + "\n";
   return text;
 }
 

@@ -92,12 +92,4 @@ parseShard (const std::string& text);
 Shard
 resolveShard (const std::string& shard_flag, int shards_flag, std::string& source);
 
-/** Splits one CSV line (double quotes, "" inside quotes). */
-std::vector<std::string>
-splitCsvLine (const std::string& line);
-
-/** \a text as a CSV field (quoted when it holds a comma, quote or newline). */
-std::string
-csvQuoted (const std::string& text);
-
 } // namespace mlw_app

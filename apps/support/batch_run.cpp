@@ -6,6 +6,7 @@
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/fitting/fitting_target.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
+#include <pcl/mlwave/io/csv.h>
 #include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/io/mesh_io.h>
 #include <pcl/mlwave/io/model_io.h>
@@ -570,11 +571,11 @@ collectBatch (const fs::path& batch, const fs::path& out, const std::function<vo
       ++outcome.missing;
       missing.push_back (item.id);
     }
-    csv += csvQuoted (item.id) + "," + csvQuoted (item.subject) + "," + csvQuoted (item.expression) + "," + status + "," +
-           csvQuoted (reason);
+    csv += csvField (item.id) + "," + csvField (item.subject) + "," + csvField (item.expression) + "," + status + "," +
+           csvField (reason);
     for (const std::vector<std::string>* columns : {&measures, &kRunColumns})
       for (const std::string& column : *columns)
-        csv += "," + csvQuoted (fields[column]);
+        csv += "," + csvField (fields[column]);
     csv += "\n";
   }
 

@@ -83,6 +83,9 @@ tools ()
     {"mlw_eval fit", {kOutput.names, kModel.names, kThreads.names, kIct.names}},
     {"mlw_info", {kModel.names}},
     {"mlw_view", {kModel.names, kLandmarkMapping.names, kThreads.names}},
+    {"mlw_batch plan", {kModel.names, kConfig.names, kThreads.names, kLandmarkMapping.names}},
+    {"mlw_batch run", {kQuiet.names, kThreads.names}},
+    {"mlw_batch collect", {kOutput.names}},
   };
   return all;
 }
@@ -154,6 +157,9 @@ TEST (ToolHelp, UsageErrorsExitWithOneAndSayWhat)
     {"mlw_train -o m.mlw --bogus", "--bogus"},
     {"mlw_pcl_pipeline --threads x -s a -l b -o c", "--threads"},
     {"mlw_view --frame -2", "--frame"},
+    {"mlw_batch", "subcommand"},
+    {"mlw_batch run -b batch --shards 0", "'0' is not a whole number of at least 1"},
+    {"mlw_batch plan -i in -b batch --threads -1", "--threads"},
   };
   for (const auto& [arguments, message] : cases) {
     const ToolRun run = runTool (dir, arguments);
