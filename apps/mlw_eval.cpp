@@ -308,6 +308,9 @@ main (int argc, char** argv)
   fit_command->add_option ("--train-config", fit.train_config, "training database of the baselines")->capture_default_str ();
   fit_command->add_option ("--ict", fit.ict_dir, "ICT-FaceKit checkout (baseline training)");
   fit_command->add_option ("--count", fit.count, "scans per set (0: all)")->check (CLI::NonNegativeNumber);
+  fit_command->add_option ("--hold-out-expression", fit.hold_out_expression,
+                           "leave one expression out (a BU code: AN DI FE HA SA SU): train MLW and both baselines "
+                           "without it and fit only the sets' scans of it");
   fit_command->add_option ("--threads", fit.threads, "worker threads (0: all cores)");
   fit_command->add_option ("--global-normal-angle", fit.global_normal_angle_deg,
                            "normal test of the global fitter in degrees (the authors: 45; 180: off)")

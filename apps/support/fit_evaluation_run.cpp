@@ -14,6 +14,7 @@
 #include <pcl/mlwave/io/mesh_io.h>
 #include <pcl/mlwave/io/model_io.h>
 #include <pcl/mlwave/launch_config.h>
+#include <pcl/mlwave/multilinear_wavelet_trainer.h>
 #include <pcl/mlwave/occlusion.h>
 #include <pcl/mlwave/synth/expression_recipes.h>
 #include <pcl/mlwave/synth/face_generator.h>
@@ -168,6 +169,30 @@ baselineDatabase (const FitEvaluationArguments& arguments, const std::function<v
   return makeTrainingDatabase (generator, recipes, *ict_template.resampler, identities, seed, 0, false);
 }
 
+/** The database without the shapes of one expression code (its BU-3DFE levels CODE01..CODE04). */
+TrainingDatabase
+withoutExpression (const TrainingDatabase& all, const std::string& code)
+{
+  std::vector<int> kept;
+  for (int e = 0; e < all.expressions; ++e)
+    if (all.expression_labels[static_cast<std::size_t> (e)].rfind (code, 0) != 0)
+      kept.push_back (e);
+  if (static_cast<int> (kept.size ()) == all.expressions)
+    throw InvalidInputError ("mlw_eval fit: --hold-out-expression " + code + ": the training database has no such expression");
+  TrainingDatabase reduced;
+  reduced.identities = all.identities;
+  reduced.expressions = static_cast<int> (kept.size ());
+  reduced.identity_coefficients = all.identity_coefficients;
+  reduced.grid_shapes.resize (all.grid_shapes.rows (), 3 * reduced.identities * reduced.expressions);
+  for (int i = 0; i < all.identities; ++i)
+    for (std::size_t k = 0; k < kept.size (); ++k)
+      reduced.grid_shapes.middleCols (3 * (i * reduced.expressions + static_cast<int> (k)), 3) =
+        all.grid_shapes.middleCols (3 * (i * all.expressions + kept[k]), 3);
+  for (int e : kept)
+    reduced.expression_labels.push_back (all.expression_labels[static_cast<std::size_t> (e)]);
+  return reduced;
+}
+
 /** A method's results over one set: pooled errors and per-scan times. */
 struct Pool
 {
@@ -211,9 +236,27 @@ runFitEvaluation (const FitEvaluationArguments& arguments, const std::function<v
   fs::create_directories (output);
 
   const std::string model_path = arguments.model.empty () ? dataFile ("models/default.mlw.gz") : arguments.model;
-  const auto model = std::make_shared<const MultilinearWaveletModel> (loadModel (model_path));
-  const FaceTemplate& face = model->getFaceTemplate ();
+  auto model = std::make_shared<const MultilinearWaveletModel> (loadModel (model_path));
   log ("model " + model_path + ": " + std::to_string (model->numCoefficients ()) + " coefficients");
+  const bool hold_out = !arguments.hold_out_expression.empty ();
+  std::unique_ptr<TrainingDatabase> held_out_database;
+  if (hold_out) {
+    // Leave one expression out: every model is trained anew without it (and the baselines are not cached).
+    held_out_database = std::make_unique<TrainingDatabase> (
+      withoutExpression (baselineDatabase (arguments, log), arguments.hold_out_expression));
+    MultilinearWaveletTrainer::Options options;
+    options.identity_rank = model->identityRank ();
+    options.expression_rank = model->expressionRank ();
+    options.basis = model->getBasis ();
+    options.threads = arguments.threads;
+    const auto t = Clock::now ();
+    model = std::make_shared<const MultilinearWaveletModel> (
+      MultilinearWaveletTrainer (model->getHierarchyPtr (), model->getFaceTemplatePtr ())
+        .train (held_out_database->grid_shapes, held_out_database->identities, held_out_database->expressions, options));
+    log ("trained the MLW model without " + arguments.hold_out_expression + " (" +
+         std::to_string (held_out_database->expressions) + " expressions) in " + millimetres (secondsSince (t)) + " s");
+  }
+  const FaceTemplate& face = model->getFaceTemplate ();
 
   std::vector<Method> methods;
   for (const std::string& config : arguments.configs) {
@@ -263,17 +306,19 @@ runFitEvaluation (const FitEvaluationArguments& arguments, const std::function<v
   };
 
   // The baselines: given, cached under OUT, or trained on the default model's database.
-  std::unique_ptr<TrainingDatabase> database;
+  std::unique_ptr<TrainingDatabase> database = std::move (held_out_database);
   const auto trainingData = [&] () -> const TrainingDatabase& {
     if (!database)
       database = std::make_unique<TrainingDatabase> (baselineDatabase (arguments, log));
     return *database;
   };
+  const std::string cache_suffix = hold_out ? "_without_" + arguments.hold_out_expression : "";
   GlobalMultilinearModel::ConstPtr global;
   if (wants ("global")) {
     const std::string path =
-      arguments.global_model.empty () ? (output / "global_multilinear.mlwg").string () : arguments.global_model;
-    if (arguments.global_model.empty () && !fs::exists (path)) {
+      arguments.global_model.empty () || hold_out ? (output / ("global_multilinear" + cache_suffix + ".mlwg")).string ()
+                                                  : arguments.global_model;
+    if ((arguments.global_model.empty () || hold_out) && !fs::exists (path)) {
       const TrainingDatabase& data = trainingData ();
       const auto t = Clock::now ();
       GlobalMultilinearModel trained =
@@ -288,8 +333,9 @@ runFitEvaluation (const FitEvaluationArguments& arguments, const std::function<v
   LocalWaveletPca::ConstPtr local;
   if (wants ("local_pca")) {
     const std::string path =
-      arguments.local_pca.empty () ? (output / "local_wavelet_pca.mlwl").string () : arguments.local_pca;
-    if (arguments.local_pca.empty () && !fs::exists (path)) {
+      arguments.local_pca.empty () || hold_out ? (output / ("local_wavelet_pca" + cache_suffix + ".mlwl")).string ()
+                                               : arguments.local_pca;
+    if ((arguments.local_pca.empty () || hold_out) && !fs::exists (path)) {
       const TrainingDatabase& data = trainingData ();
       const auto t = Clock::now ();
       LocalWaveletPcaTrainer::Options options;
@@ -356,6 +402,10 @@ runFitEvaluation (const FitEvaluationArguments& arguments, const std::function<v
                                                                        : set.filename ().string ();
     outcome.sets.push_back (set_name);
     std::vector<ScanEntry> entries = loadScanManifest (set);
+    if (hold_out)
+      entries.erase (std::remove_if (entries.begin (), entries.end (),
+                                     [&] (const ScanEntry& entry) { return entry.expression != arguments.hold_out_expression; }),
+                     entries.end ());
     if (arguments.count > 0 && static_cast<int> (entries.size ()) > arguments.count)
       entries.resize (static_cast<std::size_t> (arguments.count));
     std::map<std::string, Pool> pools;
@@ -389,6 +439,10 @@ runFitEvaluation (const FitEvaluationArguments& arguments, const std::function<v
                                : arguments.local_pca_expression == "intensity"
                                  ? nearestTrainingLabel (entry.expression, entry.fraction)
                                  : apexTrainingLabel (entry.expression);
+            // A held-out expression is not in the local model: it is given the neutral, the one label that
+            // says nothing about the expression.
+            if (hold_out && model_expression.rfind (arguments.hold_out_expression, 0) == 0)
+              model_expression = "NE00";
             result = localFitter (local->expressionIndex (model_expression)).fit (target, input.landmarks);
           }
           else
@@ -460,6 +514,12 @@ runFitEvaluation (const FitEvaluationArguments& arguments, const std::function<v
     }
     markdown << "\n";
   }
+  if (hold_out)
+    markdown << "Leave-one-expression-out: the MLW model, the global multilinear model and the local wavelet PCA were "
+                "trained on the default database without "
+             << arguments.hold_out_expression << "01.." << arguments.hold_out_expression
+             << "04, and only the sets' " << arguments.hold_out_expression
+             << " scans were fitted; the local PCA, which has no model of that expression, was given NE00.\n\n";
   if (arguments.local_pca_expression == "intensity")
     markdown << "Local wavelet PCA: given the scan's expression and its true intensity, mapped to the nearest training "
                 "label (NE00 for the neutral or an apex fraction under 1/8, else CODE0k with k = round (4 fraction), "

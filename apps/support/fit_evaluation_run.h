@@ -26,6 +26,10 @@ struct FitEvaluationArguments
     * nearest the scan's true intensity: ground truth that real data do not carry). */
   std::string local_pca_expression = "label";
   int count = 0;                  ///< scans per set (0: all)
+  /** Leave-one-expression-out: when a BU code (e.g. "SU"), the MLW model and both baselines are trained anew on
+    * the training database without that expression's four levels, and only the sets' scans of that expression are
+    * fitted, so every method meets an expression its training never held. */
+  std::string hold_out_expression;
   unsigned threads = 0;
   bool vertex_files = true;       ///< per-vertex CSV per scan and method
   /** Global fitter: the authors' normal test (FACTS.md section 1: 45 degrees). */

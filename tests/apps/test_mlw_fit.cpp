@@ -69,6 +69,12 @@ TEST (MlwFit, FitsTheShippedSampleCloseToItsGroundTruthAndWritesEveryOutput)
   const std::string report = readAll (dir.file ("fit.report.yaml"));
   EXPECT_NE (report.find ("landmarks_used: 22"), std::string::npos);
   EXPECT_NE (report.find ("passes:\n  - {stage: initialisation, level: 0"), std::string::npos);
+  // One distance definition: exact, to the scan surface, every unmasked fitted vertex (19,506 on the default grid),
+  // the count beyond tau and the coverage beside it; the pose was refined from the surface.
+  EXPECT_NE (report.find ("scan_distance:\n  exact_surface: true\n  vertices: 19506\n"), std::string::npos) << report;
+  EXPECT_NE (report.find ("  beyond_tau: "), std::string::npos);
+  EXPECT_NE (report.find ("coverage:\n  face_with_correspondence: "), std::string::npos);
+  EXPECT_NE (report.find ("similarity_refinements: 21\n"), std::string::npos);
   // Nothing half-written is left behind.
   for (const auto& entry : std::filesystem::directory_iterator (dir.path ()))
     EXPECT_EQ (entry.path ().filename ().string ().find (".tmp"), std::string::npos) << entry.path ();

@@ -35,6 +35,17 @@ BoxPrior::restore () const
     *component = value;
 }
 
+void
+recordOutcome (const SolveOutcome& outcome, FitPassReport& pass)
+{
+  pass.initial_cost = outcome.initial_cost;
+  pass.final_cost = outcome.final_cost;
+  pass.iterations = outcome.iterations;
+  pass.unsuccessful_steps = outcome.unsuccessful_steps;
+  pass.converged = outcome.converged;
+  pass.last_relative_decrease = outcome.last_relative_decrease;
+}
+
 SolveOutcome
 solveBounded (ceres::Problem& problem, int free_parameters, const FittingOptions& options, unsigned threads,
               LinearSolverChoice choice)

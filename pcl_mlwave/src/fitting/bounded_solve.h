@@ -2,6 +2,7 @@
 // Internal: the box prior as Ceres parameter bounds, and the one bounded Levenberg-Marquardt solve both fitters
 // run (Problem and Solver kept apart, as Ceres does: the fitters build problems, this solves them).
 
+#include <pcl/mlwave/fitting/fit_result.h>
 #include <pcl/mlwave/fitting/fitting_options.h>
 
 #include <ceres/problem.h>
@@ -41,6 +42,10 @@ struct SolveOutcome
   /** Cost decrease of the last successful iteration relative to the cost before it (0: none). */
   double last_relative_decrease = 0.0;
 };
+
+/** \brief Copies the solver's figures of \a outcome into \a pass. */
+void
+recordOutcome (const SolveOutcome& outcome, FitPassReport& pass);
 
 /** \brief How to solve a problem of \a free_parameters parameters: small ones dense (DENSE_QR), large sparse ones by
   * conjugate gradients on the normal equations with a block-Jacobi preconditioner (the level problems couple

@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <type_traits>
 
 namespace pcl {
 namespace mlwave {
@@ -107,26 +108,37 @@ loadFittingOptions (const LaunchConfig& config, FittingOptions options)
     if (const auto value = config.getInteger (std::string ("fit.") + key))
       field = static_cast<int> (*value);
   };
-  if (const auto solver = config.getString ("fit.solver")) {
-    try {
-      options.solver = parseFittingSolver (*solver);
+  // A named value parsed by \a parse; its InvalidInputError becomes a FileError naming the config.
+  const auto named = [&] (const char* key, const auto& parse, auto& field) {
+    if (const auto text = config.getString (std::string ("fit.") + key)) {
+      try {
+        field = parse (*text);
+      }
+      catch (const InvalidInputError& error) {
+        throw FileError (config.source (), error.what ());
+      }
     }
-    catch (const InvalidInputError& error) {
-      throw FileError (config.source (), error.what ());
+  };
+  // A list of numbers of type T.
+  const auto list = [&] (const char* key, auto& field) {
+    using T = typename std::decay_t<decltype (field)>::value_type;
+    if (const auto items = config.getStringList (std::string ("fit.") + key)) {
+      field.clear ();
+      for (const std::string& text : *items) {
+        T value {};
+        const auto [end, error] = std::from_chars (text.data (), text.data () + text.size (), value);
+        if (error != std::errc () || end != text.data () + text.size ())
+          throw FileError (config.source (), "'fit." + std::string (key) + "' must be a list of numbers, not '" + text + "'");
+        field.push_back (value);
+      }
     }
-  }
+  };
+  named ("solver", parseFittingSolver, options.solver);
   integer ("landmark_last_level", options.landmark_last_level);
   integer ("landmark_passes", options.landmark_passes);
   number ("landmark_smoothing_weight", options.landmark_smoothing_weight);
   number ("landmark_box_half_width", options.landmark_box_half_width);
-  if (const auto loss = config.getString ("fit.surface_loss")) {
-    try {
-      options.surface_loss = parseSurfaceLoss (*loss);
-    }
-    catch (const InvalidInputError& error) {
-      throw FileError (config.source (), error.what ());
-    }
-  }
+  named ("surface_loss", parseSurfaceLoss, options.surface_loss);
   number ("surface_loss_scale", options.surface_loss_scale);
   number ("surface_landmark_weight", options.surface_landmark_weight);
   integer ("similarity_refinement_last_level", options.similarity_refinement_last_level);
@@ -134,26 +146,8 @@ loadFittingOptions (const LaunchConfig& config, FittingOptions options)
   number ("scale_prior_sigma", options.scale_prior_sigma);
   if (const auto value = config.getBool ("fit.similarity_refinement_scale"))
     options.similarity_refinement_scale = *value;
-  if (const auto widths = config.getStringList ("fit.surface_box_half_width_per_level")) {
-    options.surface_box_half_width_per_level.clear ();
-    for (const std::string& text : *widths) {
-      double value = 0.0;
-      const auto [end, error] = std::from_chars (text.data (), text.data () + text.size (), value);
-      if (error != std::errc () || end != text.data () + text.size ())
-        throw FileError (config.source (), "'fit.surface_box_half_width_per_level' must be a list of numbers, not '" + text + "'");
-      options.surface_box_half_width_per_level.push_back (value);
-    }
-  }
-  if (const auto passes = config.getStringList ("fit.surface_passes")) {
-    options.surface_passes.clear ();
-    for (const std::string& text : *passes) {
-      int value = 0;
-      const auto [end, error] = std::from_chars (text.data (), text.data () + text.size (), value);
-      if (error != std::errc () || end != text.data () + text.size ())
-        throw FileError (config.source (), "'fit.surface_passes' must be a list of integers, not '" + text + "'");
-      options.surface_passes.push_back (value);
-    }
-  }
+  list ("surface_box_half_width_per_level", options.surface_box_half_width_per_level);
+  list ("surface_passes", options.surface_passes);
   number ("smoothing_weight", options.smoothing_weight);
   number ("surface_box_half_width", options.surface_box_half_width);
   number ("max_correspondence_distance", options.max_correspondence_distance);

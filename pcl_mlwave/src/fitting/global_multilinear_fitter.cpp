@@ -255,12 +255,7 @@ GlobalMultilinearFitter::fit (const FittingTarget& target, const LandmarkSet& gi
     pass_report.free_coefficients = 1;
     pass_report.surface_terms = static_cast<int> (surface.size ());
     pass_report.landmark_terms = static_cast<int> (landmarks.size ());
-    pass_report.initial_cost = outcome.initial_cost;
-    pass_report.final_cost = outcome.final_cost;
-    pass_report.iterations = outcome.iterations;
-    pass_report.unsuccessful_steps = outcome.unsuccessful_steps;
-    pass_report.converged = outcome.converged;
-    pass_report.last_relative_decrease = outcome.last_relative_decrease;
+    fitting_detail::recordOutcome (outcome, pass_report);
     pass_report.similarity_scale = similarity.scale;
     pass_report.landmark_rms = landmarkRms ();
     pass_report.seconds = secondsSince (t);

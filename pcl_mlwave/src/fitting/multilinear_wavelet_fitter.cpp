@@ -517,12 +517,7 @@ private:
         pass_report.surface_terms += p >= 0 ? 1 : 0;
     const SolveOutcome outcome = options_.solver == FittingSolver::LevelProblem ? solveLevel (stage, range)
                                                                                 : solveEachCoefficient (stage, range);
-    pass_report.initial_cost = outcome.initial_cost;
-    pass_report.final_cost = outcome.final_cost;
-    pass_report.iterations = outcome.iterations;
-    pass_report.unsuccessful_steps = outcome.unsuccessful_steps;
-    pass_report.converged = outcome.converged;
-    pass_report.last_relative_decrease = outcome.last_relative_decrease;
+    fitting_detail::recordOutcome (outcome, pass_report);
     pass_report.landmark_rms = landmarkRms ();
     pass_report.similarity_scale = similarity_.scale;
     pass_report.seconds = secondsSince (start);
