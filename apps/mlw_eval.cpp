@@ -312,6 +312,9 @@ main (int argc, char** argv)
   fit_command->add_option ("--train-config", fit.train_config, "training database of the baselines")->capture_default_str ();
   mlw_app::addIctOption (*fit_command, fit.ict_dir);
   fit_command->add_option ("--count", fit.count, "scans per set (0: all)")->check (mlw_app::atLeast (0));
+  fit_command->add_option ("--hold-out-expression", fit.hold_out_expression,
+                           "leave one expression out (a BU code: AN DI FE HA SA SU): train MLW and both baselines "
+                           "without it and fit only the sets' scans of it");
   mlw_app::addThreadsOption (*fit_command, fit.threads);
   fit_command->add_option ("--global-normal-angle", fit.global_normal_angle_deg,
                            "normal test of the global fitter in degrees (the authors: 45; 180: off)")
