@@ -40,9 +40,10 @@ def main():
         model.expression_mean.shape)
     face, faces = model.synthesize(identity, expression)
 
-    # Pose it (10 degrees about a tilted axis, 1.05 scale, a shift) and scan it: the vertices that carry data,
-    # a random 60 % of them, a round hole around the nose tip, 0.2 mm of noise.
-    R, scale, t = rotation((0.2, 1.0, 0.1), np.radians(10.0)), 1.05, np.array([3.0, -5.0, 400.0])
+    # Pose it (10 degrees about a tilted axis, a shift; scale 1, as a scan in mm holds a face: the default config's
+    # scale prior keeps the fit there and lets the identity weights explain the size) and scan it: the vertices that
+    # carry data, a random 60 % of them, a round hole around the nose tip, 0.2 mm of noise.
+    R, scale, t = rotation((0.2, 1.0, 0.1), np.radians(10.0)), 1.0, np.array([3.0, -5.0, 400.0])
     posed = scale * face @ R.T + t
     keep = (model.mask == 0) & (rng.random(len(posed)) < 0.6)
     landmarks = {name: scale * R @ p + t for name, p in model.landmarks(face).items()}
