@@ -316,9 +316,9 @@ main (int argc, char** argv)
                            "normal test of the global fitter in degrees (the authors: 45; 180: off)")
     ->capture_default_str ();
   fit_command->add_option ("--local-pca-expression", fit.local_pca_expression,
-                           "what the local PCA is told: label (the expression class, apex level) or intensity "
+                           "what the local PCA is told: label (the expression class, apex level; unseen expressions: the nearest training label), neutral (nothing: NE00) or intensity "
                            "(also the scan's true intensity, which real data lack)")
-    ->check (CLI::IsMember ({"label", "intensity"}))
+    ->check (CLI::IsMember ({"label", "intensity", "neutral"}))
     ->capture_default_str ();
   fit_command->add_flag ("!--no-vertex-files", fit.vertex_files, "write no per-vertex CSV files");
   fit_command->add_flag ("!--no-plots", fit_plots, "write no PNG charts");

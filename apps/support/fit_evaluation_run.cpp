@@ -435,7 +435,8 @@ runFitEvaluation (const FitEvaluationArguments& arguments, const std::function<v
             result = global_fitter->fit (target, input.landmarks);
           else if (method.name == "local_pca") {
             // An unseen expression has no label of its own: the baseline is told the nearest training label.
-            model_expression = UnseenExpressions::isKind (entry.expression) ? entry.nearest_label
+            model_expression = arguments.local_pca_expression == "neutral"       ? std::string ("NE00")
+                               : UnseenExpressions::isKind (entry.expression) ? entry.nearest_label
                                : arguments.local_pca_expression == "intensity"
                                  ? nearestTrainingLabel (entry.expression, entry.fraction)
                                  : apexTrainingLabel (entry.expression);
@@ -520,13 +521,18 @@ runFitEvaluation (const FitEvaluationArguments& arguments, const std::function<v
              << arguments.hold_out_expression << "01.." << arguments.hold_out_expression
              << "04, and only the sets' " << arguments.hold_out_expression
              << " scans were fitted; the local PCA, which has no model of that expression, was given NE00.\n\n";
-  if (arguments.local_pca_expression == "intensity")
+  if (arguments.local_pca_expression == "neutral")
+    markdown << "Local wavelet PCA: told nothing of the expression (the neutral model NE00 for every scan), as for a "
+                "scan without an expression label. ";
+  else if (arguments.local_pca_expression == "intensity")
     markdown << "Local wavelet PCA: given the scan's expression and its true intensity, mapped to the nearest training "
                 "label (NE00 for the neutral or an apex fraction under 1/8, else CODE0k with k = round (4 fraction), "
                 "clamped to 1..4): more than real data tell. ";
   else
     markdown << "Local wavelet PCA: given the scan's expression label only (as a Bosphorus file name gives it), "
-                "modelled by that expression's apex training level (NE00, else CODE04). ";
+                "modelled by that expression's apex training level (NE00, else CODE04); for an unseen expression, "
+                "which has no label, the training label whose generic displacement is nearest to the scan's "
+                "(the manifest's nearest_label: an oracle that favours the baseline). ";
   markdown << "Global multilinear: normal test " << millimetres (arguments.global_normal_angle_deg).substr (0, millimetres (arguments.global_normal_angle_deg).find ('.'))
            << " degrees (the authors' fitter); the local PCA uses the first launch config's options.\n";
   outcome.markdown = markdown.str ();

@@ -24,7 +24,7 @@ struct FitEvaluationArguments
   /** What the local PCA is told of a scan's expression: "label" (the expression class only, at its apex
     * training level, as a Bosphorus file name tells it) or "intensity" (the class at the training level
     * nearest the scan's true intensity: ground truth that real data do not carry). */
-  std::string local_pca_expression = "label";
+  std::string local_pca_expression = "label";  ///< or "intensity", or "neutral" (NE00 for every scan: no label)
   int count = 0;                  ///< scans per set (0: all)
   /** Leave-one-expression-out: when a BU code (e.g. "SU"), the MLW model and both baselines are trained anew on
     * the training database without that expression's four levels, and only the sets' scans of that expression are
