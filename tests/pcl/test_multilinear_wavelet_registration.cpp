@@ -23,25 +23,53 @@ cloudOf (const FittingTarget& target)
   return cloud;
 }
 
-TEST (MultilinearWaveletRegistration, AlignsInAPclPipelineAndReportsTheSimilarity)
+/** A clean scan of a random face of the small model under the known similarity, with exact landmarks. */
+struct KnownFaceScan
+{
+  MultilinearWaveletModel::ConstPtr model;
+  Eigen::Matrix3Xd shape;
+  SimilarityTransform similarity;
+  FittingTarget target;
+  LandmarkSet landmarks;
+};
+
+KnownFaceScan
+knownFaceScan (unsigned seed)
 {
   const auto model = fitting_test::landmarkedModel ();
   Eigen::MatrixXd identity, expression;
-  fitting_test::randomWeights (*model, 0.3, 21, identity, expression);
+  fitting_test::randomWeights (*model, 0.3, seed, identity, expression);
   const Eigen::Matrix3Xd shape = model->synthesise (identity, expression);
   const SimilarityTransform similarity = fitting_test::knownSimilarity ();
-  const FittingTarget target = fitting_test::cleanScan (model->getFaceTemplate (), shape, similarity);
+  FittingTarget target = fitting_test::cleanScan (model->getFaceTemplate (), shape, similarity);
+  LandmarkSet landmarks = fitting_test::landmarksOn (model->getFaceTemplate (), shape, similarity);
+  return {model, shape, similarity, std::move (target), std::move (landmarks)};
+}
 
-  // PointXYZ has no normals: the registration estimates them.
-  MultilinearWaveletRegistration<pcl::PointXYZ> registration;
-  registration.setModel (model);
+/** The small model's fitting options of these tests: every vertex, tau 15 mm, no landmark-stage smoothing. */
+FittingOptions
+smallModelOptions ()
+{
   FittingOptions options;
   options.vertex_sampling_levels = -1;
   options.max_correspondence_distance = 15.0;
   options.landmark_smoothing_weight = 0.0;
-  registration.setFittingOptions (options);
-  registration.setInputTarget (cloudOf<pcl::PointXYZ> (target));
-  registration.setTargetLandmarks (fitting_test::landmarksOn (model->getFaceTemplate (), shape, similarity));
+  return options;
+}
+
+TEST (MultilinearWaveletRegistration, AlignsInAPclPipelineAndReportsTheSimilarity)
+{
+  const KnownFaceScan scan = knownFaceScan (21);
+  const auto& model = scan.model;
+  const Eigen::Matrix3Xd& shape = scan.shape;
+  const SimilarityTransform& similarity = scan.similarity;
+
+  // PointXYZ has no normals: the registration estimates them.
+  MultilinearWaveletRegistration<pcl::PointXYZ> registration;
+  registration.setModel (model);
+  registration.setFittingOptions (smallModelOptions ());
+  registration.setInputTarget (cloudOf<pcl::PointXYZ> (scan.target));
+  registration.setTargetLandmarks (scan.landmarks);
   pcl::PointCloud<pcl::PointXYZ> output;
   registration.align (output);
 
@@ -87,24 +115,16 @@ TEST (MultilinearWaveletRegistration, WithoutLandmarksTheGuessIsTheSimilarity)
 
 TEST (MultilinearWaveletRegistration, ReportsNonConvergenceAndMapsThePclKnobsOntoTheFit)
 {
-  const auto model = fitting_test::landmarkedModel ();
-  Eigen::MatrixXd identity, expression;
-  fitting_test::randomWeights (*model, 0.3, 22, identity, expression);
-  const Eigen::Matrix3Xd shape = model->synthesise (identity, expression);
-  const SimilarityTransform similarity = fitting_test::knownSimilarity ();
-  const FittingTarget target = fitting_test::cleanScan (model->getFaceTemplate (), shape, similarity);
+  const KnownFaceScan scan = knownFaceScan (22);
   MultilinearWaveletRegistration<pcl::PointXYZ> registration;
-  registration.setModel (model);
-  FittingOptions options;
-  options.vertex_sampling_levels = -1;
-  options.landmark_smoothing_weight = 0.0;
-  options.max_correspondence_distance = 15.0;
+  registration.setModel (scan.model);
+  const FittingOptions options = smallModelOptions ();
   registration.setFittingOptions (options);
   // setFittingOptions sets pcl::Registration's own knobs.
   EXPECT_EQ (registration.getMaximumIterations (), options.max_solver_iterations);
   EXPECT_DOUBLE_EQ (registration.getMaxCorrespondenceDistance (), 15.0);
-  registration.setInputTarget (cloudOf<pcl::PointXYZ> (target));
-  registration.setTargetLandmarks (fitting_test::landmarksOn (model->getFaceTemplate (), shape, similarity));
+  registration.setInputTarget (cloudOf<pcl::PointXYZ> (scan.target));
+  registration.setTargetLandmarks (scan.landmarks);
 
   // One Levenberg-Marquardt iteration per solve cannot bring the fit to rest.
   registration.setMaximumIterations (1);

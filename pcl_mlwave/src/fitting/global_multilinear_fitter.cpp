@@ -11,10 +11,8 @@
 #include <ceres/ceres.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
-#include <sstream>
 
 namespace pcl {
 namespace mlwave {

@@ -16,9 +16,7 @@
 #include <ceres/ceres.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <sstream>
 
 namespace pcl {
 namespace mlwave {
