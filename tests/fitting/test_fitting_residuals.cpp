@@ -3,6 +3,7 @@
 #include "fitting/bi_laplacian_smoothing_residual.h"
 #include "fitting/landmark_residual.h"
 #include "fitting/point_to_plane_residual.h"
+#include "fitting/projected_synthesis_patch.h"
 #include "fitting/temporal_residual.h"
 
 #include <pcl/mlwave/exceptions.h>
@@ -182,6 +183,66 @@ TEST (SynthesisedPoint, TheJointBlockLayoutGivesTheSameValueAndMatchingJacobians
   expectJacobiansMatchNumericDifferences (PointToPlaneResidual (joint, f.similarity, y + Eigen::Vector3d (1, 1, 1),
                                                                 Eigen::Vector3d (1, -2, 3)), joint, f);
   expectJacobiansMatchNumericDifferences (LandmarkResidual (joint, f.similarity, y), joint, f);
+}
+
+TEST (ProjectedSynthesisPatch, StacksItsMembersResidualsAndJacobiansExactly)
+{
+  Fixture f;
+  // Three grid vertices restricted to one coefficient set (the union of their coefficients), as the level
+  // problems see them, with different weights: a point-to-plane, a point-to-point and a temporal member.
+  std::vector<CoefficientContribution> shared = f.map.contributions ({{60, 1.0}, {61, 1.0}, {73, 1.0}});
+  ASSERT_GE (shared.size (), 3u);
+  std::vector<std::unique_ptr<fitting_detail::ProjectedSynthesisCost>> members;
+  std::vector<SynthesisedPoint> points;
+  for (int m = 0; m < 3; ++m) {
+    std::vector<CoefficientContribution> weighted = shared;
+    for (std::size_t k = 0; k < weighted.size (); ++k)
+      weighted[k].weight = 0.2 + 0.3 * m + 0.1 * static_cast<double> (k % 4);
+    points.emplace_back (f.model, weighted, SynthesisedPoint::BlockLayout::Joint);
+  }
+  members.push_back (std::make_unique<PointToPlaneResidual> (points[0], f.similarity, Eigen::Vector3d (1, 2, 3),
+                                                             Eigen::Vector3d (0.2, -1, 0.5), 2.0));
+  members.push_back (std::make_unique<PointToPointResidual> (points[1], f.similarity, Eigen::Vector3d (-4, 0, 9), 0.5));
+  members.push_back (std::make_unique<TemporalResidual> (points[2], Eigen::Vector3d (3, 3, -1), 7.0));
+  const fitting_detail::ProjectedSynthesisPatch patch (members);
+  ASSERT_EQ (patch.num_residuals (), 7);
+  ASSERT_EQ (patch.numMembers (), 3);
+  Eigen::MatrixXd joint (6, f.identity.cols ());
+  joint << f.identity, f.expression;
+  const std::vector<double*> blocks = points[0].parameterBlocks (joint);
+  const int k_count = static_cast<int> (blocks.size ());
+  Eigen::VectorXd residuals (7);
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>> jacobians (k_count, Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> (7, 6));
+  std::vector<double*> jacobian_pointers;
+  for (auto& j : jacobians)
+    jacobian_pointers.push_back (j.data ());
+  ASSERT_TRUE (patch.Evaluate (blocks.data (), residuals.data (), jacobian_pointers.data ()));
+  int row = 0;
+  for (const auto& member : members) {
+    const int rows = member->num_residuals ();
+    Eigen::VectorXd expected (rows);
+    std::vector<Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>> member_jacobians (
+      k_count, Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> (rows, 6));
+    std::vector<double*> pointers;
+    for (auto& j : member_jacobians)
+      pointers.push_back (j.data ());
+    ASSERT_TRUE (member->Evaluate (blocks.data (), expected.data (), pointers.data ()));
+    EXPECT_LT ((residuals.segment (row, rows) - expected).cwiseAbs ().maxCoeff (), 1e-12 * (1.0 + expected.norm ()));
+    for (int k = 0; k < k_count; ++k)
+      EXPECT_LT ((jacobians[k].middleRows (row, rows) - member_jacobians[k]).cwiseAbs ().maxCoeff (),
+                 1e-12 * (1.0 + member_jacobians[k].norm ()));
+    row += rows;
+  }
+  // The residual values alone (no Jacobians) agree too, and the Jacobians match numeric differences.
+  Eigen::VectorXd values_only (7);
+  ASSERT_TRUE (patch.Evaluate (blocks.data (), values_only.data (), nullptr));
+  EXPECT_LT ((values_only - residuals).cwiseAbs ().maxCoeff (), 1e-14 * (1.0 + residuals.norm ()));
+  expectJacobiansMatchNumericDifferences (patch, points[0], f);
+  // Members over different coefficients cannot share a patch.
+  members.push_back (std::make_unique<PointToPointResidual> (
+    SynthesisedPoint (f.model, f.map.contributions ({{33, 1.0}}), SynthesisedPoint::BlockLayout::Joint), f.similarity,
+    Eigen::Vector3d::Zero ()));
+  EXPECT_THROW (fitting_detail::ProjectedSynthesisPatch {members}, InvalidInputError);
 }
 
 TEST (PointToPointResidual, ValueAndJacobiansMatch)

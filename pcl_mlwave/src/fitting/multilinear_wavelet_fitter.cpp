@@ -7,6 +7,7 @@
 #include "bi_laplacian_smoothing_residual.h"
 #include "landmark_residual.h"
 #include "point_to_plane_residual.h"
+#include "projected_synthesis_patch.h"
 #include "temporal_residual.h"
 
 #include <pcl/mlwave/exceptions.h>
@@ -17,6 +18,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 
 namespace pcl {
 namespace mlwave {
@@ -40,7 +42,50 @@ struct BuiltTerm
   std::unique_ptr<ceres::CostFunction> cost;
   std::vector<double*> blocks;
   ceres::LossFunction* loss = nullptr;  ///< owned by the run (shared by every surface term of a problem)
+  bool patchable = false;               ///< cost is one ProjectedSynthesisCost, free to join a patch
 };
+
+struct BlockListHash
+{
+  std::size_t
+  operator() (const std::vector<double*>& blocks) const
+  {
+    std::size_t h = blocks.size ();
+    for (const double* block : blocks)
+      h = h * 1000003u ^ std::hash<const double*> () (block);
+    return h;
+  }
+};
+
+/** \a terms with the same parameter blocks and no loss merged into one ProjectedSynthesisPatch each (a loss
+  * acts per residual block, so terms under one stay alone); the energy is unchanged. */
+std::vector<BuiltTerm>
+mergeIntoPatches (std::vector<BuiltTerm> terms)
+{
+  std::unordered_map<std::vector<double*>, std::vector<std::size_t>, BlockListHash> groups;
+  std::vector<BuiltTerm> merged;
+  for (std::size_t i = 0; i < terms.size (); ++i) {
+    if (terms[i].patchable && !terms[i].loss)
+      groups[terms[i].blocks].push_back (i);
+    else
+      merged.push_back (std::move (terms[i]));
+  }
+  std::vector<std::unique_ptr<fitting_detail::ProjectedSynthesisCost>> members;
+  for (auto& [blocks, indices] : groups) {
+    if (indices.size () == 1) {
+      merged.push_back (std::move (terms[indices.front ()]));
+      continue;
+    }
+    members.clear ();
+    for (std::size_t i : indices)
+      members.emplace_back (static_cast<fitting_detail::ProjectedSynthesisCost*> (terms[i].cost.release ()));
+    BuiltTerm patch;
+    patch.cost = std::make_unique<fitting_detail::ProjectedSynthesisPatch> (members);
+    patch.blocks = blocks;
+    merged.push_back (std::move (patch));
+  }
+  return merged;
+}
 
 /** The Ceres loss of the surface term for residuals scaled by sqrt (term_weight): rho (w r^2) = w rho_k (r^2)
   * needs the kernel's scale multiplied by sqrt (w). */
@@ -391,6 +436,7 @@ private:
     built.blocks = cost->point ().parameterBlocks (weights_);
     built.cost = std::move (cost);
     built.loss = loss;
+    built.patchable = true;
     return built;
   }
 
@@ -569,6 +615,7 @@ private:
     for (const LandmarkTerm& landmark : landmarks_)
       if (std::optional<BuiltTerm> term = landmarkTerm (landmark, range))
         terms.push_back (std::move (*term));
+    terms = mergeIntoPatches (std::move (terms));
     const SolveOutcome outcome = solve (terms, range, stage, detail::workerCount (options_.threads));
     term_scale_ = 1.0;
     surface_loss_ = makeSurfaceLoss (options_.surface_loss, options_.surface_loss_scale, 1.0);

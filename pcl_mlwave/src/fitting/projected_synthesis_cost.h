@@ -25,6 +25,8 @@ public:
 
   /** \brief The combination of grid vertices this term measures; its coefficients() give the block order. */
   const SynthesisedPoint& point () const { return point_; }
+  const Projection& projection () const { return projection_; }
+  const Eigen::VectorXd& offset () const { return offset_; }
 
 private:
   SynthesisedPoint point_;

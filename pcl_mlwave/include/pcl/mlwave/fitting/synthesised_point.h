@@ -51,6 +51,9 @@ public:
   /** \brief Model coefficient of contribution k (parameter blocks 2k, 2k+1), ascending. */
   const std::vector<int>& coefficients () const { return coefficients_; }
   const std::vector<double>& weights () const { return weights_; }
+  /** \brief Mean (3 x K) and core ((3 m2 m3) x K) of the contributing coefficients, in coefficients () order. */
+  const Eigen::Matrix3Xd& means () const { return means_; }
+  const Eigen::MatrixXd& cores () const { return cores_; }
 
   /** \brief The block sizes in Ceres order: m2, m3, m2, m3, ... (Separate) or m2 + m3, ... (Joint). */
   std::vector<int> parameterBlockSizes () const;

@@ -1,0 +1,117 @@
+#include "projected_synthesis_patch.h"
+
+#include <pcl/mlwave/exceptions.h>
+
+namespace pcl {
+namespace mlwave {
+namespace fitting_detail {
+
+ProjectedSynthesisPatch::ProjectedSynthesisPatch (const std::vector<std::unique_ptr<ProjectedSynthesisCost>>& members)
+{
+  if (members.empty ())
+    throw InvalidInputError ("fitting patch: no member terms");
+  const SynthesisedPoint& first = members.front ()->point ();
+  if (first.layout () != SynthesisedPoint::BlockLayout::Joint)
+    throw InvalidInputError ("fitting patch: members need the joint block layout");
+  m2_ = first.identityRank ();
+  m3_ = first.expressionRank ();
+  means_ = first.means ();
+  cores_ = first.cores ();
+  const auto k = static_cast<Eigen::Index> (first.coefficients ().size ());
+  alphas_.resize (k, static_cast<Eigen::Index> (members.size ()));
+  int rows = 0;
+  row_offsets_.push_back (0);
+  for (const auto& member : members) {
+    if (member->point ().coefficients () != first.coefficients () || member->point ().layout () != first.layout ())
+      throw InvalidInputError ("fitting patch: members combine different coefficients");
+    rows += static_cast<int> (member->projection ().rows ());
+    row_offsets_.push_back (rows);
+  }
+  projections_.resize (rows, 3);
+  offsets_.resize (rows);
+  for (std::size_t m = 0; m < members.size (); ++m) {
+    const ProjectedSynthesisCost& member = *members[m];
+    const std::vector<double>& alpha = member.point ().weights ();
+    for (Eigen::Index i = 0; i < k; ++i)
+      alphas_ (i, static_cast<Eigen::Index> (m)) = alpha[static_cast<std::size_t> (i)];
+    const int begin = row_offsets_[m];
+    const auto count = static_cast<Eigen::Index> (row_offsets_[m + 1] - begin);
+    projections_.middleRows (begin, count) = member.projection ();
+    offsets_.segment (begin, count) = member.offset ();
+  }
+  set_num_residuals (rows);
+  *mutable_parameter_block_sizes () = first.parameterBlockSizes ();
+}
+
+template <int M2, int M3> bool
+ProjectedSynthesisPatch::evaluateFixed (double const* const* parameters, double* residuals, double** jacobians) const
+{
+  // M2, M3: the ranks, or Eigen::Dynamic (then the sizes come from m2_, m3_).
+  constexpr int B = (M2 == Eigen::Dynamic || M3 == Eigen::Dynamic) ? Eigen::Dynamic : M2 + M3;
+  using Derivative = Eigen::Matrix<double, 3, B>;
+  const int m2 = M2 == Eigen::Dynamic ? m2_ : M2;
+  const int m3 = M3 == Eigen::Dynamic ? m3_ : M3;
+  const int block = m2 + m3;
+  const Eigen::Index k_count = means_.cols ();
+  // s_k and ds_k/d[w2; w3] (3 x block) of every coefficient, once for all members.
+  Eigen::Matrix3Xd values (3, k_count);
+  Eigen::Matrix<double, 3, Eigen::Dynamic> derivatives (3, k_count * block);
+  for (Eigen::Index k = 0; k < k_count; ++k) {
+    const Eigen::Map<const Eigen::Matrix<double, M2, 1>> w2 (parameters[k], m2);
+    const Eigen::Map<const Eigen::Matrix<double, M3, 1>> w3 (parameters[k] + m2, m3);
+    const double* core = cores_.col (k).data ();
+    Eigen::Map<Derivative> d (derivatives.data () + 3 * block * k, 3, block);
+    for (int a = 0; a < m2; ++a)
+      d.col (a).noalias () = Eigen::Map<const Eigen::Matrix<double, 3, M3>> (core + 3 * m3 * a, 3, m3) * w3;
+    d.rightCols (m3).noalias () = w2[0] * Eigen::Map<const Eigen::Matrix<double, 3, M3>> (core, 3, m3);
+    for (int a = 1; a < m2; ++a)
+      d.rightCols (m3).noalias () += w2[a] * Eigen::Map<const Eigen::Matrix<double, 3, M3>> (core + 3 * m3 * a, 3, m3);
+    values.col (k).noalias () = means_.col (k) + d.leftCols (m2) * w2;
+  }
+  const int members = numMembers ();
+  for (int m = 0; m < members; ++m) {
+    const int begin = row_offsets_[static_cast<std::size_t> (m)];
+    const int rows = row_offsets_[static_cast<std::size_t> (m) + 1] - begin;
+    const double* alpha = alphas_.col (m).data ();
+    Eigen::Vector3d x = Eigen::Vector3d::Zero ();
+    for (Eigen::Index k = 0; k < k_count; ++k)
+      x += alpha[k] * values.col (k);
+    if (rows == 1) {
+      // A point-to-plane row: r = q x + o, dr/dw_k = alpha_k q D_k.
+      const Eigen::RowVector3d q = projections_.row (begin);
+      residuals[begin] = q.dot (x.transpose ()) + offsets_[begin];
+      if (!jacobians)
+        continue;
+      for (Eigen::Index k = 0; k < k_count; ++k)
+        if (jacobians[k])
+          Eigen::Map<Eigen::Matrix<double, 1, B>> (jacobians[k] + static_cast<std::ptrdiff_t> (begin) * block, 1, block)
+            .noalias () = alpha[k] * (q * Eigen::Map<const Derivative> (derivatives.data () + 3 * block * k, 3, block));
+      continue;
+    }
+    using Rows = Eigen::Matrix<double, Eigen::Dynamic, 3>;
+    const auto projection = projections_.middleRows (begin, rows);
+    Eigen::Map<Eigen::VectorXd> (residuals + begin, rows).noalias () = projection * x + offsets_.segment (begin, rows);
+    if (!jacobians)
+      continue;
+    for (Eigen::Index k = 0; k < k_count; ++k)
+      if (jacobians[k]) {
+        Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, B, Eigen::RowMajor>> jacobian (
+          jacobians[k] + static_cast<std::ptrdiff_t> (begin) * block, rows, block);
+        jacobian.noalias () = alpha[k] * (Rows (projection) *
+                                          Eigen::Map<const Derivative> (derivatives.data () + 3 * block * k, 3, block));
+      }
+  }
+  return true;
+}
+
+bool
+ProjectedSynthesisPatch::Evaluate (double const* const* parameters, double* residuals, double** jacobians) const
+{
+  if (m2_ == 3 && m3_ == 3)
+    return evaluateFixed<3, 3> (parameters, residuals, jacobians);
+  return evaluateFixed<Eigen::Dynamic, Eigen::Dynamic> (parameters, residuals, jacobians);
+}
+
+} // namespace fitting_detail
+} // namespace mlwave
+} // namespace pcl
