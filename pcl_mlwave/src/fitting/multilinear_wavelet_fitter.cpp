@@ -268,9 +268,15 @@ public:
           reference_weights_ = weights_;
         }
         const auto t = Clock::now ();
-        updateCorrespondences ();
-        if (step.refine_pose && refinePose ())
-          updateCorrespondences ();
+        const Eigen::Matrix3Xd model_shape = shape ();
+        updateCorrespondences (model_shape);
+        if (step.refine_pose) {
+          const SimilarityTransform before = similarity_;
+          // The nearest neighbours are searched again only when the pose step moved the face by more than a
+          // fraction of the scans' point spacing (~1 mm): late passes move it by microns.
+          if (refinePose (model_shape) && largestMotion (before, similarity_, model_shape) > kCorrespondenceRefreshMm)
+            updateCorrespondences (model_shape);
+        }
         report_.correspondence_seconds += secondsSince (t);
       }
       runPass (step.stage, step.level, step.pass);
@@ -278,11 +284,12 @@ public:
     if (!surface_started)
       finishInitialisation ();
     const auto t = Clock::now ();
-    updateCorrespondences ();
+    const Eigen::Matrix3Xd final_shape = shape ();
+    updateCorrespondences (final_shape);
     report_.correspondence_seconds += secondsSince (t);
     report_.landmarks_used = static_cast<int> (landmarks_.size ());
     report_.total_seconds = secondsSince (start);
-    return fitting_detail::assembleFitResult (shape (), similarity_, weights_.topRows (m2_), weights_.bottomRows (m3_),
+    return fitting_detail::assembleFitResult (final_shape, similarity_, weights_.topRows (m2_), weights_.bottomRows (m3_),
                                               distances_, correspondence_, std::move (report_));
   }
 
@@ -371,7 +378,7 @@ private:
   /** The pose step: the similarity refined from the current correspondences and the landmarks (true when it
     * moved). */
   bool
-  refinePose ()
+  refinePose (const Eigen::Matrix3Xd& model_shape)
   {
     Eigen::Matrix3Xd model_landmarks (3, static_cast<Eigen::Index> (landmarks_.size ()));
     Eigen::Matrix3Xd data_landmarks (3, model_landmarks.cols ());
@@ -380,7 +387,7 @@ private:
       data_landmarks.col (static_cast<Eigen::Index> (i)) = landmarks_[i].target;
     }
     const SimilarityRefinementResult refined = fitting_detail::refineSurfaceSimilarity (
-      similarity_, shape (), correspondence_, target_, model_landmarks, data_landmarks, unmasked_, options_);
+      similarity_, model_shape, correspondence_, target_, model_landmarks, data_landmarks, unmasked_, options_);
     if (!refined.refined)
       return false;
     similarity_ = refined.transform;
@@ -390,12 +397,21 @@ private:
 
   /** Nearest neighbours of every unmasked fitted vertex; beyond tau (or failing the normal test): none. */
   void
-  updateCorrespondences ()
+  updateCorrespondences (const Eigen::Matrix3Xd& model_shape)
   {
     fitting_detail::Correspondences found =
-      fitting_detail::findCorrespondences (face_, similarity_.apply (shape ()), target_, options_);
+      fitting_detail::findCorrespondences (face_, similarity_.apply (model_shape), target_, options_);
     correspondence_ = std::move (found.index);
     distances_ = std::move (found.distances);
+  }
+
+  /** The farthest any vertex of \a model_shape moves from pose \a a to pose \a b (mm). */
+  static double
+  largestMotion (const SimilarityTransform& a, const SimilarityTransform& b, const Eigen::Matrix3Xd& model_shape)
+  {
+    const Eigen::Matrix3d difference = b.linear () - a.linear ();
+    const Eigen::Vector3d shift = b.translation - a.translation;
+    return ((difference * model_shape).colwise () + shift).colwise ().norm ().maxCoeff ();
   }
 
   /** The contributions moving grid vertex \a g inside \a range, and the value of the rest. */
@@ -687,6 +703,8 @@ private:
   const FittingStart& start_;
 
   static constexpr SynthesisedPoint::BlockLayout kLayout = SynthesisedPoint::BlockLayout::Joint;
+  /** A pose step that moves no vertex farther keeps the correspondences found before it (mm). */
+  static constexpr double kCorrespondenceRefreshMm = 0.1;
 
   int m2_ = 0;
   int m3_ = 0;

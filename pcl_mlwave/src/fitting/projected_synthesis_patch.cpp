@@ -88,8 +88,21 @@ ProjectedSynthesisPatch::evaluateFixed (double const* const* parameters, double*
             .noalias () = alpha[k] * (q * Eigen::Map<const Derivative> (derivatives.data () + 3 * block * k, 3, block));
       continue;
     }
+    if (rows == 3) {
+      // A point-to-point, temporal or smoothing member: r = P x + o with P 3 x 3.
+      const Eigen::Matrix3d projection = projections_.middleRows<3> (begin);
+      Eigen::Map<Eigen::Vector3d> (residuals + begin) = projection * x + offsets_.segment<3> (begin);
+      if (!jacobians)
+        continue;
+      for (Eigen::Index k = 0; k < k_count; ++k)
+        if (jacobians[k])
+          Eigen::Map<Eigen::Matrix<double, 3, B, Eigen::RowMajor>> (jacobians[k] + static_cast<std::ptrdiff_t> (begin) * block,
+                                                                   3, block)
+            .noalias () = alpha[k] * (projection * Eigen::Map<const Derivative> (derivatives.data () + 3 * block * k, 3, block));
+      continue;
+    }
     using Rows = Eigen::Matrix<double, Eigen::Dynamic, 3>;
-    const auto projection = projections_.middleRows (begin, rows);
+    const Rows projection = projections_.middleRows (begin, rows);
     Eigen::Map<Eigen::VectorXd> (residuals + begin, rows).noalias () = projection * x + offsets_.segment (begin, rows);
     if (!jacobians)
       continue;
@@ -97,8 +110,7 @@ ProjectedSynthesisPatch::evaluateFixed (double const* const* parameters, double*
       if (jacobians[k]) {
         Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, B, Eigen::RowMajor>> jacobian (
           jacobians[k] + static_cast<std::ptrdiff_t> (begin) * block, rows, block);
-        jacobian.noalias () = alpha[k] * (Rows (projection) *
-                                          Eigen::Map<const Derivative> (derivatives.data () + 3 * block * k, 3, block));
+        jacobian.noalias () = alpha[k] * (projection * Eigen::Map<const Derivative> (derivatives.data () + 3 * block * k, 3, block));
       }
   }
   return true;
