@@ -21,6 +21,7 @@ fit:
   vertex_sampling_levels: 2
   landmark_weight: 1.0            # rho_L
   max_solver_iterations: 10
+  solver_function_tolerance: 1e-6  # every solve runs its 10 iterations
   max_linear_solver_iterations: 20
   initial_trust_region_radius: 0.1
   threads: 0

@@ -27,7 +27,8 @@ fit:
   max_normal_angle_deg: 180       # 180: no normal test (the reference MLW fitter has none)
   vertex_sampling_levels: 2       # level-l problems use the vertices of level l+2 (-1: all, the reference)
   landmark_weight: 1.0            # rho_L during initialisation
-  max_solver_iterations: 10      # Levenberg-Marquardt iterations per solve
+  max_solver_iterations: 10      # Levenberg-Marquardt iterations per solve, at most
+  solver_function_tolerance: 1e-3 # a solve stops when an iteration lowers the cost by less (paper: 1e-6, all 10 run)
   max_linear_solver_iterations: 20  # conjugate-gradient steps per iteration (level problems)
   initial_trust_region_radius: 0.1  # small: large steps projected onto the box bounds get rejected
   threads: 0                      # all cores

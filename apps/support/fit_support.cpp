@@ -232,7 +232,9 @@ saveFitReport (const std::string& path, const ScanFlags& scan, const std::string
         << ", final_cost: " << pass.final_cost << ", iterations: " << pass.iterations << ", rejected_steps: " << pass.unsuccessful_steps
         << ", converged: " << (pass.converged ? "true" : "false") << ", landmark_rms_mm: " << pass.landmark_rms
         << ", scale: " << pass.similarity_scale
-        << ", seconds: " << pass.seconds << "}\n";
+        << ", seconds: " << pass.seconds << ", build_s: " << pass.build_seconds
+        << ", preprocess_s: " << pass.preprocess_seconds << ", evaluation_s: " << pass.evaluation_seconds
+        << ", linear_solver_s: " << pass.linear_solver_seconds << "}\n";
   writeFileAtomically (path, out.str ());
 }
 

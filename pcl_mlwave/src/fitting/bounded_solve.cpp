@@ -14,10 +14,13 @@ BoxPrior::bound (ceres::Problem& problem, double* block, int size, const double*
                  const double* reference, double lambda, const std::vector<bool>& fit)
 {
   int free_components = 0;
+  std::vector<int> held;
   for (int j = 0; j < size; ++j) {
     const WeightBounds bounds = boxBounds (mean[j], stddev[j], lambda, reference[j], block[j], fit[static_cast<std::size_t> (j)]);
-    if (bounds.held)
+    if (bounds.held) {
       held_.emplace_back (block + j, block[j]);
+      held.push_back (j);
+    }
     else
       ++free_components;
     problem.SetParameterLowerBound (block, j, bounds.lower);
@@ -25,6 +28,12 @@ BoxPrior::bound (ceres::Problem& problem, double* block, int size, const double*
   }
   if (free_components == 0)
     problem.SetParameterBlockConstant (block);
+  else if (hold_by_manifold_ && !held.empty ()) {
+    std::unique_ptr<ceres::Manifold>& manifold = manifolds_[held];
+    if (!manifold)
+      manifold = std::make_unique<ceres::SubsetManifold> (size, held);
+    problem.SetManifold (block, manifold.get ());
+  }
   return free_components;
 }
 
@@ -44,6 +53,9 @@ recordOutcome (const SolveOutcome& outcome, FitPassReport& pass)
   pass.unsuccessful_steps = outcome.unsuccessful_steps;
   pass.converged = outcome.converged;
   pass.last_relative_decrease = outcome.last_relative_decrease;
+  pass.preprocess_seconds = outcome.preprocess_seconds;
+  pass.evaluation_seconds = outcome.evaluation_seconds;
+  pass.linear_solver_seconds = outcome.linear_solver_seconds;
 }
 
 SolveOutcome
@@ -76,6 +88,10 @@ solveBounded (ceres::Problem& problem, int free_parameters, const FittingOptions
   outcome.iterations = static_cast<int> (summary.iterations.size ()) - 1;
   outcome.unsuccessful_steps = summary.num_unsuccessful_steps;
   outcome.converged = summary.termination_type == ceres::CONVERGENCE;
+  outcome.preprocess_seconds = summary.preprocessor_time_in_seconds;
+  outcome.evaluation_seconds = summary.residual_evaluation_time_in_seconds + summary.jacobian_evaluation_time_in_seconds;
+  outcome.linear_solver_seconds = summary.linear_solver_time_in_seconds;
+  outcome.ceres_seconds = summary.total_time_in_seconds;
   for (auto it = summary.iterations.rbegin (); it != summary.iterations.rend (); ++it)
     if (it->iteration > 0 && it->step_is_successful) {
       const double before = it->cost + it->cost_change;

@@ -5,8 +5,11 @@
 #include <pcl/mlwave/fitting/fit_result.h>
 #include <pcl/mlwave/fitting/fitting_options.h>
 
+#include <ceres/manifold.h>
 #include <ceres/problem.h>
 
+#include <map>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -20,6 +23,12 @@ namespace fitting_detail {
 class BoxPrior
 {
 public:
+  /** \brief With \a hold_by_manifold, a block with some components held gets a ceres::SubsetManifold over them,
+    * so the solver works in the free components only (tracking holds every identity weight: half the unknowns
+    * of every linear solve). The prior owns those manifolds: it must outlive the problem, and the problem must
+    * not take ownership of manifolds (Problem::Options::manifold_ownership = DO_NOT_TAKE_OWNERSHIP). */
+  explicit BoxPrior (bool hold_by_manifold = false) : hold_by_manifold_ (hold_by_manifold) {}
+
   /** \brief Bounds the \a size components of \a block (in \a problem) and returns how many are free; a block with
     * none free is set constant. \a fit (size components) says which components may move. */
   int bound (ceres::Problem& problem, double* block, int size, const double* mean, const double* stddev,
@@ -28,7 +37,9 @@ public:
   void restore () const;
 
 private:
+  bool hold_by_manifold_ = false;
   std::vector<std::pair<double*, double>> held_;
+  std::map<std::vector<int>, std::unique_ptr<ceres::Manifold>> manifolds_;  ///< one per pattern of held components
 };
 
 /** \brief Outcome of one Ceres solve. */
@@ -41,6 +52,10 @@ struct SolveOutcome
   bool converged = true;
   /** Cost decrease of the last successful iteration relative to the cost before it (0: none). */
   double last_relative_decrease = 0.0;
+  double preprocess_seconds = 0.0;     ///< Ceres' figures (Solver::Summary)
+  double evaluation_seconds = 0.0;     ///< residuals and Jacobians
+  double linear_solver_seconds = 0.0;
+  double ceres_seconds = 0.0;          ///< all of Ceres::Solve
 };
 
 /** \brief Copies the solver's figures of \a outcome into \a pass. */

@@ -86,6 +86,7 @@ recommendedFittingOptions ()
   options.surface_landmark_weight = 0.03;
   options.similarity_refinement_last_level = 5;
   options.scale_prior_sigma = 0.02;
+  options.solver_function_tolerance = 1e-3;
   return options;
 }
 

@@ -531,9 +531,11 @@ private:
   {
     if (terms.empty ())
       return SolveOutcome ();
+    fitting_detail::BoxPrior box (true);  // before the problem: it owns the problem's manifolds
     ceres::Problem::Options problem_options;
     problem_options.enable_fast_removal = false;
     problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     ceres::Problem problem (problem_options);
     for (BuiltTerm& term : terms)
       problem.AddResidualBlock (term.cost.release (), term.loss, term.blocks);
@@ -542,7 +544,6 @@ private:
     std::vector<bool> fit (static_cast<std::size_t> (m2_ + m3_));
     for (int j = 0; j < m2_ + m3_; ++j)
       fit[static_cast<std::size_t> (j)] = j < m2_ ? start_.fit_identity : start_.fit_expression;
-    fitting_detail::BoxPrior box;
     int free_parameters = 0;
     for (int c = range.begin; c < range.end; ++c) {
       double* block = weights_.col (c).data ();
@@ -581,6 +582,7 @@ private:
     pass_report.landmark_rms = landmarkRms ();
     pass_report.similarity_scale = similarity_.scale;
     pass_report.seconds = secondsSince (start);
+    pass_report.build_seconds = std::max (0.0, pass_report.seconds - outcome.ceres_seconds);
     report_.solve_seconds += pass_report.seconds;
     report_.passes.push_back (pass_report);
   }
@@ -679,6 +681,10 @@ private:
       total.unsuccessful_steps += outcome.unsuccessful_steps;
       total.converged = total.converged && outcome.converged;
       total.last_relative_decrease = std::max (total.last_relative_decrease, outcome.last_relative_decrease);
+      total.preprocess_seconds += outcome.preprocess_seconds;
+      total.evaluation_seconds += outcome.evaluation_seconds;
+      total.linear_solver_seconds += outcome.linear_solver_seconds;
+      total.ceres_seconds += outcome.ceres_seconds;
     }
     return total;
   }

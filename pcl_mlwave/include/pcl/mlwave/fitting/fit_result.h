@@ -38,6 +38,12 @@ struct FitPassReport
   double landmark_rms = 0.0;     ///< RMS landmark error after the pass (mm, scan frame)
   double similarity_scale = 1.0; ///< the similarity's scale during the pass (refined from the surface or not)
   double seconds = 0.0;
+  /** Where the pass's seconds went: building its terms (ours), then Ceres' own figures for the solve
+    * (Solver::Summary): preprocessing, residual and Jacobian evaluation, and the linear solves. */
+  double build_seconds = 0.0;
+  double preprocess_seconds = 0.0;
+  double evaluation_seconds = 0.0;
+  double linear_solver_seconds = 0.0;
 };
 
 /** \brief A fit's outcome in one place: convergence report, timings and warnings. */
