@@ -204,7 +204,7 @@ TEST (ProjectedSynthesisPatch, StacksItsMembersResidualsAndJacobiansExactly)
                                                              Eigen::Vector3d (0.2, -1, 0.5), 2.0));
   members.push_back (std::make_unique<PointToPointResidual> (points[1], f.similarity, Eigen::Vector3d (-4, 0, 9), 0.5));
   members.push_back (std::make_unique<TemporalResidual> (points[2], Eigen::Vector3d (3, 3, -1), 7.0));
-  const fitting_detail::ProjectedSynthesisPatch patch (members);
+  const fitting_detail::ProjectedSynthesisPatch patch (f.model, members);
   ASSERT_EQ (patch.num_residuals (), 7);
   ASSERT_EQ (patch.numMembers (), 3);
   Eigen::MatrixXd joint (6, f.identity.cols ());
@@ -238,11 +238,25 @@ TEST (ProjectedSynthesisPatch, StacksItsMembersResidualsAndJacobiansExactly)
   ASSERT_TRUE (patch.Evaluate (blocks.data (), values_only.data (), nullptr));
   EXPECT_LT ((values_only - residuals).cwiseAbs ().maxCoeff (), 1e-14 * (1.0 + residuals.norm ()));
   expectJacobiansMatchNumericDifferences (patch, points[0], f);
+  // Members whose points are descriptions (no copies of the model's data, as the level solver builds them) make
+  // the same patch; a description alone cannot be evaluated.
+  std::vector<std::unique_ptr<fitting_detail::ProjectedSynthesisCost>> described;
+  described.push_back (std::make_unique<TemporalResidual> (
+    SynthesisedPoint::description (f.model, shared, SynthesisedPoint::BlockLayout::Joint), Eigen::Vector3d (3, 3, -1), 7.0));
+  EXPECT_FALSE (described.front ()->point ().hasModelData ());
+  EXPECT_THROW (described.front ()->point ().value (f.identity, f.expression), MlwException);
+  std::vector<std::unique_ptr<fitting_detail::ProjectedSynthesisCost>> full;
+  full.push_back (std::make_unique<TemporalResidual> (SynthesisedPoint (f.model, shared, SynthesisedPoint::BlockLayout::Joint),
+                                                      Eigen::Vector3d (3, 3, -1), 7.0));
+  Eigen::Vector3d from_description, from_full;
+  ASSERT_TRUE ((fitting_detail::ProjectedSynthesisPatch {f.model, described}).Evaluate (blocks.data (), from_description.data (), nullptr));
+  ASSERT_TRUE (full.front ()->Evaluate (blocks.data (), from_full.data (), nullptr));
+  EXPECT_LT ((from_description - from_full).norm (), 1e-12 * (1.0 + from_full.norm ()));
   // Members over different coefficients cannot share a patch.
   members.push_back (std::make_unique<PointToPointResidual> (
     SynthesisedPoint (f.model, f.map.contributions ({{33, 1.0}}), SynthesisedPoint::BlockLayout::Joint), f.similarity,
     Eigen::Vector3d::Zero ()));
-  EXPECT_THROW (fitting_detail::ProjectedSynthesisPatch {members}, InvalidInputError);
+  EXPECT_THROW ((fitting_detail::ProjectedSynthesisPatch {f.model, members}), InvalidInputError);
 }
 
 TEST (PointToPointResidual, ValueAndJacobiansMatch)

@@ -58,32 +58,34 @@ struct BlockListHash
 };
 
 /** \a terms with the same parameter blocks and no loss merged into one ProjectedSynthesisPatch each (a loss
-  * acts per residual block, so terms under one stay alone); the energy is unchanged. */
+  * acts per residual block, so terms under one stay alone); the energy is unchanged. Lone terms become patches
+  * of one too: the patchable terms' points are descriptions, and only patches read the model's data. */
 std::vector<BuiltTerm>
-mergeIntoPatches (std::vector<BuiltTerm> terms)
+mergeIntoPatches (const MultilinearWaveletModel& model, std::vector<BuiltTerm> terms)
 {
   std::unordered_map<std::vector<double*>, std::vector<std::size_t>, BlockListHash> groups;
   std::vector<BuiltTerm> merged;
-  for (std::size_t i = 0; i < terms.size (); ++i) {
-    if (terms[i].patchable && !terms[i].loss)
-      groups[terms[i].blocks].push_back (i);
-    else
-      merged.push_back (std::move (terms[i]));
-  }
   std::vector<std::unique_ptr<fitting_detail::ProjectedSynthesisCost>> members;
-  for (auto& [blocks, indices] : groups) {
-    if (indices.size () == 1) {
-      merged.push_back (std::move (terms[indices.front ()]));
-      continue;
-    }
+  const auto patchOf = [&] (const std::vector<std::size_t>& indices) {
     members.clear ();
     for (std::size_t i : indices)
       members.emplace_back (static_cast<fitting_detail::ProjectedSynthesisCost*> (terms[i].cost.release ()));
     BuiltTerm patch;
-    patch.cost = std::make_unique<fitting_detail::ProjectedSynthesisPatch> (members);
-    patch.blocks = blocks;
+    patch.cost = std::make_unique<fitting_detail::ProjectedSynthesisPatch> (model, members);
+    patch.blocks = std::move (terms[indices.front ()].blocks);
+    patch.loss = terms[indices.front ()].loss;
     merged.push_back (std::move (patch));
+  };
+  for (std::size_t i = 0; i < terms.size (); ++i) {
+    if (!terms[i].patchable)
+      merged.push_back (std::move (terms[i]));
+    else if (terms[i].loss)
+      patchOf ({i});
+    else
+      groups[terms[i].blocks].push_back (i);
   }
+  for (const auto& group : groups)
+    patchOf (group.second);
   return merged;
 }
 
@@ -456,6 +458,13 @@ private:
     return built;
   }
 
+  /** The point of a term: a description when the term goes into a patch (level problems), else a full point. */
+  SynthesisedPoint
+  makePoint (const std::vector<CoefficientContribution>& free) const
+  {
+    return building_patches_ ? SynthesisedPoint::description (model_, free, kLayout) : SynthesisedPoint (model_, free, kLayout);
+  }
+
   /** The surface term of grid vertex \a g, or nothing when no free coefficient moves it. */
   std::optional<BuiltTerm>
   surfaceTerm (int g, const FreeRange& range)
@@ -465,7 +474,7 @@ private:
     std::vector<CoefficientContribution> free = splitVertex (g, range, fixed);
     if (free.empty ())
       return std::nullopt;
-    SynthesisedPoint point (model_, free, kLayout);
+    SynthesisedPoint point = makePoint (free);
     // The fixed share moves the target: n . (sR (x_free + x_fixed) + t - p) = n . (sR x_free + t - (p - sR x_fixed)).
     const Eigen::Vector3d target = target_.points ().col (p) - similarity_.linear () * fixed;
     if (target_.hasNormal (p))
@@ -483,7 +492,7 @@ private:
     std::vector<CoefficientContribution> free = splitVertex (g, range, fixed);
     if (free.empty ())
       return std::nullopt;
-    return finish (std::make_unique<TemporalResidual> (SynthesisedPoint (model_, free, kLayout),
+    return finish (std::make_unique<TemporalResidual> (makePoint (free),
                                                        Eigen::Vector3d (start_.previous_shape.col (g) - fixed),
                                                        options_.temporal_weight * term_scale_));
   }
@@ -495,7 +504,7 @@ private:
     std::vector<CoefficientContribution> free = split (stencil, range, fixed);
     if (free.empty ())
       return std::nullopt;
-    return finish (std::make_unique<BiLaplacianSmoothingResidual> (SynthesisedPoint (model_, free, kLayout), weight, fixed));
+    return finish (std::make_unique<BiLaplacianSmoothingResidual> (makePoint (free), weight, fixed));
   }
 
   std::optional<BuiltTerm>
@@ -507,7 +516,7 @@ private:
       return std::nullopt;
     const double rho = stage_ == FittingStage::Surface ? options_.surface_landmark_weight : options_.landmark_weight;
     const double weight = rho * unmasked_ / static_cast<double> (landmarks_.size ());
-    return finish (std::make_unique<LandmarkResidual> (SynthesisedPoint (model_, free, kLayout), similarity_,
+    return finish (std::make_unique<LandmarkResidual> (makePoint (free), similarity_,
                                                        landmark.target - similarity_.linear () * fixed, weight));
   }
 
@@ -605,6 +614,7 @@ private:
       sampled_unmasked += (sampled (g) && !face_.isMasked (g)) ? 1 : 0;
     const double scale = sampled_unmasked > 0 ? static_cast<double> (unmasked_) / sampled_unmasked : 1.0;
     term_scale_ = scale;
+    building_patches_ = true;
     surface_loss_ = makeSurfaceLoss (options_.surface_loss, options_.surface_loss_scale, scale);
     constexpr int kBlock = 1024;
     const int blocks = (vertices + kBlock - 1) / kBlock;
@@ -633,9 +643,10 @@ private:
     for (const LandmarkTerm& landmark : landmarks_)
       if (std::optional<BuiltTerm> term = landmarkTerm (landmark, range))
         terms.push_back (std::move (*term));
-    terms = mergeIntoPatches (std::move (terms));
+    terms = mergeIntoPatches (model_, std::move (terms));
     const SolveOutcome outcome = solve (terms, range, stage, detail::workerCount (options_.threads));
     term_scale_ = 1.0;
+    building_patches_ = false;
     surface_loss_ = makeSurfaceLoss (options_.surface_loss, options_.surface_loss_scale, 1.0);
     for (int c = range.begin; c < range.end; ++c)
       updateValue (c);
@@ -726,6 +737,7 @@ private:
   FittingStage stage_ = FittingStage::Initialisation;  ///< stage of the pass being solved
   std::unique_ptr<ceres::LossFunction> surface_loss_;  ///< the surface terms' loss in the problem being built
   double term_scale_ = 1.0;  ///< weight factor of sampled vertex terms in the problem being built
+  bool building_patches_ = false;  ///< terms are being built for mergeIntoPatches (the level solver)
   std::vector<LandmarkTerm> landmarks_;
   std::vector<int> correspondence_;  ///< per grid vertex: target point, or -1
   Eigen::VectorXd distances_;

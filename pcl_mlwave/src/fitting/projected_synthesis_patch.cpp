@@ -1,12 +1,14 @@
 #include "projected_synthesis_patch.h"
 
 #include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/multilinear_wavelet_model.h>
 
 namespace pcl {
 namespace mlwave {
 namespace fitting_detail {
 
-ProjectedSynthesisPatch::ProjectedSynthesisPatch (const std::vector<std::unique_ptr<ProjectedSynthesisCost>>& members)
+ProjectedSynthesisPatch::ProjectedSynthesisPatch (const MultilinearWaveletModel& model,
+                                                  const std::vector<std::unique_ptr<ProjectedSynthesisCost>>& members)
 {
   if (members.empty ())
     throw InvalidInputError ("fitting patch: no member terms");
@@ -15,9 +17,17 @@ ProjectedSynthesisPatch::ProjectedSynthesisPatch (const std::vector<std::unique_
     throw InvalidInputError ("fitting patch: members need the joint block layout");
   m2_ = first.identityRank ();
   m3_ = first.expressionRank ();
-  means_ = first.means ();
-  cores_ = first.cores ();
+  if (m2_ != model.identityRank () || m3_ != model.expressionRank ())
+    throw InvalidInputError ("fitting patch: members of another model");
   const auto k = static_cast<Eigen::Index> (first.coefficients ().size ());
+  const MultilinearWaveletModel::Coefficients& coefficients = model.getCoefficients ();
+  means_.resize (3, k);
+  cores_.resize (coefficients.core.rows (), k);
+  for (Eigen::Index i = 0; i < k; ++i) {
+    const int c = first.coefficients ()[static_cast<std::size_t> (i)];
+    means_.col (i) = coefficients.mean.col (c);
+    cores_.col (i) = coefficients.core.col (c);
+  }
   alphas_.resize (k, static_cast<Eigen::Index> (members.size ()));
   int rows = 0;
   row_offsets_.push_back (0);

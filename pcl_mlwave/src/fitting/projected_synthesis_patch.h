@@ -22,8 +22,10 @@ namespace fitting_detail {
 class ProjectedSynthesisPatch : public ceres::CostFunction
 {
 public:
-  /** \brief \a members all share the same coefficients (in the same order) and block layout; at least one. */
-  explicit ProjectedSynthesisPatch (const std::vector<std::unique_ptr<ProjectedSynthesisCost>>& members);
+  /** \brief \a members all share the same coefficients (in the same order) and block layout; at least one. Their
+    * points may be descriptions (SynthesisedPoint::description): the means and cores come from \a model. */
+  ProjectedSynthesisPatch (const MultilinearWaveletModel& model,
+                           const std::vector<std::unique_ptr<ProjectedSynthesisCost>>& members);
 
   bool
   Evaluate (double const* const* parameters, double* residuals, double** jacobians) const override;

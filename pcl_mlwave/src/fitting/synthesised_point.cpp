@@ -11,13 +11,30 @@ namespace mlwave {
 
 SynthesisedPoint::SynthesisedPoint (const MultilinearWaveletModel& model,
                                     const std::vector<CoefficientContribution>& contributions, BlockLayout layout)
+: SynthesisedPoint (model, contributions, layout, true)
+{}
+
+SynthesisedPoint
+SynthesisedPoint::description (const MultilinearWaveletModel& model,
+                               const std::vector<CoefficientContribution>& contributions, BlockLayout layout)
+{
+  return SynthesisedPoint (model, contributions, layout, false);
+}
+
+SynthesisedPoint::SynthesisedPoint (const MultilinearWaveletModel& model,
+                                    const std::vector<CoefficientContribution>& contributions, BlockLayout layout,
+                                    bool copy_model_data)
 : m2_ (model.identityRank ()), m3_ (model.expressionRank ()), layout_ (layout)
 {
   if (contributions.empty ())
     throw InvalidInputError ("synthesised point: no coefficient contributes");
   const auto k = static_cast<Eigen::Index> (contributions.size ());
-  means_.resize (3, k);
-  cores_.resize (3 * m2_ * m3_, k);
+  if (copy_model_data) {
+    means_.resize (3, k);
+    cores_.resize (3 * m2_ * m3_, k);
+  }
+  coefficients_.reserve (contributions.size ());
+  weights_.reserve (contributions.size ());
   const MultilinearWaveletModel::Coefficients& model_coefficients = model.getCoefficients ();
   for (Eigen::Index i = 0; i < k; ++i) {
     const CoefficientContribution& entry = contributions[static_cast<std::size_t> (i)];
@@ -27,6 +44,8 @@ SynthesisedPoint::SynthesisedPoint (const MultilinearWaveletModel& model,
       throw InvalidInputError ("synthesised point: coefficient " + std::to_string (entry.coefficient) + " repeats");
     coefficients_.push_back (entry.coefficient);
     weights_.push_back (entry.weight);
+    if (!copy_model_data)
+      continue;
     means_.col (i) = model_coefficients.mean.col (entry.coefficient);
     cores_.col (i) = model_coefficients.core.col (entry.coefficient);
   }
@@ -136,6 +155,8 @@ Eigen::Vector3d
 SynthesisedPoint::evaluate (double const* const* parameters, const Eigen::Matrix<double, Eigen::Dynamic, 3>& projection,
                             double** jacobians) const
 {
+  if (!hasModelData ())
+    throw MlwException ("synthesised point: a description cannot be evaluated");
   if (m2_ == 3 && m3_ == 3 && (projection.rows () == 1 || projection.rows () == 3 || !jacobians)) {
     const Eigen::Matrix<double, Eigen::Dynamic, 3> zero = Eigen::Matrix<double, Eigen::Dynamic, 3>::Zero (3, 3);
     const bool joint = layout_ == BlockLayout::Joint;
@@ -183,6 +204,8 @@ SynthesisedPoint::evaluate (double const* const* parameters, const Eigen::Matrix
 Eigen::Vector3d
 SynthesisedPoint::value (const Eigen::MatrixXd& identity, const Eigen::MatrixXd& expression) const
 {
+  if (!hasModelData ())
+    throw MlwException ("synthesised point: a description cannot be evaluated");
   Eigen::Vector3d x = Eigen::Vector3d::Zero ();
   Eigen::Vector3d value;
   for (std::size_t k = 0; k < coefficients_.size (); ++k) {

@@ -39,6 +39,15 @@ public:
   SynthesisedPoint (const MultilinearWaveletModel& model, const std::vector<CoefficientContribution>& contributions,
                     BlockLayout layout = BlockLayout::Separate);
 
+  /** \brief A point that records its coefficients and weights only, not their means and cores: a description
+    * for cost functions that read those from the model once for many points (the fitter's patches). It cannot
+    * be evaluated (evaluate () and value () throw). Same checks as the constructor. */
+  static SynthesisedPoint
+  description (const MultilinearWaveletModel& model, const std::vector<CoefficientContribution>& contributions,
+               BlockLayout layout);
+  /** \brief False for a description (). */
+  bool hasModelData () const { return means_.cols () == static_cast<Eigen::Index> (coefficients_.size ()); }
+
   /** \brief The point sum_i w_i x(g_i) of grid vertices, through \a map. */
   SynthesisedPoint (const MultilinearWaveletModel& model, const VertexCoefficientMap& map,
                     const std::vector<GridWeight>& vertices);
@@ -77,6 +86,9 @@ public:
   Eigen::Vector3d value (const Eigen::MatrixXd& identity, const Eigen::MatrixXd& expression) const;
 
 private:
+  SynthesisedPoint (const MultilinearWaveletModel& model, const std::vector<CoefficientContribution>& contributions,
+                    BlockLayout layout, bool copy_model_data);
+
   int m2_ = 0;
   int m3_ = 0;
   BlockLayout layout_ = BlockLayout::Separate;
