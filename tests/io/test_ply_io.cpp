@@ -617,3 +617,50 @@ TEST (PlyIo, ReadsAHeaderOfManyProperties)
   ASSERT_EQ (mesh.numVertices (), 1);
   EXPECT_EQ (mesh.vertices (2, 0), 3.0);
 }
+
+TEST (PlyIo, WritesExtraFloatAttributesAndColoursThatReadersSkip)
+{
+  Mesh mesh = triangle ();
+  mesh.mask = {0, 1, 0};
+  PlyVertexAttributes attributes;
+  attributes.scalars.push_back ({"confidence", {1.0f, 0.0f, 0.1f}});
+  attributes.scalars.push_back ({"scan_distance_mm", {0.25f, std::numeric_limits<float>::quiet_NaN (), 3.0f}});
+  attributes.colours = {{{255, 0, 0}}, {{128, 128, 128}}, {{0, 10, 200}}};
+  EXPECT_EQ (formatPly (mesh, PlyEncoding::Ascii, attributes),
+             "ply\n"
+             "format ascii 1.0\n"
+             "comment written by pcl_mlwave\n"
+             "element vertex 3\n"
+             "property double x\n"
+             "property double y\n"
+             "property double z\n"
+             "property uchar mask\n"
+             "property float confidence\n"
+             "property float scan_distance_mm\n"
+             "property uchar red\n"
+             "property uchar green\n"
+             "property uchar blue\n"
+             "element face 1\n"
+             "property list uchar int vertex_indices\n"
+             "end_header\n"
+             "0 0 0 0 1 0.25 255 0 0\n1 0 0 1 0 nan 128 128 128\n0 -2 0.5 0 0.1 3 0 10 200\n3 0 1 2\n");
+  // Both encodings read back to the same mesh, the extra properties skipped.
+  EXPECT_EQ (parsePly (formatPly (mesh, PlyEncoding::Ascii, attributes), "a.ply"), mesh);
+  const std::string binary = formatPly (mesh, PlyEncoding::BinaryLittleEndian, attributes);
+  EXPECT_EQ (parsePly (binary, "b.ply"), mesh);
+  // 3 vertices of 3 doubles, the mask, 2 floats and 3 colour bytes, and one triangle.
+  EXPECT_EQ (binary.size () - binary.find ("end_header\n") - 11, 3u * (24 + 1 + 8 + 3) + 13);
+
+  PlyVertexAttributes short_one;
+  short_one.scalars.push_back ({"confidence", {1.0f}});
+  EXPECT_THROW (formatPly (mesh, PlyEncoding::Ascii, short_one), InvalidInputError);
+  PlyVertexAttributes taken;
+  taken.scalars.push_back ({"mask", {1.0f, 1.0f, 1.0f}});
+  EXPECT_THROW (formatPly (mesh, PlyEncoding::Ascii, taken), InvalidInputError);
+  PlyVertexAttributes spaced;
+  spaced.scalars.push_back ({"a b", {1.0f, 1.0f, 1.0f}});
+  EXPECT_THROW (formatPly (mesh, PlyEncoding::Ascii, spaced), InvalidInputError);
+  PlyVertexAttributes few_colours;
+  few_colours.colours = {{{1, 2, 3}}};
+  EXPECT_THROW (formatPly (mesh, PlyEncoding::Ascii, few_colours), InvalidInputError);
+}

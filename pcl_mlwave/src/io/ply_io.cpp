@@ -7,6 +7,9 @@
 #include "io/text_scanner.h"
 #include "io/writer_support.h"
 
+#include <algorithm>
+#include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -665,7 +668,33 @@ loadPly (const std::string& path)
 std::string
 formatPly (const Mesh& mesh, PlyEncoding encoding)
 {
+  return formatPly (mesh, encoding, PlyVertexAttributes ());
+}
+
+std::string
+formatPly (const Mesh& mesh, PlyEncoding encoding, const PlyVertexAttributes& attributes)
+{
   io_detail::validateForOutput (mesh, "PLY output", true);
+  {
+    std::unordered_set<std::string> names {"x", "y", "z", "nx", "ny", "nz", "s", "t", "mask", "red", "green", "blue"};
+    for (const PlyVertexAttributes::Scalar& scalar : attributes.scalars) {
+      const bool identifier = !scalar.name.empty () && std::all_of (scalar.name.begin (), scalar.name.end (), [] (char c) {
+        return std::isalnum (static_cast<unsigned char> (c)) || c == '_';
+      });
+      if (!identifier)
+        throw InvalidInputError ("PLY output: vertex attribute name '" + scalar.name + "' is not a plain identifier");
+      if (!names.insert (scalar.name).second)
+        throw InvalidInputError ("PLY output: vertex attribute '" + scalar.name + "' is written twice");
+      if (static_cast<Eigen::Index> (scalar.values.size ()) != mesh.numVertices ())
+        throw InvalidInputError ("PLY output: vertex attribute '" + scalar.name + "' has " +
+                                 std::to_string (scalar.values.size ()) + " values for " +
+                                 std::to_string (mesh.numVertices ()) + " vertices");
+    }
+    if (!attributes.colours.empty () && static_cast<Eigen::Index> (attributes.colours.size ()) != mesh.numVertices ())
+      throw InvalidInputError ("PLY output: " + std::to_string (attributes.colours.size ()) + " vertex colours for " +
+                               std::to_string (mesh.numVertices ()) + " vertices");
+  }
+  const bool with_colours = !attributes.colours.empty ();
   Eigen::Matrix2Xd texcoords;
   const bool textured = perVertexTexcoords (mesh, texcoords);
   const bool with_normals = mesh.hasNormals ();
@@ -688,6 +717,10 @@ formatPly (const Mesh& mesh, PlyEncoding encoding)
     out += "property double s\nproperty double t\n";
   if (with_mask)
     out += "property uchar mask\n";
+  for (const PlyVertexAttributes::Scalar& scalar : attributes.scalars)
+    out += "property float " + scalar.name + "\n";
+  if (with_colours)
+    out += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
   if (!mesh.faces.empty ()) {
     out += "element face " + std::to_string (mesh.faces.size ()) + "\n";
     out += long_polygons ? "property list uint int vertex_indices\n" : "property list uchar int vertex_indices\n";
@@ -709,6 +742,21 @@ formatPly (const Mesh& mesh, PlyEncoding encoding)
         out += ' ';
         io_detail::appendNumber (out, static_cast<int> (mesh.mask[static_cast<std::size_t> (v)]));
       }
+      for (const PlyVertexAttributes::Scalar& scalar : attributes.scalars) {
+        const float value = scalar.values[static_cast<std::size_t> (v)];
+        out += ' ';
+        if (std::isnan (value))
+          out += "nan";
+        else {
+          char buffer[24];  // shortest text that reads back as the same float
+          out.append (buffer, std::to_chars (buffer, buffer + sizeof (buffer), value).ptr);
+        }
+      }
+      if (with_colours)
+        for (std::uint8_t channel : attributes.colours[static_cast<std::size_t> (v)]) {
+          out += ' ';
+          io_detail::appendNumber (out, static_cast<int> (channel));
+        }
       out += '\n';
     }
     for (std::size_t f = 0; f < mesh.faces.size (); ++f) {
@@ -735,6 +783,11 @@ formatPly (const Mesh& mesh, PlyEncoding encoding)
         appendLittleEndian (out, texcoords (axis, v));
     if (with_mask)
       appendLittleEndian (out, mesh.mask[static_cast<std::size_t> (v)]);
+    for (const PlyVertexAttributes::Scalar& scalar : attributes.scalars)
+      appendLittleEndian (out, scalar.values[static_cast<std::size_t> (v)]);
+    if (with_colours)
+      for (std::uint8_t channel : attributes.colours[static_cast<std::size_t> (v)])
+        appendLittleEndian (out, channel);
   }
   for (std::size_t f = 0; f < mesh.faces.size (); ++f) {
     const PolygonView polygon = mesh.faces[f];
@@ -752,6 +805,13 @@ void
 savePly (const std::string& path, const Mesh& mesh, PlyEncoding encoding)
 {
   const std::string bytes = formatPly (mesh, encoding);
+  io_detail::saveOutput (path, bytes);
+}
+
+void
+savePly (const std::string& path, const Mesh& mesh, const PlyVertexAttributes& attributes, PlyEncoding encoding)
+{
+  const std::string bytes = formatPly (mesh, encoding, attributes);
   io_detail::saveOutput (path, bytes);
 }
 

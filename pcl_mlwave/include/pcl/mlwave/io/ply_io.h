@@ -2,8 +2,11 @@
 
 #include <pcl/mlwave/mesh.h>
 
+#include <array>
+#include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace pcl {
 namespace mlwave {
@@ -50,6 +53,31 @@ formatPly (const Mesh& mesh, PlyEncoding encoding);
 /** \brief Writes formatPly(mesh, encoding) atomically; gzip-compressed when \a path ends in ".gz". */
 void
 savePly (const std::string& path, const Mesh& mesh, PlyEncoding encoding = PlyEncoding::BinaryLittleEndian);
+
+/** \brief Per-vertex attributes that a Mesh has no place for, for formatPly to add after the mask: named float
+  * scalars (a fit's confidence, its distance to the scan) and colours. parsePly skips them as it skips every
+  * property it does not know. */
+struct PlyVertexAttributes
+{
+  struct Scalar
+  {
+    std::string name;           ///< the property name: letters, digits and '_', not one the mesh writes
+    std::vector<float> values;  ///< one per vertex; NaN is written as it is
+  };
+  std::vector<Scalar> scalars;  ///< "property float NAME", in this order
+  /** Empty or one per vertex: "property uchar red/green/blue", after the scalars. */
+  std::vector<std::array<std::uint8_t, 3>> colours;
+};
+
+/** \brief formatPly with \a attributes added to every vertex; throws InvalidInputError for an attribute whose size
+  * is not the vertex count or whose name is empty, not a plain identifier, or taken. */
+std::string
+formatPly (const Mesh& mesh, PlyEncoding encoding, const PlyVertexAttributes& attributes);
+
+/** \brief Writes formatPly(mesh, encoding, attributes) atomically; gzip-compressed when \a path ends in ".gz". */
+void
+savePly (const std::string& path, const Mesh& mesh, const PlyVertexAttributes& attributes,
+         PlyEncoding encoding = PlyEncoding::BinaryLittleEndian);
 
 } // namespace mlwave
 } // namespace pcl
