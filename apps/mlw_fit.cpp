@@ -2,6 +2,7 @@
 // weights, the similarity, per-vertex distances and a report.
 #include "app_support.h"
 #include "fit_support.h"
+#include "fitted_mesh.h"
 #include "output_set.h"
 
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
@@ -22,7 +23,8 @@ main (int argc, char** argv)
   CLI::App app {"mlw_fit: fit the multilinear wavelet face model to a scan", "mlw_fit"};
   app.footer (std::string ("Outputs beside MESH (BASE = MESH without its extension): BASE.weights.txt, "
                            "BASE.transform.txt, BASE.distances.csv, BASE.landmarks.txt, BASE.report.yaml; written as one set, the mesh "
-                           "last (a mesh on disk means the files beside it are of its fit).\n") +
+                           "last (a mesh on disk means the files beside it are of its fit). A .ply mesh carries per "
+                           "vertex mask (1: filled, no data), confidence (0..1) and scan_distance_mm.\n") +
               mlw_app::standardFooter ());
   mlw_app::ScanFlags scan_flags;
   mlw_app::addScanFlags (app, scan_flags);
@@ -31,7 +33,10 @@ main (int argc, char** argv)
   bool quiet = false;
   int stop_after_files = 0;  // testing: SIGKILL after this many output files were moved into place
   mlw_app::addOutputOption (app, output,
-                            "fitted mesh: " + mlw_app::writableMeshExtensionList () + "; masked grid faces left out");
+                            "fitted mesh: " + mlw_app::writableMeshExtensionList () +
+                              "; eye and mouth openings kept, other masked grid vertices filled (--holes)");
+  mlw_app::FittedMeshOptions mesh_options;
+  mlw_app::addFittedMeshFlags (app, mesh_options);
   mlw_app::addModelOption (app, model_path)->capture_default_str ();
   mlw_app::addConfigOption (app, config_path,
                             "launch config (default " + mlw_app::dataFile ("launch_configs/fit_static.yaml") +
@@ -48,6 +53,7 @@ main (int argc, char** argv)
   return mlw_app::run ("mlw_fit", [&] {
     // Every output is checked before the fit, so that a bad path fails at once and not after it.
     mlw_app::checkFitOutputs (output);
+    mlw_app::checkFittedMeshOutput (output, mesh_options);
     const auto model = std::make_shared<const MultilinearWaveletModel> (loadModel (model_path));
     const std::string config_file = config_path.empty () ? mlw_app::dataFile ("launch_configs/fit_static.yaml") : config_path;
     const FittingOptions options = mlw_app::applyFitFlags (loadFittingOptions (LaunchConfig::load (config_file)), fit_flags);
@@ -68,7 +74,7 @@ main (int argc, char** argv)
     int moved = 0;
     const FitQuality quality = mlw_app::saveFitOutputs (
       output, fitter, result, input.landmarks, frame == "model", scan_flags, model_path, config_file, options,
-      input.scan, [&] (const std::string&) {
+      input.scan, mesh_options, [&] (const std::string&) {
         if (stop_after_files > 0 && ++moved >= stop_after_files)
           std::raise (SIGKILL);  // testing an interrupted write: dies as a killed process would
       });

@@ -258,10 +258,18 @@ saveFitOutputs (const std::string& output, const MultilinearWaveletFitter& fitte
                 const std::string& config_path, const FittingOptions& options, const Mesh& scan_mesh,
                 const std::function<void (const std::string&)>& moved)
 {
+  return saveFitOutputs (output, fitter, result, data_landmarks, model_frame, scan, model_path, config_path, options,
+                         scan_mesh, FittedMeshOptions (), moved);
+}
+
+FitQuality
+saveFitOutputs (const std::string& output, const MultilinearWaveletFitter& fitter, const FitResult& result,
+                const LandmarkSet& data_landmarks, bool model_frame, const ScanFlags& scan, const std::string& model_path,
+                const std::string& config_path, const FittingOptions& options, const Mesh& scan_mesh,
+                const FittedMeshOptions& mesh_options, const std::function<void (const std::string&)>& moved)
+{
   const MultilinearWaveletModel& model = fitter.getModel ();
   const Eigen::Matrix3Xd& vertices = model_frame ? result.model_shape : result.fitted_vertices;
-  Mesh mesh = model.getFaceTemplate ().mesh (vertices);
-  mesh.unit = LengthUnit::Millimetre;
   const FitQuality quality =
     assessFitQuality (model.getFaceTemplate (), result, scan_mesh, options.max_correspondence_distance);
   // One set (output_set.h), in the order of fitOutputPaths: a mesh on disk means that the files beside it are of
@@ -272,7 +280,7 @@ saveFitOutputs (const std::string& output, const MultilinearWaveletFitter& fitte
   saveVertexDistances (set.staged (2), result, quality, model.getFaceTemplate ().grid ().cols);
   saveLandmarks (set.staged (3), fitter.modelLandmarks (vertices, data_landmarks));
   saveFitReport (set.staged (4), scan, model_path, config_path, options, result, quality);
-  saveMesh (set.staged (5), mesh);
+  saveFittedMesh (set.staged (5), model.getFaceTemplate (), vertices, result, quality, mesh_options);
   set.commit (moved);
   return quality;
 }

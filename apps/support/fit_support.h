@@ -2,6 +2,8 @@
 // What mlw_fit, mlw_track and mlw_eval share: scan + landmark loading (mapping tables, units), fitting
 // flags on top of a launch config, and the fit's side outputs.
 
+#include "fitted_mesh.h"
+
 #include <pcl/mlwave/fitting/fit_quality.h>
 #include <pcl/mlwave/fitting/fit_result.h>
 #include <pcl/mlwave/fitting/fitting_options.h>
@@ -121,6 +123,15 @@ saveFitOutputs (const std::string& output, const pcl::mlwave::MultilinearWavelet
                 const ScanFlags& scan, const std::string& model_path, const std::string& config_path,
                 const pcl::mlwave::FittingOptions& options, const pcl::mlwave::Mesh& scan_mesh,
                 const std::function<void (const std::string&)>& moved = {});
+
+/** saveFitOutputs with the mesh written by saveFittedMesh (fitted_mesh.h) under \a mesh_options; the overload above
+  * uses the default options (openings kept, no colours). */
+pcl::mlwave::FitQuality
+saveFitOutputs (const std::string& output, const pcl::mlwave::MultilinearWaveletFitter& fitter,
+                const pcl::mlwave::FitResult& result, const pcl::mlwave::LandmarkSet& data_landmarks, bool model_frame,
+                const ScanFlags& scan, const std::string& model_path, const std::string& config_path,
+                const pcl::mlwave::FittingOptions& options, const pcl::mlwave::Mesh& scan_mesh,
+                const FittedMeshOptions& mesh_options, const std::function<void (const std::string&)>& moved = {});
 
 /** Median and fraction under 1 mm of the distances of vertices with a correspondence. */
 struct DistanceSummary

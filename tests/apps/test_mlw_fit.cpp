@@ -1,5 +1,10 @@
 // mlw_fit end to end on the shipped sample scan, and its exit codes for bad input.
+#include "mesh_holes.h"
 #include "test_support.h"
+
+#include <pcl/mlwave/face_openings.h>
+#include <pcl/mlwave/io/model_io.h>
+#include <pcl/mlwave/multilinear_wavelet_model.h>
 
 #include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/io/fit_result_io.h>
@@ -38,12 +43,37 @@ fitCommand (const std::string& scan, const std::string& landmarks, const std::st
 TEST (MlwFit, FitsTheShippedSampleCloseToItsGroundTruthAndWritesEveryOutput)
 {
   ScratchDir dir;
-  const std::string output = dir.file ("fit.obj");
-  ASSERT_EQ (runTool (fitCommand (kSample + ".bnt.gz", kSample + ".lm3", output), dir.file ("err.txt")), 0)
+  const std::string output = dir.file ("fit.ply");
+  ASSERT_EQ (runTool (fitCommand (kSample + ".bnt.gz", kSample + ".lm3", output) + " --vertex-colour distance",
+                      dir.file ("err.txt")),
+             0)
     << readAll (dir.file ("err.txt"));
   const Mesh fit = loadMesh (output);
   EXPECT_EQ (fit.vertices.cols (), 129 * 193);
   EXPECT_GT (fit.faces.size (), 15000u);
+
+  // A clean surface (--holes keep, the default): no hole but the template's eye and mouth openings, and every
+  // vertex without data behind it (filled) flagged in the PLY's mask.
+  const MultilinearWaveletModel model = loadModel (MLW_SOURCE_DIR "/models/default.mlw.gz");
+  const FaceTemplate& face = model.getFaceTemplate ();
+  const MaskRegions regions = maskRegions (face);
+  ASSERT_EQ (fit.mask, face.mask ());
+  const test::MeshHoles holes = test::meshHoles (face.grid (), fit);
+  EXPECT_EQ (holes.holes.size (), 3u) << "two eyes and the mouth";
+  for (const std::vector<Eigen::Index>& hole : holes.holes)
+    for (Eigen::Index g : hole)
+      ASSERT_TRUE (regions.openings[g]) << "a hole at grid vertex " << g << ", outside the eye and mouth openings";
+  std::vector<std::uint8_t> in_faces (static_cast<std::size_t> (fit.vertices.cols ()), 0);
+  for (int index : fit.faces.indices ())
+    in_faces[static_cast<std::size_t> (index)] = 1;
+  int filled_used = 0;
+  for (Eigen::Index g = 0; g < fit.vertices.cols (); ++g)
+    filled_used += in_faces[g] && fit.mask[g] ? 1 : 0;
+  EXPECT_EQ (filled_used, regions.interior_filled) << "the nostrils, folds and rims are filled and flagged";
+  const std::string header = readAll (output).substr (0, 600);
+  for (const char* property : {"property uchar mask\n", "property float confidence\n", "property float scan_distance_mm\n",
+                               "property uchar red\n"})
+    EXPECT_NE (header.find (property), std::string::npos) << property << " in\n" << header;
 
   // Distance from the fitted face (vertices used by faces) to the ground-truth surface, in mm.
   std::vector<char> used (static_cast<std::size_t> (fit.vertices.cols ()), 0);
@@ -108,6 +138,11 @@ TEST (MlwFit, BadInputGivesAClearErrorAndExitCodeAndNoOutput)
   const std::string config = dir.write ("bad.yaml", "fit:\n  rho_s: 100\n");
   EXPECT_EQ (runTool (fitCommand (kSample + ".bnt.gz", kSample + ".lm3", output) + " --config " + config, err), 2);
   EXPECT_NE (readAll (err).find ("fit.rho_s"), std::string::npos) << readAll (err);
+  // An unknown hole mode: a usage error; colours for a format without them: exit 3 before the fit.
+  EXPECT_EQ (runTool (fitCommand (kSample + ".bnt.gz", kSample + ".lm3", output) + " --holes open", err), 1);
+  EXPECT_NE (readAll (err).find ("--holes"), std::string::npos) << readAll (err);
+  EXPECT_EQ (runTool (fitCommand (kSample + ".bnt.gz", kSample + ".lm3", output) + " --vertex-colour distance", err), 3);
+  EXPECT_NE (readAll (err).find ("needs a .ply output"), std::string::npos) << readAll (err);
   EXPECT_FALSE (std::filesystem::exists (output));
 }
 
