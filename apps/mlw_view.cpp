@@ -86,6 +86,8 @@ viewState (const Flags& flags)
       state.show_scalar_bar = false;
     else if (layer == "caption")
       state.show_caption = false;
+    else if (layer == "histogram")
+      state.show_histogram = false;
   }
   state.validate ();
   return state;
@@ -179,8 +181,11 @@ main (int argc, char** argv)
   app.add_flag ("--side-by-side", flags.side_by_side, "scan on the left, fit on the right (one camera)");
   app.add_option ("--range", flags.range, "colour range MIN MAX in mm (default 0 5; explorer 0 15)");
   app.add_option ("--size", flags.size, "window or image size W H in pixels (default 1024 768)");
-  app.add_option ("--hide", flags.hide, "layers to start hidden: scan fit landmarks bar caption")
-    ->check (CLI::IsMember ({"scan", "fit", "landmarks", "bar", "caption"}));
+  app.add_option ("--hide", flags.hide, "layers to start hidden: scan fit landmarks bar caption histogram")
+    ->check (CLI::IsMember ({"scan", "fit", "landmarks", "bar", "caption", "histogram"}));
+  app.add_option ("--tau", flags.files.tau_mm, "mm: the caption counts the fit's vertices farther than this (default 10, "
+                                               "mlw_fit's max_correspondence_distance)")
+    ->check (CLI::PositiveNumber);
   app.add_option ("--keys", flags.keys,
                   "keys pressed at start, comma-separated keysyms (e.g. Right,Right,m); with --screenshot they "
                   "set up the picture");

@@ -18,6 +18,9 @@
 
 #if MLW_WITH_VTK
 #include <vtkActor.h>
+#include <vtkActor2D.h>
+#include <vtkCellData.h>
+#include <vtkPolyDataMapper2D.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
 #include <vtkCommand.h>
@@ -269,6 +272,7 @@ colourTable ()
     const Rgb colour = colourMap (i / double (n - 1));
     table->SetTableValue (i, colour[0] / 255.0, colour[1] / 255.0, colour[2] / 255.0, 1.0);
   }
+  table->SetNanColor (palette::kScan[0] / 255.0, palette::kScan[1] / 255.0, palette::kScan[2] / 255.0, 1.0);
   table->Build ();
   return table;
 }
@@ -299,6 +303,46 @@ textActor (double x, double y)
   return actor;
 }
 
+/** Where the histogram sits in the overlay (normalised viewport), and its bins over the colour range (the last
+  * one also counting everything beyond it). */
+constexpr double kHistogramLeft = 0.02, kHistogramRight = 0.30, kHistogramBottom = 0.06, kHistogramTop = 0.22;
+constexpr int kHistogramBins = 20;
+
+/** Bars of \a shares (tallest bar the full height) in the colour map's colour of their bin, on a base line. */
+vtkSmartPointer<vtkPolyData>
+histogramBars (const std::vector<double>& shares)
+{
+  auto poly = vtkSmartPointer<vtkPolyData>::New ();
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> polys;
+  vtkNew<vtkUnsignedCharArray> colours;
+  colours->SetNumberOfComponents (3);
+  const double tallest = shares.empty () ? 0.0 : *std::max_element (shares.begin (), shares.end ());
+  const double bin_width = (kHistogramRight - kHistogramLeft) / static_cast<double> (shares.size ());
+  for (std::size_t b = 0; b < shares.size (); ++b) {
+    if (!(tallest > 0.0) || shares[b] <= 0.0)
+      continue;
+    const double x0 = kHistogramLeft + b * bin_width, x1 = x0 + 0.85 * bin_width;
+    const double y1 = kHistogramBottom + (kHistogramTop - kHistogramBottom) * std::max (0.02, shares[b] / tallest);
+    const vtkIdType ids[4] = {points->InsertNextPoint (x0, kHistogramBottom, 0.0), points->InsertNextPoint (x1, kHistogramBottom, 0.0),
+                              points->InsertNextPoint (x1, y1, 0.0), points->InsertNextPoint (x0, y1, 0.0)};
+    polys->InsertNextCell (4, ids);
+    const Rgb colour = colourMap ((b + 0.5) / static_cast<double> (shares.size ()));
+    colours->InsertNextTypedTuple (colour.data ());
+  }
+  // The base line, as a thin bar in the text colour.
+  const vtkIdType base[4] = {points->InsertNextPoint (kHistogramLeft, kHistogramBottom - 0.004, 0.0),
+                             points->InsertNextPoint (kHistogramRight, kHistogramBottom - 0.004, 0.0),
+                             points->InsertNextPoint (kHistogramRight, kHistogramBottom, 0.0),
+                             points->InsertNextPoint (kHistogramLeft, kHistogramBottom, 0.0)};
+  polys->InsertNextCell (4, base);
+  colours->InsertNextTypedTuple (palette::kText.data ());
+  poly->SetPoints (points);
+  poly->SetPolys (polys);
+  poly->GetCellData ()->SetScalars (colours);
+  return poly;
+}
+
 std::string
 joinLines (const std::vector<std::string>& lines)
 {
@@ -315,7 +359,7 @@ public:
   explicit SceneView (vtkRenderWindow* window) : window_ (window)
   {
     vtkMapper::SetResolveCoincidentTopologyToPolygonOffset ();
-    window_->SetNumberOfLayers (2);
+    window_->SetNumberOfLayers (3);
     camera_ = vtkSmartPointer<vtkCamera>::New ();
     for (vtkSmartPointer<vtkRenderer>* renderer : {&main_, &second_}) {
       *renderer = vtkSmartPointer<vtkRenderer>::New ();
@@ -325,8 +369,14 @@ public:
       (*renderer)->SetLayer (0);
     }
     second_->SetViewport (0.5, 0.0, 1.0, 1.0);
+    // The fit over an opaque scan: a layer of its own (own depth buffer, no background), so that the scan never
+    // speckles the colours where it lies a little in front of the fit.
+    top_ = vtkSmartPointer<vtkRenderer>::New ();
+    top_->SetActiveCamera (camera_);
+    top_->SetLayer (1);
+    top_->SetInteractive (0);
     overlay_ = vtkSmartPointer<vtkRenderer>::New ();
-    overlay_->SetLayer (1);
+    overlay_->SetLayer (2);
     overlay_->SetInteractive (0);
     window_->AddRenderer (main_);
     window_->AddRenderer (overlay_);
@@ -355,8 +405,11 @@ public:
     help_->GetTextProperty ()->SetVerticalJustificationToCentered ();
     help_->GetTextProperty ()->SetBackgroundColor (0.0, 0.0, 0.0);
     help_->GetTextProperty ()->SetBackgroundOpacity (0.85);
+    histogram_ = vtkSmartPointer<vtkActor2D>::New ();
+    histogram_label_ = textActor (kHistogramLeft, kHistogramTop + 0.01);
     for (vtkProp* prop : {static_cast<vtkProp*> (bar_), static_cast<vtkProp*> (caption_),
-                          static_cast<vtkProp*> (status_), static_cast<vtkProp*> (help_)})
+                          static_cast<vtkProp*> (status_), static_cast<vtkProp*> (help_),
+                          static_cast<vtkProp*> (histogram_), static_cast<vtkProp*> (histogram_label_)})
       overlay_->AddViewProp (prop);
   }
 
@@ -395,7 +448,7 @@ public:
       fit_ = surfaceActor (toPolyData (scene.fit, scene.fit_scalars), palette::kPlainFit);
       auto* mapper = vtkPolyDataMapper::SafeDownCast (fit_->GetMapper ());
       if (fit_has_scalars_) {
-        mapper->SetLookupTable (table_);
+        mapper->SetLookupTable (table_);  // NaN (filled vertices) in the scan's grey
         mapper->SetScalarModeToUsePointData ();
         mapper->ScalarVisibilityOn ();
         mapper->InterpolateScalarsBeforeMappingOn ();
@@ -413,6 +466,10 @@ public:
         set.push_back (unlitActor (pairLines (scene), palette::kLandmarkPair, 2.0));
     }
     caption_text_ = joinLines (scene.caption);
+    histogram_scalars_ = fit_has_scalars_ ? scene.fit_scalars : Eigen::VectorXd ();
+    histogram_vertices_ = scene.histogram_vertices.empty () && scene.hasFit () ? drawnVertices (scene.fit)
+                                                                               : scene.histogram_vertices;
+    histogram_range_[0] = histogram_range_[1] = -1.0;
     layout_valid_ = false;
   }
 
@@ -421,21 +478,29 @@ public:
   update (const ViewState& state)
   {
     const bool split = state.side_by_side && scan_ && fit_;
-    if (split != split_ || !layout_valid_) {
+    const bool layered = !split && !state.translucent_scan && scan_ && fit_;
+    if (split != split_ || layered != layered_ || !layout_valid_) {
       main_->RemoveAllViewProps ();
       second_->RemoveAllViewProps ();
+      top_->RemoveAllViewProps ();
       if (split && !split_)
         window_->AddRenderer (second_);
       else if (!split && split_)
         window_->RemoveRenderer (second_);
+      if (layered && !layered_)
+        window_->AddRenderer (top_);
+      else if (!layered && layered_)
+        window_->RemoveRenderer (top_);
       split_ = split;
+      layered_ = layered;
       main_->SetViewport (0.0, 0.0, split ? 0.5 : 1.0, 1.0);
+      vtkRenderer* fit_renderer = split ? second_.GetPointer () : layered ? top_.GetPointer () : main_.GetPointer ();
       if (scan_)
         main_->AddActor (scan_);
       if (fit_)
-        (split ? second_ : main_)->AddActor (fit_);
+        fit_renderer->AddActor (fit_);
       for (const auto& actor : landmarks_[0])
-        main_->AddActor (actor);
+        (layered ? top_ : main_)->AddActor (actor);
       if (split)
         for (const auto& actor : landmarks_[1])
           second_->AddActor (actor);
@@ -465,6 +530,27 @@ public:
     caption_->SetInput (caption_text_.c_str ());
     caption_->GetTextProperty ()->SetFontSize (font);
     caption_->SetVisibility (state.show_caption && !caption_text_.empty ());
+    const bool histogram = fit_has_scalars_ && state.show_fit && state.show_caption && state.show_histogram;
+    if (histogram && (histogram_range_[0] != state.range_min || histogram_range_[1] != state.range_max)) {
+      vtkNew<vtkCoordinate> viewport;
+      viewport->SetCoordinateSystemToNormalizedViewport ();
+      vtkNew<vtkPolyDataMapper2D> mapper;
+      mapper->SetInputData (histogramBars (distanceHistogram (histogram_scalars_, histogram_vertices_, state.range_min,
+                                                              state.range_max, kHistogramBins)));
+      mapper->SetTransformCoordinate (viewport);
+      mapper->SetScalarModeToUseCellData ();
+      mapper->SetColorModeToDirectScalars ();
+      histogram_->SetMapper (mapper);
+      char label[96];
+      std::snprintf (label, sizeof (label), "vertices by distance, %g to %g mm (last bar: beyond)", state.range_min,
+                     state.range_max);
+      histogram_label_->SetInput (label);
+      histogram_range_[0] = state.range_min;
+      histogram_range_[1] = state.range_max;
+    }
+    histogram_->SetVisibility (histogram);
+    histogram_label_->GetTextProperty ()->SetFontSize (std::max (9, font - 2));
+    histogram_label_->SetVisibility (histogram);
     status_->SetInput (state.status.c_str ());
     status_->GetTextProperty ()->SetFontSize (font);
     status_->SetVisibility (!state.status.empty ());
@@ -530,10 +616,14 @@ private:
 
   vtkRenderWindow* window_;
   vtkSmartPointer<vtkCamera> camera_;
-  vtkSmartPointer<vtkRenderer> main_, second_, overlay_;
+  vtkSmartPointer<vtkRenderer> main_, second_, top_, overlay_;
   vtkSmartPointer<vtkLookupTable> table_;
   vtkSmartPointer<vtkScalarBarActor> bar_;
-  vtkSmartPointer<vtkTextActor> caption_, status_, help_;
+  vtkSmartPointer<vtkTextActor> caption_, status_, help_, histogram_label_;
+  vtkSmartPointer<vtkActor2D> histogram_;
+  Eigen::VectorXd histogram_scalars_;
+  std::vector<int> histogram_vertices_;
+  double histogram_range_[2] = {-1.0, -1.0};
   vtkSmartPointer<vtkActor> scan_, fit_;
   std::vector<vtkSmartPointer<vtkActor>> landmarks_[2];
   std::string caption_text_;
@@ -542,6 +632,7 @@ private:
   bool scan_points_ = false;
   bool fit_has_scalars_ = false;
   bool split_ = false;
+  bool layered_ = false;
   bool layout_valid_ = false;
 };
 

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 
 namespace pcl {
 namespace mlwave {
@@ -109,7 +110,7 @@ summariseDistances (const Eigen::VectorXd& distances, const std::vector<int>& dr
   std::vector<double> values;
   values.reserve (drawn.size ());
   for (int v : drawn)
-    if (v < distances.size ())
+    if (v < distances.size () && !std::isnan (distances[v]))
       values.push_back (distances[v]);
   if (values.empty ())
     return "no vertices";
@@ -117,6 +118,61 @@ summariseDistances (const Eigen::VectorXd& distances, const std::vector<int>& dr
   std::snprintf (text, sizeof (text), "median %.2f mm, 95th percentile %.2f mm", percentile (values, 0.5),
                  percentile (values, 0.95));
   return text;
+}
+
+std::vector<int>
+measuredVertices (const Mesh& mesh)
+{
+  std::vector<int> drawn = drawnVertices (mesh);
+  if (mesh.hasMask ())
+    drawn.erase (std::remove_if (drawn.begin (), drawn.end (), [&mesh] (int v) { return mesh.mask[v] != 0; }), drawn.end ());
+  return drawn;
+}
+
+std::vector<std::string>
+regionSummary (const Eigen::VectorXd& distances, const std::vector<int>& vertices, const std::vector<int>& detail_region,
+               double tau_mm)
+{
+  const auto line = [&] (const char* name, const std::vector<int>& subset) {
+    std::vector<double> values;
+    for (int v : subset)
+      if (v >= 0 && v < distances.size () && !std::isnan (distances[v]))
+        values.push_back (distances[v]);
+    char text[160];
+    if (values.empty ()) {
+      std::snprintf (text, sizeof (text), "%s: no vertices", name);
+      return std::string (text);
+    }
+    const double beyond =
+      std::count_if (values.begin (), values.end (), [tau_mm] (double d) { return d > tau_mm; }) / double (values.size ());
+    std::snprintf (text, sizeof (text), "%s (%zu vertices): median %.2f mm, 95th percentile %.2f mm, %.1f %% beyond %g mm",
+                   name, values.size (), percentile (values, 0.5), percentile (values, 0.95), 100.0 * beyond, tau_mm);
+    return std::string (text);
+  };
+  std::vector<std::string> lines {line ("face", vertices)};
+  if (!detail_region.empty ())
+    lines.push_back (line ("detail region", detail_region));
+  return lines;
+}
+
+std::vector<double>
+distanceHistogram (const Eigen::VectorXd& distances, const std::vector<int>& vertices, double low, double high, int bins)
+{
+  std::vector<double> shares (static_cast<std::size_t> (std::max (bins, 1)), 0.0);
+  double total = 0.0;
+  const double width = (high - low) / static_cast<double> (shares.size ());
+  for (int v : vertices) {
+    if (v < 0 || v >= distances.size () || std::isnan (distances[v]))
+      continue;
+    const double position = width > 0.0 ? (distances[v] - low) / width : 0.0;
+    const long bin = std::clamp (static_cast<long> (std::floor (position)), 0L, static_cast<long> (shares.size ()) - 1);
+    shares[static_cast<std::size_t> (bin)] += 1.0;
+    total += 1.0;
+  }
+  if (total > 0.0)
+    for (double& share : shares)
+      share /= total;
+  return shares;
 }
 
 std::vector<std::pair<std::size_t, std::size_t>>
@@ -200,9 +256,21 @@ loadScene (const SceneFiles& files, const MultilinearWaveletModel* model)
     const Mesh* reference = !files.ground_truth.empty () ? &ground_truth : (scene.hasScan () ? &scene.scan : nullptr);
     if (reference) {
       scene.fit_scalars = distancesToData (scene.fit.vertices, *reference, files.threads);
+      // Filled vertices carry no data: grey, and out of every figure (as mlw_fit's scan_distance).
+      if (scene.fit.hasMask ())
+        for (Eigen::Index v = 0; v < scene.fit_scalars.size (); ++v)
+          if (scene.fit.mask[static_cast<std::size_t> (v)])
+            scene.fit_scalars[v] = std::numeric_limits<double>::quiet_NaN ();
       scene.scalar_name = !files.ground_truth.empty () ? "distance to the ground truth" : "distance to the scan";
-      scene.caption.push_back ("colour: " + scene.scalar_name + ", " +
-                               summariseDistances (scene.fit_scalars, drawnVertices (scene.fit)));
+      scene.histogram_vertices = measuredVertices (scene.fit);
+      std::vector<int> detail;
+      if (model && scene.fit.numVertices () == model->getFaceTemplate ().numVertices ())
+        if (const GridRegion* region = model->getFaceTemplate ().findRegion (FaceTemplate::kCharacteristicDetailRegion))
+          detail = region->vertices;
+      scene.caption.push_back ("colour: " + scene.scalar_name + " (exact, to the surface" +
+                               std::string (scene.fit.hasMask () ? "; filled vertices grey)" : ")"));
+      for (const std::string& line : regionSummary (scene.fit_scalars, scene.histogram_vertices, detail, files.tau_mm))
+        scene.caption.push_back (line);
     }
   }
   if (!scene.hasScan () && !files.ground_truth.empty ()) {

@@ -49,6 +49,8 @@ struct Scene
   std::vector<std::pair<std::size_t, std::size_t>> landmark_pairs;
   /** \brief Text lines in the top left corner. */
   std::vector<std::string> caption;
+  /** \brief The fit vertices the histogram under the view counts (measuredVertices); empty: every drawn one. */
+  std::vector<int> histogram_vertices;
 
   bool hasScan () const { return scan.numVertices () > 0; }
   bool hasFit () const { return fit.numVertices () > 0; }
@@ -64,9 +66,27 @@ drawnVertices (const Mesh& mesh);
 Eigen::VectorXd
 distancesToData (const Eigen::Matrix3Xd& points, const Mesh& data, unsigned threads = 0);
 
-/** \brief \a distances of the \a drawn vertices summarised for a caption: "median 0.63 mm, 95th percentile 4.1 mm". */
+/** \brief \a distances of the \a drawn vertices summarised for a caption: "median 0.63 mm, 95th percentile 4.1 mm";
+  * NaN distances (filled vertices) are left out. */
 std::string
 summariseDistances (const Eigen::VectorXd& distances, const std::vector<int>& drawn);
+
+/** \brief The drawn vertices of \a mesh that carry data: drawnVertices without those its mask flags (the filled
+  * vertices of a fitted mesh), the vertices mlw_fit's scan_distance is over. */
+std::vector<int>
+measuredVertices (const Mesh& mesh);
+
+/** \brief The caption lines of a fit's distances: over \a vertices, median, 95th percentile and the share beyond
+  * \a tau_mm, then the same over \a detail_region when it is not empty (template vertices of the characteristic
+  * detail region), e.g. "face (19506 vertices): median 0.36 mm, 95th percentile 2.9 mm, 0.4 % beyond 10 mm". */
+std::vector<std::string>
+regionSummary (const Eigen::VectorXd& distances, const std::vector<int>& vertices, const std::vector<int>& detail_region,
+               double tau_mm);
+
+/** \brief The shares (summing to 1) of the finite \a distances of \a vertices in \a bins equal bins over [low, high);
+  * the last bin also holds everything from high on, the first everything below low. All zero without a value. */
+std::vector<double>
+distanceHistogram (const Eigen::VectorXd& distances, const std::vector<int>& vertices, double low, double high, int bins);
 
 /** \brief Index pairs of landmarks with the same name; when none share a name and \a data_names_to_fit is given,
   * data names are first translated through it (e.g. Bosphorus labels to template names). */
@@ -89,10 +109,12 @@ struct SceneFiles
   std::string fit_landmarks;  ///< model landmarks of the fit
   std::string landmark_map;   ///< optional table from data landmark names to fit landmark names (YAML)
   unsigned threads = 0;       ///< threads of the fit's distances to a surface (0: all cores)
+  double tau_mm = 10.0;       ///< the caption's "beyond tau" (mlw_fit's max_correspondence_distance)
 };
 
 /** \brief Loads a static scene: the fit coloured by its distance to the ground truth when there is one, else to
-  * the scan. Without fit landmarks, a fit on \a model's grid (same vertex count) gets the template's landmarks.
+  * the scan; vertices its mask flags (filled, no data) get NaN and are drawn grey and left out of the caption, which
+  * summarises the face and, for a fit on \a model's grid, its characteristic detail region (regionSummary). Without fit landmarks, a fit on \a model's grid (same vertex count) gets the template's landmarks.
   * Throws FileError for an unreadable file and InvalidInputError for files that do not go together (a ground
   * truth without a fit, nothing to show). */
 Scene

@@ -128,6 +128,10 @@ applyViewKey (ViewState& state, const std::string& key)
     state.show_caption = !state.show_caption;
     return ViewAction::Redraw;
   }
+  if (key == "g") {
+    state.show_histogram = !state.show_histogram;
+    return ViewAction::Redraw;
+  }
   if (key == "o") {
     state.translucent_scan = !state.translucent_scan;
     state.status = std::string ("scan ") + (state.translucent_scan ? "translucent over the fit" : "opaque");
@@ -175,7 +179,8 @@ viewKeyBindings ()
       {"h ?", "show or hide this help"},
       {"s f l", "show or hide the scan, the fit, the landmarks"},
       {"b t", "show or hide the colour bar, the caption"},
-      {"o", "scan translucent or opaque over the fit"},
+      {"g", "show or hide the distance histogram"},
+      {"o", "scan opaque (default) or translucent over the fit"},
       {"m", "shading: smooth, flat, wireframe"},
       {"c", "camera: front, left, right"},
       {"r", "reset the camera"},

@@ -58,8 +58,11 @@ struct ViewState
   bool show_landmarks = true;
   bool show_scalar_bar = true;
   bool show_caption = true;
+  bool show_histogram = true;  ///< the distance histogram under the caption's figures (shown with the caption)
   bool show_help = false;
-  bool translucent_scan = true;  ///< the scan half transparent where it overlays a fit, so that both show
+  /** The scan half transparent where it overlays a fit; off by default: the scan opaque in its own grey, drawn
+    * under the fit (which wins where the two coincide), so that the colours stay clean. */
+  bool translucent_scan = false;
   double range_min = 0.0;  ///< mm at the blue end of the colour map
   double range_max = 5.0;  ///< mm at the red end
   std::string status;      ///< a transient line at the bottom left ("saved mlw_view_001.png")

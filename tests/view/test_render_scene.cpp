@@ -13,6 +13,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <map>
 
 using namespace pcl::mlwave;
@@ -212,6 +214,94 @@ TEST (RenderScene, SideBySideDrawsTheScanLeftAndTheColouredFitRight)
   EXPECT_NEAR (right_red / (240.0 * 240.0), kPlaneFraction, 0.012);
   EXPECT_EQ (left_red, 0u);
   EXPECT_EQ (right_grey, 0u);
+}
+
+TEST (RenderScene, AnOpaqueScanALittleInFrontNeverSpecklesTheFitsColours)
+{
+  MLW_REQUIRE_DISPLAY ();
+  // The scan plane 0.5 mm in front of the fit, as a noisy scan is in places, and wider than it.
+  view::Scene scene = displacedPlanes (-0.5);
+  scene.scan = planeMesh (130.0, 0.0);
+  view::ViewState state = bareState ();
+  ASSERT_FALSE (state.translucent_scan) << "the default: opaque";
+  const Rgb colour = view::colourMap (0.1);
+  const auto inside = [] (const RgbImage& image, const std::function<bool (const Rgb&)>& test) {
+    std::size_t count = 0;  // the middle half of the image, inside the fit plane's square
+    for (int y = image.height / 4; y < 3 * image.height / 4; ++y)
+      for (int x = image.width / 4; x < 3 * image.width / 4; ++x)
+        count += test (image.at (x, y)) ? 1 : 0;
+    return count;
+  };
+  const RgbImage opaque = view::renderToImage (scene, state);
+  const std::size_t middle = static_cast<std::size_t> (opaque.width / 2) * (opaque.height / 2);
+  EXPECT_EQ (inside (opaque, [&] (const Rgb& p) { return near (p, colour, 6); }), middle);
+  // The scan shows around the fit in its own grey.
+  EXPECT_GT (countPixels (opaque, [] (const Rgb& p) { return !isBackground (p) && p[0] == p[1] && p[1] == p[2]; }), 0u);
+  // Translucent (key o): the scan's grey mixes into every colour.
+  state.translucent_scan = true;
+  const RgbImage translucent = view::renderToImage (scene, state);
+  EXPECT_EQ (inside (translucent, [&] (const Rgb& p) { return near (p, colour, 6); }), 0u);
+}
+
+TEST (RenderScene, FilledVerticesAreDrawnGreyAndTheRestInTheColourMap)
+{
+  MLW_REQUIRE_DISPLAY ();
+  view::Scene scene = displacedPlanes (5.0);
+  scene.scan = Mesh ();
+  // The left half of the fit (x < 0) without data.
+  for (Eigen::Index v = 0; v < scene.fit.numVertices (); ++v)
+    if (scene.fit.vertices (0, v) < -1e-9)
+      scene.fit_scalars[v] = std::numeric_limits<double>::quiet_NaN ();
+  const RgbImage image = view::renderToImage (scene, bareState ());
+  std::size_t left_grey = 0, right_red = 0, left_red = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const Rgb p = image.at (x, y);
+      if (x < image.width / 2 - 3)
+        left_grey += near (p, view::palette::kScan, 6) ? 1 : 0, left_red += near (p, view::colourMap (1.0), 6) ? 1 : 0;
+      else if (x > image.width / 2 + 3)
+        right_red += near (p, view::colourMap (1.0), 6) ? 1 : 0;
+    }
+  const double half_plane = 0.5 * kPlaneFraction * image.width * image.height;
+  EXPECT_GT (left_grey, 0.9 * half_plane);
+  EXPECT_GT (right_red, 0.9 * half_plane);
+  EXPECT_EQ (left_red, 0u);
+}
+
+TEST (RenderScene, TheHistogramShowsTheSharesOfTheDistancesInTheirColours)
+{
+  MLW_REQUIRE_DISPLAY ();
+  // A quarter of the fit's vertices at 0.1 mm, three quarters at 4.9 mm: two bars, the second three times as tall.
+  view::Scene scene = displacedPlanes (0.0);
+  scene.scan = Mesh ();
+  for (Eigen::Index v = 0; v < scene.fit_scalars.size (); ++v)
+    scene.fit_scalars[v] = v % 4 == 0 ? 0.1 : 4.9;
+  view::ViewState state = bareState (400, 300);
+  state.show_caption = true;       // the histogram goes with the caption ...
+  state.camera = view::CameraView::Left;  // ... and the plane seen edge-on leaves it alone in the picture
+  const RgbImage image = view::renderToImage (scene, state);
+  const Rgb low = view::colourMap (0.025), high = view::colourMap (0.975);
+  std::size_t low_pixels = 0, high_pixels = 0;
+  int low_top = image.height, high_top = image.height;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      if (image.at (x, y) == low) {
+        ++low_pixels;
+        low_top = std::min (low_top, y);
+      }
+      if (image.at (x, y) == high) {
+        ++high_pixels;
+        high_top = std::min (high_top, y);
+      }
+    }
+  ASSERT_GT (low_pixels, 20u);
+  EXPECT_NEAR (double (high_pixels) / low_pixels, 3.0, 0.4);
+  // Bottom left, below the middle of the picture; the bars stand on one base line.
+  EXPECT_GT (low_top, image.height / 2);
+  EXPECT_LT (high_top, low_top);
+  state.show_histogram = false;
+  const RgbImage hidden = view::renderToImage (scene, state);
+  EXPECT_EQ (countColour (hidden, low) + countColour (hidden, high), 0u);
 }
 
 TEST (RenderScene, AScanWithoutFacesIsDrawnAsPoints)

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 using namespace pcl::mlwave;
 using namespace view_test;
@@ -142,6 +143,50 @@ TEST (ViewScene, LoadSceneColoursByTheGroundTruthWhenGivenElseTheScan)
   view::SceneFiles scan_only;
   scan_only.scan = dir.file ("scan.ply");
   EXPECT_EQ (view::loadScene (scan_only).fit_scalars.size (), 0);
+}
+
+TEST (ViewScene, RegionSummaryAndHistogramCountOnlyVerticesWithData)
+{
+  const double nan = std::numeric_limits<double>::quiet_NaN ();
+  Eigen::VectorXd distances (5);
+  distances << 0.5, 1.0, 2.0, 12.0, nan;
+  const std::vector<int> all {0, 1, 2, 3, 4};
+  const std::vector<std::string> lines = view::regionSummary (distances, all, {1, 2}, 10.0);
+  ASSERT_EQ (lines.size (), 2u);
+  EXPECT_EQ (lines[0], "face (4 vertices): median 2.00 mm, 95th percentile 12.00 mm, 25.0 % beyond 10 mm");
+  EXPECT_EQ (lines[1], "detail region (2 vertices): median 2.00 mm, 95th percentile 2.00 mm, 0.0 % beyond 10 mm");
+  EXPECT_EQ (view::regionSummary (distances, all, {}, 1.5).size (), 1u);
+  EXPECT_EQ (view::regionSummary (distances, all, {}, 1.5)[0].substr (0, 16), "face (4 vertices");
+  // Five bins over [0, 5): 0.5, 1.0 and 2.0 in their bins, 12 in the last (beyond), NaN nowhere.
+  const std::vector<double> shares = view::distanceHistogram (distances, all, 0.0, 5.0, 5);
+  EXPECT_EQ (shares, (std::vector<double> {0.25, 0.25, 0.25, 0.0, 0.25}));
+  EXPECT_EQ (view::distanceHistogram (distances, {4}, 0.0, 5.0, 3), (std::vector<double> {0.0, 0.0, 0.0}));
+}
+
+TEST (ViewScene, FilledVerticesOfAMaskedFitAreLeftOutOfTheColoursAndTheCaption)
+{
+  test::ScratchDir dir;
+  saveMesh (dir.file ("scan.ply"), planeMesh (100.0, 0.0, 10));
+  Mesh fit = planeMesh (80.0, 0.5, 8);  // 81 vertices
+  fit.mask.assign (static_cast<std::size_t> (fit.numVertices ()), 0);
+  for (int v = 0; v < 9; ++v)
+    fit.mask[static_cast<std::size_t> (v)] = 1;  // the first row: filled
+  fit.vertices.row (2).head (9).setConstant (7.0);  // far from the scan: would be 7 mm
+  saveMesh (dir.file ("fit.ply"), fit);
+  view::SceneFiles files;
+  files.scan = dir.file ("scan.ply");
+  files.fit = dir.file ("fit.ply");
+  const view::Scene scene = view::loadScene (files);
+  ASSERT_EQ (scene.fit_scalars.size (), 81);
+  for (int v = 0; v < 81; ++v)
+    EXPECT_EQ (std::isnan (scene.fit_scalars[v]), v < 9) << v;
+  EXPECT_EQ (scene.histogram_vertices.size (), 72u);
+  std::string caption;
+  for (const std::string& line : scene.caption)
+    caption += line + "\n";
+  EXPECT_NE (caption.find ("face (72 vertices): median 0.50 mm, 95th percentile 0.50 mm, 0.0 % beyond 10 mm"),
+             std::string::npos) << caption;
+  EXPECT_NE (caption.find ("filled vertices grey"), std::string::npos) << caption;
 }
 
 TEST (ViewScene, LoadSceneNamesTheFileAndTheProblem)
