@@ -7,8 +7,10 @@
 #include "view/shape_explorer.h"
 
 #include <pcl/mlwave/io/file_bytes.h>
+#include <pcl/mlwave/io/fit_result_io.h>
 #include <pcl/mlwave/io/model_io.h>
 
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -26,6 +28,7 @@ struct Flags
   bool frame_given = false;
   std::string model;
   bool model_given = false;
+  std::vector<std::string> faces;
   std::pair<int, double> identity {1, 0.0};
   bool identity_given = false;
   std::pair<int, double> expression {1, 0.0};
@@ -102,6 +105,8 @@ makeSource (const Flags& flags, std::string& title)
                              "--scan or --sequence");
   if (flags.frame_given && flags.sequence.empty ())
     throw InvalidInputError ("--frame picks a frame of a --sequence");
+  if (!flags.faces.empty () && !explorer)
+    throw InvalidInputError ("--faces gives the explorer its directions: give --model without --fit, --scan or --sequence");
 
   std::shared_ptr<const MultilinearWaveletModel> model;
   if (flags.model_given)
@@ -125,6 +130,18 @@ makeSource (const Flags& flags, std::string& title)
                                "need a --fit");
     auto explorer_source =
         std::make_unique<view::ShapeExplorer> (model, std::filesystem::path (flags.model).filename ().string ());
+    if (!flags.faces.empty ()) {
+      std::vector<view::ExplorerFace> faces;
+      for (const std::string& path : flags.faces) {
+        const FitWeights weights = loadFitWeights (path);
+        std::string name = std::filesystem::path (path).filename ().string ();
+        for (const char* suffix : {".gz", ".txt", ".weights"})
+          if (name.size () > std::strlen (suffix) && name.compare (name.size () - std::strlen (suffix), std::string::npos, suffix) == 0)
+            name.resize (name.size () - std::strlen (suffix));
+        faces.push_back ({name, weights.identity, weights.expression});
+      }
+      explorer_source->setFaces (std::move (faces));
+    }
     if (flags.identity_given)
       explorer_source->setIdentity (flags.identity.first - 1, flags.identity.second);
     if (flags.expression_given)
@@ -170,8 +187,14 @@ main (int argc, char** argv)
                            "model file (default " + mlw_app::dataFile ("models/default.mlw.gz") +
                              "); without --fit: the shape-space explorer")
     ->expected (0, 1);
-  app.add_option ("--identity", flags.identity, "explorer: identity component J (1..rank) at T standard deviations");
-  app.add_option ("--expression", flags.expression, "explorer: expression component J at T standard deviations");
+  app.add_option ("--faces", flags.faces,
+                  "explorer: weights files of faces (mlw_fit's BASE.weights.txt) whose identities and expressions "
+                  "become the directions, so that every slider position is a face (key n: a random blend)");
+  app.add_option ("--identity", flags.identity,
+                  "explorer: identity component J (1..rank) at T standard deviations; with --faces towards face J, "
+                  "T = 1 its identity");
+  app.add_option ("--expression", flags.expression, "explorer: expression component J at T standard deviations "
+                                                    "(with --faces: towards face J's expression)");
   mlw_app::addThreadsOption (app, flags.files.threads, "threads of the fit's distances to a surface (0: all cores)");
   app.add_option ("--screenshot", flags.screenshot, "render offscreen into this .png or .jpg file and exit (no window)");
   app.add_option ("--camera", flags.camera, "view from front (+z), left (+x, the face's left) or right")
