@@ -535,8 +535,10 @@ public:
       vtkNew<vtkCoordinate> viewport;
       viewport->SetCoordinateSystemToNormalizedViewport ();
       vtkNew<vtkPolyDataMapper2D> mapper;
-      mapper->SetInputData (histogramBars (distanceHistogram (histogram_scalars_, histogram_vertices_, state.range_min,
-                                                              state.range_max, kHistogramBins)));
+      const std::vector<double> shares =
+        distanceHistogram (histogram_scalars_, histogram_vertices_, state.range_min, state.range_max, kHistogramBins);
+      histogram_empty_ = std::all_of (shares.begin (), shares.end (), [] (double share) { return share == 0.0; });
+      mapper->SetInputData (histogramBars (shares));
       mapper->SetTransformCoordinate (viewport);
       mapper->SetScalarModeToUseCellData ();
       mapper->SetColorModeToDirectScalars ();
@@ -548,9 +550,9 @@ public:
       histogram_range_[0] = state.range_min;
       histogram_range_[1] = state.range_max;
     }
-    histogram_->SetVisibility (histogram);
+    histogram_->SetVisibility (histogram && !histogram_empty_);  // nothing to count: the mean face in the explorer
     histogram_label_->GetTextProperty ()->SetFontSize (std::max (9, font - 2));
-    histogram_label_->SetVisibility (histogram);
+    histogram_label_->SetVisibility (histogram && !histogram_empty_);
     status_->SetInput (state.status.c_str ());
     status_->GetTextProperty ()->SetFontSize (font);
     status_->SetVisibility (!state.status.empty ());
@@ -624,6 +626,7 @@ private:
   Eigen::VectorXd histogram_scalars_;
   std::vector<int> histogram_vertices_;
   double histogram_range_[2] = {-1.0, -1.0};
+  bool histogram_empty_ = true;
   vtkSmartPointer<vtkActor> scan_, fit_;
   std::vector<vtkSmartPointer<vtkActor>> landmarks_[2];
   std::string caption_text_;

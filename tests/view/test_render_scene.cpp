@@ -355,6 +355,48 @@ TEST (RenderScene, ExplorerIdentityAndExpressionChangeTheImageDifferently)
   EXPECT_GT (differingPixels (mean, identity), face / 4);
   EXPECT_GT (differingPixels (mean, expression), face / 20);
   EXPECT_GT (differingPixels (identity, expression), face / 4);
-  // At the mean the face is at distance 0 from itself: all of the map's low end.
-  EXPECT_TRUE (near (view::colourMap (0.0), dominantColour (mean), 40));
+  // At the mean the face is at distance 0 from itself: nothing for the colour map to say, all neutral grey.
+  const std::size_t grey = countPixels (mean, [] (const Rgb& p) { return !isBackground (p) && p[0] == p[1] && p[1] == p[2]; });
+  EXPECT_GT (grey, 0.99 * face);
+  EXPECT_LT (countPixels (identity, [] (const Rgb& p) { return !isBackground (p) && p[0] == p[1] && p[1] == p[2]; }),
+             0.5 * face);
+}
+
+TEST (RenderScene, ExplorerFaceDirectionsDrawASymmetricMeanFaceAndColourWhatMoved)
+{
+  MLW_REQUIRE_DISPLAY ();
+  auto model = std::make_shared<const MultilinearWaveletModel> (loadModel (MLW_SOURCE_DIR "/models/default.mlw.gz"));
+  const auto& c = model->getCoefficients ();
+  view::ShapeExplorer explorer (model, "default");
+  explorer.setFaces ({{"a", c.identity_mean + c.identity_stddev, c.expression_mean},
+                      {"b", c.identity_mean, c.expression_mean + c.expression_stddev}});
+  view::ViewState state = bareState (240, 240);
+  state.show_landmarks = false;
+  state.range_max = view::ShapeExplorer::kSuggestedRangeMax;
+  const RgbImage mean = view::renderToImage (explorer.scene (), state);
+  // The mean face's silhouette (with its eye and mouth openings) is its own mirror image about its middle column.
+  int left = mean.width, right = -1;
+  for (int y = 0; y < mean.height; ++y)
+    for (int x = 0; x < mean.width; ++x)
+      if (!isBackground (mean.at (x, y)))
+        left = std::min (left, x), right = std::max (right, x);
+  ASSERT_LT (left, right);
+  std::size_t both = 0, either = 0;
+  for (int y = 0; y < mean.height; ++y)
+    for (int x = left; x <= right; ++x) {
+      const bool here = !isBackground (mean.at (x, y)), mirrored = !isBackground (mean.at (left + right - x, y));
+      both += here && mirrored;
+      either += here || mirrored;
+    }
+  EXPECT_GT (double (both) / either, 0.97) << "silhouette symmetry (intersection over union)";
+  const double covered = coverage (mean);
+  EXPECT_GT (covered, 0.2);  // the framing sphere around a face taller than wide: 0.27 here
+  EXPECT_LT (covered, 0.5);
+  // Towards face b's expression: the mouth region moves and is coloured, the rest stays grey.
+  explorer.setExpression (1, 1.0);
+  const RgbImage moved = view::renderToImage (explorer.scene (), state);
+  const std::size_t face = moved.width * moved.height - countPixels (moved, isBackground);
+  const std::size_t grey = countPixels (moved, [] (const Rgb& p) { return !isBackground (p) && p[0] == p[1] && p[1] == p[2]; });
+  EXPECT_LT (grey, face) << "something moved";
+  EXPECT_GT (differingPixels (mean, moved), face / 50);
 }
