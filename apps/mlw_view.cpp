@@ -34,6 +34,7 @@ struct Flags
   std::pair<int, double> expression {1, 0.0};
   bool expression_given = false;
   std::string screenshot;
+  int turntable = 0;
   std::string camera = "front";
   std::string shading = "smooth";
   bool side_by_side = false;
@@ -197,6 +198,10 @@ main (int argc, char** argv)
                                                     "(with --faces: towards face J's expression)");
   mlw_app::addThreadsOption (app, flags.files.threads, "threads of the fit's distances to a surface (0: all cores)");
   app.add_option ("--screenshot", flags.screenshot, "render offscreen into this .png or .jpg file and exit (no window)");
+  app.add_option ("--turntable", flags.turntable,
+                  "with --screenshot: N pictures side by side in one image, the camera turned from the face's right "
+                  "(-90 degrees) to its left (+90), evenly (the front among them for an odd N; 1 .. 36)")
+    ->check (CLI::Range (1, view::kMaxTurntableViews));
   app.add_option ("--camera", flags.camera, "view from front (+z), left (+x, the face's left) or right")
     ->check (CLI::IsMember ({"front", "left", "right"}));
   app.add_option ("--shading", flags.shading, "smooth, flat or wireframe")
@@ -226,6 +231,8 @@ main (int argc, char** argv)
       flags.range.second = view::ShapeExplorer::kSuggestedRangeMax;
     if (!flags.screenshot.empty ())
       view::checkImagePath (flags.screenshot);  // before anything is loaded or drawn
+    if (flags.turntable > 0 && flags.screenshot.empty ())
+      throw InvalidInputError ("--turntable makes one picture strip: give --screenshot FILE.png");
     view::ViewState state = viewState (flags);
     std::string title;
     std::unique_ptr<view::SceneSource> source = makeSource (flags, title);
@@ -233,7 +240,8 @@ main (int argc, char** argv)
     if (!flags.screenshot.empty ()) {
       view::applyKeys (keys, state, *source);
       state.status.clear ();
-      const view::RgbImage image = view::renderToImage (source->scene (), state);
+      const view::RgbImage image = flags.turntable > 0 ? view::renderTurntable (source->scene (), state, flags.turntable)
+                                                       : view::renderToImage (source->scene (), state);
       view::saveImage (flags.screenshot, image);
       std::cout << "mlw_view: wrote " << flags.screenshot << " (" << image.width << " x " << image.height << ")\n";
       return 0;

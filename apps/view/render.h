@@ -44,6 +44,11 @@ displayAvailable (std::string& reason);
 RgbImage
 renderToImage (const Scene& scene, const ViewState& state);
 
+/** \brief turntableAzimuths (\a views) rendered side by side, left to right, into one image \a views times
+  * \a state's width wide (each picture framed as renderToImage frames it; \a state.azimuth_deg is replaced). */
+RgbImage
+renderTurntable (const Scene& scene, const ViewState& state, int views);
+
 /** \brief \a image as PNG file bytes. */
 std::string
 encodePng (const RgbImage& image);

@@ -569,7 +569,7 @@ public:
   resetCamera (const ViewState& state)
   {
     const double aspect = (split_ ? 0.5 : 1.0) * state.width / static_cast<double> (state.height);
-    const CameraPose pose = cameraPose (bounds_, state.camera, aspect);
+    const CameraPose pose = cameraPose (bounds_, state.camera, aspect, 30.0, state.azimuth_deg);
     camera_->SetPosition (pose.position.data ());
     camera_->SetFocalPoint (pose.focal_point.data ());
     camera_->SetViewUp (pose.view_up.data ());
@@ -1152,6 +1152,28 @@ runInteractive (SceneSource&, ViewState, const std::string&, const std::vector<s
 }
 
 #endif
+
+RgbImage
+renderTurntable (const Scene& scene, const ViewState& state, int views)
+{
+  const std::vector<double> azimuths = turntableAzimuths (views);
+  if (static_cast<long> (state.width) * views > 16384)
+    throw InvalidInputError ("--turntable " + std::to_string (views) + " pictures of " + std::to_string (state.width) +
+                             " pixels: wider than 16384 in all (use a smaller --size)");
+  RgbImage strip;
+  strip.width = state.width * views;
+  strip.height = state.height;
+  strip.rgb.assign (static_cast<std::size_t> (strip.width) * strip.height * 3, 0);
+  ViewState turned = state;
+  for (int k = 0; k < views; ++k) {
+    turned.azimuth_deg = azimuths[static_cast<std::size_t> (k)];
+    const RgbImage picture = renderToImage (scene, turned);
+    for (int y = 0; y < picture.height; ++y)
+      std::copy_n (picture.rgb.begin () + 3 * static_cast<std::ptrdiff_t> (y) * picture.width, 3 * picture.width,
+                   strip.rgb.begin () + 3 * (static_cast<std::ptrdiff_t> (y) * strip.width + k * picture.width));
+  }
+  return strip;
+}
 
 void
 savePng (const std::string& path, const RgbImage& image)

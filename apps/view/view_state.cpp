@@ -63,7 +63,7 @@ toString (Shading shading)
 }
 
 CameraPose
-cameraPose (const Bounds& bounds, CameraView view, double aspect, double view_angle_deg)
+cameraPose (const Bounds& bounds, CameraView view, double aspect, double view_angle_deg, double azimuth_deg)
 {
   CameraPose pose;
   pose.view_angle_deg = view_angle_deg;
@@ -77,6 +77,9 @@ cameraPose (const Bounds& bounds, CameraView view, double aspect, double view_an
     direction = Eigen::Vector3d::UnitX ();
   else if (view == CameraView::Right)
     direction = -Eigen::Vector3d::UnitX ();
+  const double azimuth = azimuth_deg * M_PI / 180.0;
+  direction = Eigen::Vector3d (std::cos (azimuth) * direction.x () + std::sin (azimuth) * direction.z (), direction.y (),
+                               -std::sin (azimuth) * direction.x () + std::cos (azimuth) * direction.z ());
   // The horizontal half angle of a perspective camera is atan (aspect * tan (vertical half angle)).
   const double half_vertical = 0.5 * view_angle_deg * M_PI / 180.0;
   const double half_horizontal = std::atan (std::max (aspect, 1e-3) * std::tan (half_vertical));
@@ -85,6 +88,20 @@ cameraPose (const Bounds& bounds, CameraView view, double aspect, double view_an
   pose.focal_point = bounds.centre ();
   pose.position = pose.focal_point + direction * (radius / std::sin (half_angle));
   return pose;
+}
+
+std::vector<double>
+turntableAzimuths (int views)
+{
+  if (views < 1 || views > kMaxTurntableViews)
+    throw InvalidInputError ("--turntable " + std::to_string (views) + ": between 1 and " +
+                             std::to_string (kMaxTurntableViews) + " views");
+  if (views == 1)
+    return {0.0};
+  std::vector<double> azimuths;
+  for (int k = 0; k < views; ++k)
+    azimuths.push_back (-90.0 + 180.0 * k / (views - 1));
+  return azimuths;
 }
 
 void

@@ -41,9 +41,17 @@ struct CameraPose
 };
 
 /** \brief The camera looking at the centre of \a bounds from \a view, far enough that the sphere around the box
-  * fills the narrower of the vertical and horizontal view angles of an image \a aspect (width / height) wide. */
+  * fills the narrower of the vertical and horizontal view angles of an image \a aspect (width / height) wide;
+  * \a azimuth_deg turns it about the vertical (y) axis through the centre, positive towards the face's left (+x). */
 CameraPose
-cameraPose (const Bounds& bounds, CameraView view, double aspect, double view_angle_deg = 30.0);
+cameraPose (const Bounds& bounds, CameraView view, double aspect, double view_angle_deg = 30.0, double azimuth_deg = 0.0);
+
+/** \brief The azimuths (degrees) of a turntable strip of \a views pictures: evenly from the face's right (-90) to its
+  * left (+90), the front (0) among them for an odd count; one view is the front. Throws InvalidInputError outside
+  * 1 .. kMaxTurntableViews. */
+constexpr int kMaxTurntableViews = 36;
+std::vector<double>
+turntableAzimuths (int views);
 
 /** \brief The viewer's settings: everything that changes how a scene looks but not what it holds. */
 struct ViewState
@@ -65,6 +73,7 @@ struct ViewState
   bool translucent_scan = false;
   double range_min = 0.0;  ///< mm at the blue end of the colour map
   double range_max = 5.0;  ///< mm at the red end
+  double azimuth_deg = 0.0;  ///< the camera turned about the vertical axis from \a camera (turntable pictures)
   std::string status;      ///< a transient line at the bottom left ("saved mlw_view_001.png")
 
   /** \brief Throws InvalidInputError for a size outside [16, 8192] or a range that is not 0 <= min < max. */

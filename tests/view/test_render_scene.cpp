@@ -304,6 +304,33 @@ TEST (RenderScene, TheHistogramShowsTheSharesOfTheDistancesInTheirColours)
   EXPECT_EQ (countColour (hidden, low) + countColour (hidden, high), 0u);
 }
 
+TEST (RenderScene, ATurntableStripHoldsTheViewsFromRightToLeftSideBySide)
+{
+  MLW_REQUIRE_DISPLAY ();
+  view::Scene scene = displacedPlanes (5.0);
+  scene.scan = Mesh ();
+  const view::ViewState state = bareState (120, 120);
+  const RgbImage strip = view::renderTurntable (scene, state, 3);
+  ASSERT_EQ (strip.width, 360);
+  ASSERT_EQ (strip.height, 120);
+  const RgbImage front = view::renderToImage (scene, state);
+  // The middle picture is the front view; at +-90 degrees the plane is seen edge-on.
+  RgbImage tiles[3];
+  for (int k = 0; k < 3; ++k) {
+    tiles[k].width = tiles[k].height = 120;
+    for (int y = 0; y < 120; ++y)
+      for (int x = 0; x < 120; ++x) {
+        const Rgb p = strip.at (k * 120 + x, y);
+        tiles[k].rgb.insert (tiles[k].rgb.end (), p.begin (), p.end ());
+      }
+  }
+  EXPECT_EQ (differingPixels (tiles[1], front), 0u);
+  EXPECT_NEAR (coverage (tiles[1]), kPlaneFraction, 0.02);
+  EXPECT_LT (coverage (tiles[0]), 0.03);
+  EXPECT_LT (coverage (tiles[2]), 0.03);
+  EXPECT_THROW (view::renderTurntable (scene, state, 0), InvalidInputError);
+}
+
 TEST (RenderScene, AScanWithoutFacesIsDrawnAsPoints)
 {
   MLW_REQUIRE_DISPLAY ();

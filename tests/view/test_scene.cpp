@@ -301,3 +301,23 @@ TEST (ViewPng, EncodedImagesDecodeToTheSamePixelsAndBadFilesAreFileErrors)
   image.rgb.pop_back ();
   EXPECT_THROW (view::encodePng (image), InvalidInputError);
 }
+
+TEST (ViewCamera, TurntableAzimuthsGoFromTheRightToTheLeftAndTurnTheCameraAboutTheVertical)
+{
+  EXPECT_EQ (view::turntableAzimuths (1), (std::vector<double> {0.0}));
+  EXPECT_EQ (view::turntableAzimuths (3), (std::vector<double> {-90.0, 0.0, 90.0}));
+  EXPECT_EQ (view::turntableAzimuths (5).size (), 5u);
+  EXPECT_DOUBLE_EQ (view::turntableAzimuths (5)[1], -45.0);
+  EXPECT_THROW (view::turntableAzimuths (0), InvalidInputError);
+  EXPECT_THROW (view::turntableAzimuths (view::kMaxTurntableViews + 1), InvalidInputError);
+  view::Bounds bounds;
+  bounds.add (Eigen::Vector3d (-10, -20, -5));
+  bounds.add (Eigen::Vector3d (10, 20, 5));
+  // +90 degrees from the front is the view from the face's left, -90 from its right; the distance stays.
+  const view::CameraPose left = view::cameraPose (bounds, view::CameraView::Left, 1.0);
+  const view::CameraPose turned = view::cameraPose (bounds, view::CameraView::Front, 1.0, 30.0, 90.0);
+  EXPECT_TRUE (turned.position.isApprox (left.position, 1e-12));
+  EXPECT_TRUE (view::cameraPose (bounds, view::CameraView::Front, 1.0, 30.0, -90.0)
+                 .position.isApprox (view::cameraPose (bounds, view::CameraView::Right, 1.0).position, 1e-12));
+  EXPECT_TRUE (turned.focal_point.isApprox (bounds.centre ()));
+}
