@@ -343,6 +343,71 @@ histogramBars (const std::vector<double>& shares)
   return poly;
 }
 
+/** Where a sequence's plot sits in the overlay (normalised viewport). */
+constexpr double kPlotLeft = 0.05, kPlotRight = 0.80, kPlotBottom = 0.05, kPlotTop = 0.18;
+
+/** The plot's lines: each series over the frames scaled to its own largest value (segments between neighbouring
+  * finite values, in the series' colour), a base line and the current frame's vertical line (text colour). */
+vtkSmartPointer<vtkPolyData>
+plotLines (const ScenePlot& plot)
+{
+  auto poly = vtkSmartPointer<vtkPolyData>::New ();
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> lines;
+  vtkNew<vtkUnsignedCharArray> colours;
+  colours->SetNumberOfComponents (3);
+  std::size_t frames = 0;
+  for (const ScenePlot::Series& series : plot.series)
+    frames = std::max (frames, series.values.size ());
+  const auto x = [frames] (std::size_t k) {
+    return frames < 2 ? 0.5 * (kPlotLeft + kPlotRight) : kPlotLeft + (kPlotRight - kPlotLeft) * k / double (frames - 1);
+  };
+  const auto segment = [&] (double x0, double y0, double x1, double y1, const Rgb& colour) {
+    const vtkIdType ids[2] = {points->InsertNextPoint (x0, y0, 0.0), points->InsertNextPoint (x1, y1, 0.0)};
+    lines->InsertNextCell (2, ids);
+    colours->InsertNextTypedTuple (colour.data ());
+  };
+  segment (kPlotLeft, kPlotBottom, kPlotRight, kPlotBottom, palette::kText);
+  for (const ScenePlot::Series& series : plot.series) {
+    double largest = 0.0;
+    for (double v : series.values)
+      if (std::isfinite (v))
+        largest = std::max (largest, v);
+    const auto y = [largest] (double v) {
+      return kPlotBottom + (kPlotTop - kPlotBottom) * (largest > 0.0 ? v / largest : 0.0);
+    };
+    for (std::size_t k = 0; k + 1 < series.values.size (); ++k)
+      if (std::isfinite (series.values[k]) && std::isfinite (series.values[k + 1]))
+        segment (x (k), y (series.values[k]), x (k + 1), y (series.values[k + 1]), series.colour);
+    if (series.values.size () == 1 && std::isfinite (series.values[0]))
+      segment (x (0) - 0.005, y (series.values[0]), x (0) + 0.005, y (series.values[0]), series.colour);
+  }
+  if (plot.marker >= 0 && static_cast<std::size_t> (plot.marker) < std::max<std::size_t> (frames, 1))
+    segment (x (static_cast<std::size_t> (plot.marker)), kPlotBottom, x (static_cast<std::size_t> (plot.marker)),
+             kPlotTop + 0.01, palette::kText);
+  poly->SetPoints (points);
+  poly->SetLines (lines);
+  poly->GetCellData ()->SetScalars (colours);
+  return poly;
+}
+
+/** "residual rms (max 0.52 mm), jitter (max 0.10 mm)": the series' names and scales, left to right as drawn. */
+std::string
+plotLabel (const ScenePlot& plot)
+{
+  std::string label;
+  for (const ScenePlot::Series& series : plot.series) {
+    double largest = 0.0;
+    for (double v : series.values)
+      if (std::isfinite (v))
+        largest = std::max (largest, v);
+    char text[96];
+    std::snprintf (text, sizeof (text), "%s%s (top %.3f mm)", label.empty () ? "" : ", ", series.name.c_str (), largest);
+    label += text;
+  }
+  return label + " per frame";
+}
+
 std::string
 joinLines (const std::vector<std::string>& lines)
 {
@@ -405,6 +470,11 @@ public:
     help_->GetTextProperty ()->SetVerticalJustificationToCentered ();
     help_->GetTextProperty ()->SetBackgroundColor (0.0, 0.0, 0.0);
     help_->GetTextProperty ()->SetBackgroundOpacity (0.85);
+    plot_ = vtkSmartPointer<vtkActor2D>::New ();
+    plot_->GetProperty ()->SetLineWidth (2.0f);
+    plot_label_ = textActor (kPlotLeft, kPlotTop + 0.02);
+    overlay_->AddViewProp (plot_);
+    overlay_->AddViewProp (plot_label_);
     histogram_ = vtkSmartPointer<vtkActor2D>::New ();
     histogram_label_ = textActor (kHistogramLeft, kHistogramTop + 0.01);
     for (vtkProp* prop : {static_cast<vtkProp*> (bar_), static_cast<vtkProp*> (caption_),
@@ -470,6 +540,18 @@ public:
     histogram_vertices_ = scene.histogram_vertices.empty () && scene.hasFit () ? drawnVertices (scene.fit)
                                                                                : scene.histogram_vertices;
     histogram_range_[0] = histogram_range_[1] = -1.0;
+    has_plot_ = !scene.plot.empty ();
+    if (has_plot_) {
+      vtkNew<vtkCoordinate> viewport;
+      viewport->SetCoordinateSystemToNormalizedViewport ();
+      vtkNew<vtkPolyDataMapper2D> mapper;
+      mapper->SetInputData (plotLines (scene.plot));
+      mapper->SetTransformCoordinate (viewport);
+      mapper->SetScalarModeToUseCellData ();
+      mapper->SetColorModeToDirectScalars ();
+      plot_->SetMapper (mapper);
+      plot_label_->SetInput (plotLabel (scene.plot).c_str ());
+    }
     layout_valid_ = false;
   }
 
@@ -550,6 +632,9 @@ public:
       histogram_range_[0] = state.range_min;
       histogram_range_[1] = state.range_max;
     }
+    plot_->SetVisibility (has_plot_ && state.show_caption);
+    plot_label_->GetTextProperty ()->SetFontSize (std::max (9, font - 2));
+    plot_label_->SetVisibility (has_plot_ && state.show_caption);
     histogram_->SetVisibility (histogram && !histogram_empty_);  // nothing to count: the mean face in the explorer
     histogram_label_->GetTextProperty ()->SetFontSize (std::max (9, font - 2));
     histogram_label_->SetVisibility (histogram && !histogram_empty_);
@@ -621,8 +706,9 @@ private:
   vtkSmartPointer<vtkRenderer> main_, second_, top_, overlay_;
   vtkSmartPointer<vtkLookupTable> table_;
   vtkSmartPointer<vtkScalarBarActor> bar_;
-  vtkSmartPointer<vtkTextActor> caption_, status_, help_, histogram_label_;
-  vtkSmartPointer<vtkActor2D> histogram_;
+  vtkSmartPointer<vtkTextActor> caption_, status_, help_, histogram_label_, plot_label_;
+  vtkSmartPointer<vtkActor2D> histogram_, plot_;
+  bool has_plot_ = false;
   Eigen::VectorXd histogram_scalars_;
   std::vector<int> histogram_vertices_;
   double histogram_range_[2] = {-1.0, -1.0};

@@ -2,6 +2,8 @@
 // What the viewer shows, in plain types (no VTK): meshes, per-vertex distances, landmarks and captions, and
 // how the pieces are put together from files. render.h turns a Scene into pixels.
 
+#include "palette.h"
+
 #include <pcl/mlwave/landmark_set.h>
 #include <pcl/mlwave/mesh.h>
 
@@ -32,6 +34,22 @@ struct Bounds
   void add (const Eigen::Vector3d& point);
 };
 
+/** \brief A plot under the view (sequences): values per frame, each series scaled to its own largest value, the
+  * current frame marked. */
+struct ScenePlot
+{
+  struct Series
+  {
+    std::string name;            ///< "residual rms (mm)"
+    std::vector<double> values;  ///< one per frame; NaN: none (a gap)
+    Rgb colour {255, 255, 255};
+  };
+  std::vector<Series> series;
+  int marker = -1;  ///< the current frame's index, or -1
+
+  bool empty () const { return series.empty (); }
+};
+
 /** \brief Everything one frame of the viewer shows. */
 struct Scene
 {
@@ -51,6 +69,8 @@ struct Scene
   std::vector<std::string> caption;
   /** \brief The fit vertices the histogram under the view counts (measuredVertices); empty: every drawn one. */
   std::vector<int> histogram_vertices;
+  /** \brief Drawn under the view when not empty (shown with the caption). */
+  ScenePlot plot;
 
   bool hasScan () const { return scan.numVertices () > 0; }
   bool hasFit () const { return fit.numVertices () > 0; }

@@ -86,7 +86,36 @@ SequenceSource::SequenceSource (const std::string& directory) : directory_ (dire
   }
   if (frames_.empty ())
     throw FileError (csv.string (), "every frame of the sequence was skipped by the tracker");
+  // The plot: the tracker's residual per played frame, and the jitter of the meshes themselves.
+  ScenePlot::Series residual {"residual rms", {}, {0, 190, 255}};
+  for (const FrameFiles& files : frames_) {
+    const FrameRecord* found = record (files.frame);
+    residual.values.push_back (found ? found->rms_mm : std::numeric_limits<double>::quiet_NaN ());
+  }
+  if (std::any_of (residual.values.begin (), residual.values.end (), [] (double v) { return std::isfinite (v); }))
+    plot_.series.push_back (std::move (residual));
+  if (frames_.size () >= 3) {
+    std::vector<Eigen::Matrix3Xd> vertices;
+    for (const FrameFiles& files : frames_)
+      vertices.push_back (loadMesh (files.mesh).vertices);
+    ScenePlot::Series jitter {"jitter", frameJitter (vertices), palette::kDataLandmark};
+    if (std::any_of (jitter.values.begin (), jitter.values.end (), [] (double v) { return std::isfinite (v); }))
+      plot_.series.push_back (std::move (jitter));
+  }
   load (0);
+}
+
+std::vector<double>
+frameJitter (const std::vector<Eigen::Matrix3Xd>& frames)
+{
+  std::vector<double> jitter (frames.size (), std::numeric_limits<double>::quiet_NaN ());
+  for (std::size_t t = 1; t + 1 < frames.size (); ++t) {
+    const Eigen::Index n = frames[t].cols ();
+    if (n == 0 || frames[t - 1].cols () != n || frames[t + 1].cols () != n)
+      continue;
+    jitter[t] = (frames[t + 1] - 2.0 * frames[t] + frames[t - 1]).colwise ().norm ().mean ();
+  }
+  return jitter;
 }
 
 std::vector<int>
@@ -144,6 +173,8 @@ SequenceSource::load (std::size_t index)
   scene.caption.push_back (line);
   scene.caption.push_back (std::filesystem::path (files.mesh).filename ().string () +
                            (playing_ ? "   playing" : "   paused"));
+  scene.plot = plot_;
+  scene.plot.marker = static_cast<int> (index);
   scene_ = std::move (scene);
   current_ = index;
 }

@@ -41,8 +41,16 @@ struct FrameFiles
 std::vector<FrameFiles>
 listFrameFiles (const std::string& directory);
 
+/** \brief Mean over vertices of |x_{t+1} - 2 x_t + x_{t-1}| (mm) for every frame of \a frames (3 x vertices each)
+  * but the first and last, NaN there and wherever the three frames' vertex counts differ: the jitter mlw_track's
+  * summary reports per sequence, per frame. */
+std::vector<double>
+frameJitter (const std::vector<Eigen::Matrix3Xd>& frames);
+
 /** \brief Plays a sequence folder: space plays and pauses, the arrows step, frames the tracker skipped (status
-  * other than ok in frames.csv) are left out. The caption shows the frame number and its residual. */
+  * other than ok in frames.csv) are left out. The caption shows the frame number and its residual; a plot under the
+  * view the residual (frames.csv rms_mm) and the jitter (frameJitter of the frame meshes, every frame read once at
+  * the start) of every played frame, the current one marked. */
 class SequenceSource : public SceneSource
 {
 public:
@@ -72,6 +80,7 @@ private:
   std::string directory_;
   std::vector<FrameFiles> frames_;  ///< the played ones
   std::map<int, FrameRecord> records_;
+  ScenePlot plot_;
   std::size_t skipped_ = 0;
   std::size_t current_ = 0;
   bool playing_ = false;

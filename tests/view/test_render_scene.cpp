@@ -363,6 +363,39 @@ TEST (RenderScene, SequenceRendersTheRequestedFrame)
   EXPECT_EQ (differingPixels (plane, view::renderToImage (sequence.scene (), state)), 0u);
 }
 
+TEST (RenderScene, TheSequencePlotShowsBothSeriesAndMarksTheCurrentFrame)
+{
+  MLW_REQUIRE_DISPLAY ();
+  test::ScratchDir dir;
+  for (int k = 0; k < 5; ++k)
+    saveMesh (dir.file (std::to_string (k) + ".obj"), planeMesh (80.0, k % 2 ? 1.0 : 0.0, 4));
+  dir.write ("frames.csv", "frame,rms_mm\n0,0.1\n1,0.2\n2,0.3\n3,0.4\n4,0.5\n");
+  view::SequenceSource sequence (dir.path ().string ());
+  view::ViewState state = bareState (400, 300);
+  state.show_caption = true;
+  state.camera = view::CameraView::Left;  // the planes edge-on: the plot alone at the bottom
+  const RgbImage first = view::renderToImage (sequence.scene (), state);
+  sequence.handleKey ("End");
+  const RgbImage last = view::renderToImage (sequence.scene (), state);
+  const Rgb residual = sequence.scene ().plot.series.at (0).colour, jitter = sequence.scene ().plot.series.at (1).colour;
+  EXPECT_GT (countColour (first, residual), 50u);
+  EXPECT_GT (countColour (first, jitter), 50u);
+  // The marker: a vertical line in the text colour at the left end of the plot for the first frame, the right
+  // end for the last.
+  const auto markerPixels = [] (const RgbImage& image, double at) {
+    std::size_t count = 0;
+    const int x0 = static_cast<int> (at * image.width);
+    for (int y = static_cast<int> (0.84 * image.height); y < static_cast<int> (0.94 * image.height); ++y)
+      for (int x = x0 - 3; x <= x0 + 3; ++x)
+        count += image.at (x, y) == view::palette::kText ? 1 : 0;
+    return count;
+  };
+  EXPECT_GT (markerPixels (first, 0.05), 20u);
+  EXPECT_EQ (markerPixels (first, 0.80), 0u);
+  EXPECT_GT (markerPixels (last, 0.80), 20u);
+  EXPECT_EQ (markerPixels (last, 0.05), 0u);
+}
+
 TEST (RenderScene, ExplorerIdentityAndExpressionChangeTheImageDifferently)
 {
   MLW_REQUIRE_DISPLAY ();

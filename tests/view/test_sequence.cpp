@@ -157,3 +157,38 @@ TEST (SequenceSource, ASequenceWithEveryFrameSkippedIsAFileError)
   dir.write ("frames.csv", "frame,status\n0,ok\n0,ok\n");
   MLW_EXPECT_FILE_ERROR (view::SequenceSource (dir.path ().string ()), "frames.csv:3", FileError::Location::Line);
 }
+
+TEST (SequenceSource, JitterIsTheMeanSecondDifferenceOfTheFrames)
+{
+  const Eigen::Matrix3Xd still = planeMesh (10.0, 0.0, 2).vertices;
+  Eigen::Matrix3Xd up = still;
+  up.row (2).array () += 1.0;
+  // 0, 1, 0, 0: the second differences of the middle frames are -2 and 1 (mm, every vertex alike).
+  const std::vector<double> jitter = view::frameJitter ({still, up, still, still});
+  ASSERT_EQ (jitter.size (), 4u);
+  EXPECT_TRUE (std::isnan (jitter[0]));
+  EXPECT_NEAR (jitter[1], 2.0, 1e-12);
+  EXPECT_NEAR (jitter[2], 1.0, 1e-12);
+  EXPECT_TRUE (std::isnan (jitter[3]));
+  // A frame of another vertex count has no jitter, nor do its neighbours' that need it.
+  const std::vector<double> mixed = view::frameJitter ({still, up, planeMesh (10.0, 0.0, 3).vertices, still});
+  EXPECT_TRUE (std::isnan (mixed[1]));
+  EXPECT_TRUE (std::isnan (mixed[2]));
+}
+
+TEST (SequenceSource, ThePlotHoldsTheResidualAndTheJitterOfEveryPlayedFrame)
+{
+  test::ScratchDir dir;
+  for (int k = 0; k < 4; ++k)
+    saveMesh (dir.file (std::to_string (k) + ".obj"), planeMesh (80.0, k == 1 ? 1.0 : 0.0, 4));
+  dir.write ("frames.csv", "frame,status,rms_mm\n0,ok,0.5\n1,ok,0.25\n2,lost,\n3,ok,0.125\n");
+  view::SequenceSource sequence (dir.path ().string ());
+  const view::ScenePlot& plot = sequence.scene ().plot;
+  ASSERT_EQ (plot.series.size (), 2u);
+  EXPECT_EQ (plot.series[0].values, (std::vector<double> {0.5, 0.25, 0.125})) << "frame 2 was skipped";
+  ASSERT_EQ (plot.series[1].values.size (), 3u);
+  EXPECT_NEAR (plot.series[1].values[1], 2.0, 1e-12) << "frames 0, 1, 3 at z = 0, 1, 0";
+  EXPECT_EQ (plot.marker, 0);
+  sequence.handleKey ("End");
+  EXPECT_EQ (sequence.scene ().plot.marker, 2);
+}
