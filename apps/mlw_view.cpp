@@ -115,11 +115,12 @@ makeSource (const Flags& flags, std::string& title)
 
   if (!flags.sequence.empty ()) {
     const view::SceneFiles& f = flags.files;
-    if (!f.fit.empty () || !f.scan.empty () || !f.ground_truth.empty () || !f.landmarks.empty () ||
-        !f.fit_landmarks.empty ())
+    if (!f.fit.empty () || !f.scan.empty () || !f.landmarks.empty () || !f.fit_landmarks.empty ())
       throw InvalidInputError ("--sequence shows a folder of frames on its own (with NNN.landmarks.txt beside them): "
-                               "leave out --scan, --fit, --ground-truth and the landmark files");
+                               "leave out --scan, --fit and the landmark files (--ground-truth takes a folder)");
     auto sequence = std::make_unique<view::SequenceSource> (flags.sequence);
+    if (!f.ground_truth.empty ())
+      sequence->setGroundTruth (f.ground_truth);
     if (flags.frame_given)
       sequence->selectFrame (flags.frame);
     title = "mlw_view: " + flags.sequence;
@@ -174,7 +175,9 @@ main (int argc, char** argv)
   Flags flags;
   app.add_option ("--scan", flags.files.scan, "scan or point cloud (.bnt .wrl .obj .ply .off .pcd .stl, .gz too)");
   app.add_option ("--fit", flags.files.fit, "fitted mesh, coloured by its distance to the ground truth or the scan");
-  app.add_option ("--ground-truth", flags.files.ground_truth, "reference surface the fit's colours measure to");
+  app.add_option ("--ground-truth", flags.files.ground_truth,
+                  "reference surface the fit's colours measure to; with --sequence a folder of per-frame ones "
+                  "(NNN.obj, as mlw_synth's ground_truth/F001/Happy)");
   app.add_option ("--landmarks", flags.files.landmarks, "data landmarks (.lm3 .bnd .txt), drawn magenta");
   app.add_option ("--fit-landmarks", flags.files.fit_landmarks, "model landmarks of the fit (.txt), drawn white");
   mlw_app::addLandmarkMappingOption (app, flags.files.landmark_map,

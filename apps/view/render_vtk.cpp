@@ -344,7 +344,7 @@ histogramBars (const std::vector<double>& shares)
 }
 
 /** Where a sequence's plot sits in the overlay (normalised viewport). */
-constexpr double kPlotLeft = 0.05, kPlotRight = 0.80, kPlotBottom = 0.05, kPlotTop = 0.18;
+constexpr double kPlotLeft = 0.36, kPlotRight = 0.86, kPlotBottom = 0.05, kPlotTop = 0.18;  // right of the histogram
 
 /** The plot's lines: each series over the frames scaled to its own largest value (segments between neighbouring
   * finite values, in the series' colour), a base line and the current frame's vertical line (text colour). */

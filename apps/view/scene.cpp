@@ -253,6 +253,9 @@ loadScene (const SceneFiles& files, const MultilinearWaveletModel* model)
     if (scene.fit.numVertices () == 0)
       throw FileError (files.fit, "the fit has no vertices");
     scene.caption.push_back ("fit: " + fileName (files.fit));
+    // A fit on the model's grid in a format without a mask (OBJ) has the template's: its filled vertices known.
+    if (!scene.fit.hasMask () && model && scene.fit.numVertices () == model->getFaceTemplate ().numVertices ())
+      scene.fit.mask = model->getFaceTemplate ().mask ();
     const Mesh* reference = !files.ground_truth.empty () ? &ground_truth : (scene.hasScan () ? &scene.scan : nullptr);
     if (reference) {
       scene.fit_scalars = distancesToData (scene.fit.vertices, *reference, files.threads);

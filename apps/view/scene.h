@@ -134,7 +134,8 @@ struct SceneFiles
 
 /** \brief Loads a static scene: the fit coloured by its distance to the ground truth when there is one, else to
   * the scan; vertices its mask flags (filled, no data) get NaN and are drawn grey and left out of the caption, which
-  * summarises the face and, for a fit on \a model's grid, its characteristic detail region (regionSummary). Without fit landmarks, a fit on \a model's grid (same vertex count) gets the template's landmarks.
+  * summarises the face and, for a fit on \a model's grid, its characteristic detail region (regionSummary). A fit on
+  * \a model's grid without a mask of its own (OBJ) gets the template's. Without fit landmarks, a fit on \a model's grid (same vertex count) gets the template's landmarks.
   * Throws FileError for an unreadable file and InvalidInputError for files that do not go together (a ground
   * truth without a fit, nothing to show). */
 Scene

@@ -105,6 +105,15 @@ SequenceSource::SequenceSource (const std::string& directory) : directory_ (dire
   load (0);
 }
 
+void
+SequenceSource::setGroundTruth (const std::string& directory)
+{
+  ground_truth_.clear ();
+  for (const FrameFiles& files : listFrameFiles (directory))
+    ground_truth_[files.frame] = files.mesh;
+  load (current_);
+}
+
 std::vector<double>
 frameJitter (const std::vector<Eigen::Matrix3Xd>& frames)
 {
@@ -173,6 +182,22 @@ SequenceSource::load (std::size_t index)
   scene.caption.push_back (line);
   scene.caption.push_back (std::filesystem::path (files.mesh).filename ().string () +
                            (playing_ ? "   playing" : "   paused"));
+  if (const auto truth = ground_truth_.find (files.frame); truth != ground_truth_.end ()) {
+    const Mesh reference = loadMesh (truth->second);
+    if (reference.numVertices () == 0)
+      throw FileError (truth->second, "the ground truth has no vertices");
+    scene.fit_scalars = distancesToData (scene.fit.vertices, reference);
+    if (scene.fit.hasMask ())
+      for (Eigen::Index v = 0; v < scene.fit_scalars.size (); ++v)
+        if (scene.fit.mask[static_cast<std::size_t> (v)])
+          scene.fit_scalars[v] = std::numeric_limits<double>::quiet_NaN ();
+    scene.scalar_name = "distance to the ground truth";
+    scene.histogram_vertices = measuredVertices (scene.fit);
+    scene.caption.push_back ("colour: distance to the ground truth " +
+                             std::filesystem::path (truth->second).filename ().string () + " (exact, to the surface)");
+    for (const std::string& line : regionSummary (scene.fit_scalars, scene.histogram_vertices, {}, 10.0))
+      scene.caption.push_back (line);
+  }
   scene.plot = plot_;
   scene.plot.marker = static_cast<int> (index);
   scene_ = std::move (scene);

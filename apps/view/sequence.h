@@ -58,6 +58,12 @@ public:
     * loadFramesCsv do, and when every frame was skipped. */
   explicit SequenceSource (const std::string& directory);
 
+  /** \brief Colours every frame by its distance to the ground truth of the same frame number in \a directory
+    * (NNN.obj or any mesh listFrameFiles finds there, in the frames' coordinates, as mlw_synth writes
+    * ground_truth/F001/Happy), with the caption's face line (regionSummary); a frame without one stays plain.
+    * Throws FileError as listFrameFiles does. */
+  void setGroundTruth (const std::string& directory);
+
   const Scene& scene () const override { return scene_; }
   std::vector<KeyBinding> keyBindings () const override;
   bool handleKey (const std::string& keysym) override;
@@ -80,6 +86,7 @@ private:
   std::string directory_;
   std::vector<FrameFiles> frames_;  ///< the played ones
   std::map<int, FrameRecord> records_;
+  std::map<int, std::string> ground_truth_;  ///< frame number -> mesh
   ScenePlot plot_;
   std::size_t skipped_ = 0;
   std::size_t current_ = 0;

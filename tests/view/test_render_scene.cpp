@@ -390,10 +390,10 @@ TEST (RenderScene, TheSequencePlotShowsBothSeriesAndMarksTheCurrentFrame)
         count += image.at (x, y) == view::palette::kText ? 1 : 0;
     return count;
   };
-  EXPECT_GT (markerPixels (first, 0.05), 20u);
-  EXPECT_EQ (markerPixels (first, 0.80), 0u);
-  EXPECT_GT (markerPixels (last, 0.80), 20u);
-  EXPECT_EQ (markerPixels (last, 0.05), 0u);
+  EXPECT_GT (markerPixels (first, 0.36), 20u);
+  EXPECT_EQ (markerPixels (first, 0.86), 0u);
+  EXPECT_GT (markerPixels (last, 0.86), 20u);
+  EXPECT_EQ (markerPixels (last, 0.36), 0u);
 }
 
 TEST (RenderScene, ExplorerIdentityAndExpressionChangeTheImageDifferently)

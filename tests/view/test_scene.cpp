@@ -6,7 +6,10 @@
 
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/io/mesh_io.h>
+#include <pcl/mlwave/face_openings.h>
+#include <pcl/mlwave/io/model_io.h>
 #include <pcl/mlwave/landmark_mapping.h>
+#include <pcl/mlwave/multilinear_wavelet_model.h>
 
 #include <test_support.h>
 
@@ -320,4 +323,27 @@ TEST (ViewCamera, TurntableAzimuthsGoFromTheRightToTheLeftAndTurnTheCameraAboutT
   EXPECT_TRUE (view::cameraPose (bounds, view::CameraView::Front, 1.0, 30.0, -90.0)
                  .position.isApprox (view::cameraPose (bounds, view::CameraView::Right, 1.0).position, 1e-12));
   EXPECT_TRUE (turned.focal_point.isApprox (bounds.centre ()));
+}
+
+TEST (ViewScene, AnObjFitOnTheModelsGridGetsTheTemplatesMaskSoItsFiguresAreMlwFits)
+{
+  const MultilinearWaveletModel model = loadModel (MLW_SOURCE_DIR "/models/default.mlw.gz");
+  const FaceTemplate& face = model.getFaceTemplate ();
+  test::ScratchDir dir;
+  const Mesh mean = outputMesh (face, face.neutral (), HoleMode::Fill);
+  Mesh obj = mean;
+  obj.mask.clear ();
+  saveMesh (dir.file ("fit.obj"), obj);
+  saveMesh (dir.file ("scan.ply"), face.neutralMesh ());
+  view::SceneFiles files;
+  files.scan = dir.file ("scan.ply");
+  files.fit = dir.file ("fit.obj");
+  const view::Scene scene = view::loadScene (files, &model);
+  EXPECT_EQ (scene.fit.mask, face.mask ());
+  EXPECT_EQ (static_cast<Eigen::Index> (scene.histogram_vertices.size ()), face.numUnmasked ());
+  EXPECT_NE (scene.caption.at (3).find ("face (" + std::to_string (face.numUnmasked ()) + " vertices): median 0.00 mm"),
+             std::string::npos) << scene.caption.at (3);
+  EXPECT_NE (scene.caption.at (4).find ("detail region ("), std::string::npos) << scene.caption.at (4);
+  // Without the model nothing says which vertices were filled: all of them count.
+  EXPECT_GT (view::loadScene (files).histogram_vertices.size (), scene.histogram_vertices.size ());
 }

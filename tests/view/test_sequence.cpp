@@ -192,3 +192,30 @@ TEST (SequenceSource, ThePlotHoldsTheResidualAndTheJitterOfEveryPlayedFrame)
   sequence.handleKey ("End");
   EXPECT_EQ (sequence.scene ().plot.marker, 2);
 }
+
+TEST (SequenceSource, WithGroundTruthEveryFrameIsColouredByItsDistanceToItsOwn)
+{
+  test::ScratchDir dir;
+  std::filesystem::create_directories (dir.path () / "fit");
+  std::filesystem::create_directories (dir.path () / "truth");
+  for (int k = 0; k < 3; ++k) {
+    saveMesh (dir.file ("fit/00" + std::to_string (k) + ".obj"), planeMesh (80.0, 0.0, 4));
+    if (k != 2)  // the last frame has no ground truth
+      saveMesh (dir.file ("truth/00" + std::to_string (k) + ".obj"), planeMesh (100.0, 0.5 * (k + 1), 4));
+  }
+  view::SequenceSource sequence (dir.file ("fit"));
+  EXPECT_EQ (sequence.scene ().fit_scalars.size (), 0) << "plain without ground truth";
+  sequence.setGroundTruth (dir.file ("truth"));
+  ASSERT_EQ (sequence.scene ().fit_scalars.size (), 25);
+  EXPECT_NEAR (sequence.scene ().fit_scalars.maxCoeff (), 0.5, 1e-9);
+  EXPECT_EQ (sequence.scene ().scalar_name, "distance to the ground truth");
+  sequence.handleKey ("Right");
+  EXPECT_NEAR (sequence.scene ().fit_scalars.minCoeff (), 1.0, 1e-9) << "frame 1 against its own ground truth";
+  std::string caption;
+  for (const std::string& line : sequence.scene ().caption)
+    caption += line + "\n";
+  EXPECT_NE (caption.find ("face (25 vertices): median 1.00 mm"), std::string::npos) << caption;
+  sequence.handleKey ("Right");
+  EXPECT_EQ (sequence.scene ().fit_scalars.size (), 0) << "frame 2 has none";
+  MLW_EXPECT_FILE_ERROR (sequence.setGroundTruth (dir.file ("missing")), "missing", FileError::Location::None);
+}
