@@ -7,8 +7,10 @@
 #include "view/shape_explorer.h"
 
 #include <pcl/mlwave/io/file_bytes.h>
+#include <pcl/mlwave/io/fit_result_io.h>
 #include <pcl/mlwave/io/model_io.h>
 
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -26,11 +28,13 @@ struct Flags
   bool frame_given = false;
   std::string model;
   bool model_given = false;
+  std::vector<std::string> faces;
   std::pair<int, double> identity {1, 0.0};
   bool identity_given = false;
   std::pair<int, double> expression {1, 0.0};
   bool expression_given = false;
   std::string screenshot;
+  int turntable = 0;
   std::string camera = "front";
   std::string shading = "smooth";
   bool side_by_side = false;
@@ -86,6 +90,8 @@ viewState (const Flags& flags)
       state.show_scalar_bar = false;
     else if (layer == "caption")
       state.show_caption = false;
+    else if (layer == "histogram")
+      state.show_histogram = false;
   }
   state.validate ();
   return state;
@@ -100,6 +106,8 @@ makeSource (const Flags& flags, std::string& title)
                              "--scan or --sequence");
   if (flags.frame_given && flags.sequence.empty ())
     throw InvalidInputError ("--frame picks a frame of a --sequence");
+  if (!flags.faces.empty () && !explorer)
+    throw InvalidInputError ("--faces gives the explorer its directions: give --model without --fit, --scan or --sequence");
 
   std::shared_ptr<const MultilinearWaveletModel> model;
   if (flags.model_given)
@@ -107,11 +115,12 @@ makeSource (const Flags& flags, std::string& title)
 
   if (!flags.sequence.empty ()) {
     const view::SceneFiles& f = flags.files;
-    if (!f.fit.empty () || !f.scan.empty () || !f.ground_truth.empty () || !f.landmarks.empty () ||
-        !f.fit_landmarks.empty ())
+    if (!f.fit.empty () || !f.scan.empty () || !f.landmarks.empty () || !f.fit_landmarks.empty ())
       throw InvalidInputError ("--sequence shows a folder of frames on its own (with NNN.landmarks.txt beside them): "
-                               "leave out --scan, --fit, --ground-truth and the landmark files");
+                               "leave out --scan, --fit and the landmark files (--ground-truth takes a folder)");
     auto sequence = std::make_unique<view::SequenceSource> (flags.sequence);
+    if (!f.ground_truth.empty ())
+      sequence->setGroundTruth (f.ground_truth);
     if (flags.frame_given)
       sequence->selectFrame (flags.frame);
     title = "mlw_view: " + flags.sequence;
@@ -123,6 +132,18 @@ makeSource (const Flags& flags, std::string& title)
                                "need a --fit");
     auto explorer_source =
         std::make_unique<view::ShapeExplorer> (model, std::filesystem::path (flags.model).filename ().string ());
+    if (!flags.faces.empty ()) {
+      std::vector<view::ExplorerFace> faces;
+      for (const std::string& path : flags.faces) {
+        const FitWeights weights = loadFitWeights (path);
+        std::string name = std::filesystem::path (path).filename ().string ();
+        for (const char* suffix : {".gz", ".txt", ".weights"})
+          if (name.size () > std::strlen (suffix) && name.compare (name.size () - std::strlen (suffix), std::string::npos, suffix) == 0)
+            name.resize (name.size () - std::strlen (suffix));
+        faces.push_back ({name, weights.identity, weights.expression});
+      }
+      explorer_source->setFaces (std::move (faces));
+    }
     if (flags.identity_given)
       explorer_source->setIdentity (flags.identity.first - 1, flags.identity.second);
     if (flags.expression_given)
@@ -154,7 +175,9 @@ main (int argc, char** argv)
   Flags flags;
   app.add_option ("--scan", flags.files.scan, "scan or point cloud (.bnt .wrl .obj .ply .off .pcd .stl, .gz too)");
   app.add_option ("--fit", flags.files.fit, "fitted mesh, coloured by its distance to the ground truth or the scan");
-  app.add_option ("--ground-truth", flags.files.ground_truth, "reference surface the fit's colours measure to");
+  app.add_option ("--ground-truth", flags.files.ground_truth,
+                  "reference surface the fit's colours measure to; with --sequence a folder of per-frame ones "
+                  "(NNN.obj, as mlw_synth's ground_truth/F001/Happy)");
   app.add_option ("--landmarks", flags.files.landmarks, "data landmarks (.lm3 .bnd .txt), drawn magenta");
   app.add_option ("--fit-landmarks", flags.files.fit_landmarks, "model landmarks of the fit (.txt), drawn white");
   mlw_app::addLandmarkMappingOption (app, flags.files.landmark_map,
@@ -168,10 +191,20 @@ main (int argc, char** argv)
                            "model file (default " + mlw_app::dataFile ("models/default.mlw.gz") +
                              "); without --fit: the shape-space explorer")
     ->expected (0, 1);
-  app.add_option ("--identity", flags.identity, "explorer: identity component J (1..rank) at T standard deviations");
-  app.add_option ("--expression", flags.expression, "explorer: expression component J at T standard deviations");
+  app.add_option ("--faces", flags.faces,
+                  "explorer: weights files of faces (mlw_fit's BASE.weights.txt) whose identities and expressions "
+                  "become the directions, so that every slider position is a face (key n: a random blend)");
+  app.add_option ("--identity", flags.identity,
+                  "explorer: identity component J (1..rank) at T standard deviations; with --faces towards face J, "
+                  "T = 1 its identity");
+  app.add_option ("--expression", flags.expression, "explorer: expression component J at T standard deviations "
+                                                    "(with --faces: towards face J's expression)");
   mlw_app::addThreadsOption (app, flags.files.threads, "threads of the fit's distances to a surface (0: all cores)");
   app.add_option ("--screenshot", flags.screenshot, "render offscreen into this .png or .jpg file and exit (no window)");
+  app.add_option ("--turntable", flags.turntable,
+                  "with --screenshot: N pictures side by side in one image, the camera turned from the face's right "
+                  "(-90 degrees) to its left (+90), evenly (the front among them for an odd N; 1 .. 36)")
+    ->check (CLI::Range (1, view::kMaxTurntableViews));
   app.add_option ("--camera", flags.camera, "view from front (+z), left (+x, the face's left) or right")
     ->check (CLI::IsMember ({"front", "left", "right"}));
   app.add_option ("--shading", flags.shading, "smooth, flat or wireframe")
@@ -179,8 +212,11 @@ main (int argc, char** argv)
   app.add_flag ("--side-by-side", flags.side_by_side, "scan on the left, fit on the right (one camera)");
   app.add_option ("--range", flags.range, "colour range MIN MAX in mm (default 0 5; explorer 0 15)");
   app.add_option ("--size", flags.size, "window or image size W H in pixels (default 1024 768)");
-  app.add_option ("--hide", flags.hide, "layers to start hidden: scan fit landmarks bar caption")
-    ->check (CLI::IsMember ({"scan", "fit", "landmarks", "bar", "caption"}));
+  app.add_option ("--hide", flags.hide, "layers to start hidden: scan fit landmarks bar caption histogram")
+    ->check (CLI::IsMember ({"scan", "fit", "landmarks", "bar", "caption", "histogram"}));
+  app.add_option ("--tau", flags.files.tau_mm, "mm: the caption counts the fit's vertices farther than this (default 10, "
+                                               "mlw_fit's max_correspondence_distance)")
+    ->check (CLI::PositiveNumber);
   app.add_option ("--keys", flags.keys,
                   "keys pressed at start, comma-separated keysyms (e.g. Right,Right,m); with --screenshot they "
                   "set up the picture");
@@ -198,6 +234,8 @@ main (int argc, char** argv)
       flags.range.second = view::ShapeExplorer::kSuggestedRangeMax;
     if (!flags.screenshot.empty ())
       view::checkImagePath (flags.screenshot);  // before anything is loaded or drawn
+    if (flags.turntable > 0 && flags.screenshot.empty ())
+      throw InvalidInputError ("--turntable makes one picture strip: give --screenshot FILE.png");
     view::ViewState state = viewState (flags);
     std::string title;
     std::unique_ptr<view::SceneSource> source = makeSource (flags, title);
@@ -205,7 +243,8 @@ main (int argc, char** argv)
     if (!flags.screenshot.empty ()) {
       view::applyKeys (keys, state, *source);
       state.status.clear ();
-      const view::RgbImage image = view::renderToImage (source->scene (), state);
+      const view::RgbImage image = flags.turntable > 0 ? view::renderTurntable (source->scene (), state, flags.turntable)
+                                                       : view::renderToImage (source->scene (), state);
       view::saveImage (flags.screenshot, image);
       std::cout << "mlw_view: wrote " << flags.screenshot << " (" << image.width << " x " << image.height << ")\n";
       return 0;

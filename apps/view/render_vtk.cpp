@@ -18,6 +18,9 @@
 
 #if MLW_WITH_VTK
 #include <vtkActor.h>
+#include <vtkActor2D.h>
+#include <vtkCellData.h>
+#include <vtkPolyDataMapper2D.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
 #include <vtkCommand.h>
@@ -269,6 +272,7 @@ colourTable ()
     const Rgb colour = colourMap (i / double (n - 1));
     table->SetTableValue (i, colour[0] / 255.0, colour[1] / 255.0, colour[2] / 255.0, 1.0);
   }
+  table->SetNanColor (palette::kScan[0] / 255.0, palette::kScan[1] / 255.0, palette::kScan[2] / 255.0, 1.0);
   table->Build ();
   return table;
 }
@@ -299,6 +303,111 @@ textActor (double x, double y)
   return actor;
 }
 
+/** Where the histogram sits in the overlay (normalised viewport), and its bins over the colour range (the last
+  * one also counting everything beyond it). */
+constexpr double kHistogramLeft = 0.02, kHistogramRight = 0.30, kHistogramBottom = 0.06, kHistogramTop = 0.22;
+constexpr int kHistogramBins = 20;
+
+/** Bars of \a shares (tallest bar the full height) in the colour map's colour of their bin, on a base line. */
+vtkSmartPointer<vtkPolyData>
+histogramBars (const std::vector<double>& shares)
+{
+  auto poly = vtkSmartPointer<vtkPolyData>::New ();
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> polys;
+  vtkNew<vtkUnsignedCharArray> colours;
+  colours->SetNumberOfComponents (3);
+  const double tallest = shares.empty () ? 0.0 : *std::max_element (shares.begin (), shares.end ());
+  const double bin_width = (kHistogramRight - kHistogramLeft) / static_cast<double> (shares.size ());
+  for (std::size_t b = 0; b < shares.size (); ++b) {
+    if (!(tallest > 0.0) || shares[b] <= 0.0)
+      continue;
+    const double x0 = kHistogramLeft + b * bin_width, x1 = x0 + 0.85 * bin_width;
+    const double y1 = kHistogramBottom + (kHistogramTop - kHistogramBottom) * std::max (0.02, shares[b] / tallest);
+    const vtkIdType ids[4] = {points->InsertNextPoint (x0, kHistogramBottom, 0.0), points->InsertNextPoint (x1, kHistogramBottom, 0.0),
+                              points->InsertNextPoint (x1, y1, 0.0), points->InsertNextPoint (x0, y1, 0.0)};
+    polys->InsertNextCell (4, ids);
+    const Rgb colour = colourMap ((b + 0.5) / static_cast<double> (shares.size ()));
+    colours->InsertNextTypedTuple (colour.data ());
+  }
+  // The base line, as a thin bar in the text colour.
+  const vtkIdType base[4] = {points->InsertNextPoint (kHistogramLeft, kHistogramBottom - 0.004, 0.0),
+                             points->InsertNextPoint (kHistogramRight, kHistogramBottom - 0.004, 0.0),
+                             points->InsertNextPoint (kHistogramRight, kHistogramBottom, 0.0),
+                             points->InsertNextPoint (kHistogramLeft, kHistogramBottom, 0.0)};
+  polys->InsertNextCell (4, base);
+  colours->InsertNextTypedTuple (palette::kText.data ());
+  poly->SetPoints (points);
+  poly->SetPolys (polys);
+  poly->GetCellData ()->SetScalars (colours);
+  return poly;
+}
+
+/** Where a sequence's plot sits in the overlay (normalised viewport). */
+constexpr double kPlotLeft = 0.36, kPlotRight = 0.86, kPlotBottom = 0.05, kPlotTop = 0.18;  // right of the histogram
+
+/** The plot's lines: each series over the frames scaled to its own largest value (segments between neighbouring
+  * finite values, in the series' colour), a base line and the current frame's vertical line (text colour). */
+vtkSmartPointer<vtkPolyData>
+plotLines (const ScenePlot& plot)
+{
+  auto poly = vtkSmartPointer<vtkPolyData>::New ();
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> lines;
+  vtkNew<vtkUnsignedCharArray> colours;
+  colours->SetNumberOfComponents (3);
+  std::size_t frames = 0;
+  for (const ScenePlot::Series& series : plot.series)
+    frames = std::max (frames, series.values.size ());
+  const auto x = [frames] (std::size_t k) {
+    return frames < 2 ? 0.5 * (kPlotLeft + kPlotRight) : kPlotLeft + (kPlotRight - kPlotLeft) * k / double (frames - 1);
+  };
+  const auto segment = [&] (double x0, double y0, double x1, double y1, const Rgb& colour) {
+    const vtkIdType ids[2] = {points->InsertNextPoint (x0, y0, 0.0), points->InsertNextPoint (x1, y1, 0.0)};
+    lines->InsertNextCell (2, ids);
+    colours->InsertNextTypedTuple (colour.data ());
+  };
+  segment (kPlotLeft, kPlotBottom, kPlotRight, kPlotBottom, palette::kText);
+  for (const ScenePlot::Series& series : plot.series) {
+    double largest = 0.0;
+    for (double v : series.values)
+      if (std::isfinite (v))
+        largest = std::max (largest, v);
+    const auto y = [largest] (double v) {
+      return kPlotBottom + (kPlotTop - kPlotBottom) * (largest > 0.0 ? v / largest : 0.0);
+    };
+    for (std::size_t k = 0; k + 1 < series.values.size (); ++k)
+      if (std::isfinite (series.values[k]) && std::isfinite (series.values[k + 1]))
+        segment (x (k), y (series.values[k]), x (k + 1), y (series.values[k + 1]), series.colour);
+    if (series.values.size () == 1 && std::isfinite (series.values[0]))
+      segment (x (0) - 0.005, y (series.values[0]), x (0) + 0.005, y (series.values[0]), series.colour);
+  }
+  if (plot.marker >= 0 && static_cast<std::size_t> (plot.marker) < std::max<std::size_t> (frames, 1))
+    segment (x (static_cast<std::size_t> (plot.marker)), kPlotBottom, x (static_cast<std::size_t> (plot.marker)),
+             kPlotTop + 0.01, palette::kText);
+  poly->SetPoints (points);
+  poly->SetLines (lines);
+  poly->GetCellData ()->SetScalars (colours);
+  return poly;
+}
+
+/** "residual rms (max 0.52 mm), jitter (max 0.10 mm)": the series' names and scales, left to right as drawn. */
+std::string
+plotLabel (const ScenePlot& plot)
+{
+  std::string label;
+  for (const ScenePlot::Series& series : plot.series) {
+    double largest = 0.0;
+    for (double v : series.values)
+      if (std::isfinite (v))
+        largest = std::max (largest, v);
+    char text[96];
+    std::snprintf (text, sizeof (text), "%s%s (top %.3f mm)", label.empty () ? "" : ", ", series.name.c_str (), largest);
+    label += text;
+  }
+  return label + " per frame";
+}
+
 std::string
 joinLines (const std::vector<std::string>& lines)
 {
@@ -315,7 +424,7 @@ public:
   explicit SceneView (vtkRenderWindow* window) : window_ (window)
   {
     vtkMapper::SetResolveCoincidentTopologyToPolygonOffset ();
-    window_->SetNumberOfLayers (2);
+    window_->SetNumberOfLayers (3);
     camera_ = vtkSmartPointer<vtkCamera>::New ();
     for (vtkSmartPointer<vtkRenderer>* renderer : {&main_, &second_}) {
       *renderer = vtkSmartPointer<vtkRenderer>::New ();
@@ -325,8 +434,14 @@ public:
       (*renderer)->SetLayer (0);
     }
     second_->SetViewport (0.5, 0.0, 1.0, 1.0);
+    // The fit over an opaque scan: a layer of its own (own depth buffer, no background), so that the scan never
+    // speckles the colours where it lies a little in front of the fit.
+    top_ = vtkSmartPointer<vtkRenderer>::New ();
+    top_->SetActiveCamera (camera_);
+    top_->SetLayer (1);
+    top_->SetInteractive (0);
     overlay_ = vtkSmartPointer<vtkRenderer>::New ();
-    overlay_->SetLayer (1);
+    overlay_->SetLayer (2);
     overlay_->SetInteractive (0);
     window_->AddRenderer (main_);
     window_->AddRenderer (overlay_);
@@ -355,8 +470,16 @@ public:
     help_->GetTextProperty ()->SetVerticalJustificationToCentered ();
     help_->GetTextProperty ()->SetBackgroundColor (0.0, 0.0, 0.0);
     help_->GetTextProperty ()->SetBackgroundOpacity (0.85);
+    plot_ = vtkSmartPointer<vtkActor2D>::New ();
+    plot_->GetProperty ()->SetLineWidth (2.0f);
+    plot_label_ = textActor (kPlotLeft, kPlotTop + 0.02);
+    overlay_->AddViewProp (plot_);
+    overlay_->AddViewProp (plot_label_);
+    histogram_ = vtkSmartPointer<vtkActor2D>::New ();
+    histogram_label_ = textActor (kHistogramLeft, kHistogramTop + 0.01);
     for (vtkProp* prop : {static_cast<vtkProp*> (bar_), static_cast<vtkProp*> (caption_),
-                          static_cast<vtkProp*> (status_), static_cast<vtkProp*> (help_)})
+                          static_cast<vtkProp*> (status_), static_cast<vtkProp*> (help_),
+                          static_cast<vtkProp*> (histogram_), static_cast<vtkProp*> (histogram_label_)})
       overlay_->AddViewProp (prop);
   }
 
@@ -395,7 +518,7 @@ public:
       fit_ = surfaceActor (toPolyData (scene.fit, scene.fit_scalars), palette::kPlainFit);
       auto* mapper = vtkPolyDataMapper::SafeDownCast (fit_->GetMapper ());
       if (fit_has_scalars_) {
-        mapper->SetLookupTable (table_);
+        mapper->SetLookupTable (table_);  // NaN (filled vertices) in the scan's grey
         mapper->SetScalarModeToUsePointData ();
         mapper->ScalarVisibilityOn ();
         mapper->InterpolateScalarsBeforeMappingOn ();
@@ -413,6 +536,22 @@ public:
         set.push_back (unlitActor (pairLines (scene), palette::kLandmarkPair, 2.0));
     }
     caption_text_ = joinLines (scene.caption);
+    histogram_scalars_ = fit_has_scalars_ ? scene.fit_scalars : Eigen::VectorXd ();
+    histogram_vertices_ = scene.histogram_vertices.empty () && scene.hasFit () ? drawnVertices (scene.fit)
+                                                                               : scene.histogram_vertices;
+    histogram_range_[0] = histogram_range_[1] = -1.0;
+    has_plot_ = !scene.plot.empty ();
+    if (has_plot_) {
+      vtkNew<vtkCoordinate> viewport;
+      viewport->SetCoordinateSystemToNormalizedViewport ();
+      vtkNew<vtkPolyDataMapper2D> mapper;
+      mapper->SetInputData (plotLines (scene.plot));
+      mapper->SetTransformCoordinate (viewport);
+      mapper->SetScalarModeToUseCellData ();
+      mapper->SetColorModeToDirectScalars ();
+      plot_->SetMapper (mapper);
+      plot_label_->SetInput (plotLabel (scene.plot).c_str ());
+    }
     layout_valid_ = false;
   }
 
@@ -421,21 +560,29 @@ public:
   update (const ViewState& state)
   {
     const bool split = state.side_by_side && scan_ && fit_;
-    if (split != split_ || !layout_valid_) {
+    const bool layered = !split && !state.translucent_scan && scan_ && fit_;
+    if (split != split_ || layered != layered_ || !layout_valid_) {
       main_->RemoveAllViewProps ();
       second_->RemoveAllViewProps ();
+      top_->RemoveAllViewProps ();
       if (split && !split_)
         window_->AddRenderer (second_);
       else if (!split && split_)
         window_->RemoveRenderer (second_);
+      if (layered && !layered_)
+        window_->AddRenderer (top_);
+      else if (!layered && layered_)
+        window_->RemoveRenderer (top_);
       split_ = split;
+      layered_ = layered;
       main_->SetViewport (0.0, 0.0, split ? 0.5 : 1.0, 1.0);
+      vtkRenderer* fit_renderer = split ? second_.GetPointer () : layered ? top_.GetPointer () : main_.GetPointer ();
       if (scan_)
         main_->AddActor (scan_);
       if (fit_)
-        (split ? second_ : main_)->AddActor (fit_);
+        fit_renderer->AddActor (fit_);
       for (const auto& actor : landmarks_[0])
-        main_->AddActor (actor);
+        (layered ? top_ : main_)->AddActor (actor);
       if (split)
         for (const auto& actor : landmarks_[1])
           second_->AddActor (actor);
@@ -465,6 +612,32 @@ public:
     caption_->SetInput (caption_text_.c_str ());
     caption_->GetTextProperty ()->SetFontSize (font);
     caption_->SetVisibility (state.show_caption && !caption_text_.empty ());
+    const bool histogram = fit_has_scalars_ && state.show_fit && state.show_caption && state.show_histogram;
+    if (histogram && (histogram_range_[0] != state.range_min || histogram_range_[1] != state.range_max)) {
+      vtkNew<vtkCoordinate> viewport;
+      viewport->SetCoordinateSystemToNormalizedViewport ();
+      vtkNew<vtkPolyDataMapper2D> mapper;
+      const std::vector<double> shares =
+        distanceHistogram (histogram_scalars_, histogram_vertices_, state.range_min, state.range_max, kHistogramBins);
+      histogram_empty_ = std::all_of (shares.begin (), shares.end (), [] (double share) { return share == 0.0; });
+      mapper->SetInputData (histogramBars (shares));
+      mapper->SetTransformCoordinate (viewport);
+      mapper->SetScalarModeToUseCellData ();
+      mapper->SetColorModeToDirectScalars ();
+      histogram_->SetMapper (mapper);
+      char label[96];
+      std::snprintf (label, sizeof (label), "vertices by distance, %g to %g mm (last bar: beyond)", state.range_min,
+                     state.range_max);
+      histogram_label_->SetInput (label);
+      histogram_range_[0] = state.range_min;
+      histogram_range_[1] = state.range_max;
+    }
+    plot_->SetVisibility (has_plot_ && state.show_caption);
+    plot_label_->GetTextProperty ()->SetFontSize (std::max (9, font - 2));
+    plot_label_->SetVisibility (has_plot_ && state.show_caption);
+    histogram_->SetVisibility (histogram && !histogram_empty_);  // nothing to count: the mean face in the explorer
+    histogram_label_->GetTextProperty ()->SetFontSize (std::max (9, font - 2));
+    histogram_label_->SetVisibility (histogram && !histogram_empty_);
     status_->SetInput (state.status.c_str ());
     status_->GetTextProperty ()->SetFontSize (font);
     status_->SetVisibility (!state.status.empty ());
@@ -481,7 +654,7 @@ public:
   resetCamera (const ViewState& state)
   {
     const double aspect = (split_ ? 0.5 : 1.0) * state.width / static_cast<double> (state.height);
-    const CameraPose pose = cameraPose (bounds_, state.camera, aspect);
+    const CameraPose pose = cameraPose (bounds_, state.camera, aspect, 30.0, state.azimuth_deg);
     camera_->SetPosition (pose.position.data ());
     camera_->SetFocalPoint (pose.focal_point.data ());
     camera_->SetViewUp (pose.view_up.data ());
@@ -530,10 +703,16 @@ private:
 
   vtkRenderWindow* window_;
   vtkSmartPointer<vtkCamera> camera_;
-  vtkSmartPointer<vtkRenderer> main_, second_, overlay_;
+  vtkSmartPointer<vtkRenderer> main_, second_, top_, overlay_;
   vtkSmartPointer<vtkLookupTable> table_;
   vtkSmartPointer<vtkScalarBarActor> bar_;
-  vtkSmartPointer<vtkTextActor> caption_, status_, help_;
+  vtkSmartPointer<vtkTextActor> caption_, status_, help_, histogram_label_, plot_label_;
+  vtkSmartPointer<vtkActor2D> histogram_, plot_;
+  bool has_plot_ = false;
+  Eigen::VectorXd histogram_scalars_;
+  std::vector<int> histogram_vertices_;
+  double histogram_range_[2] = {-1.0, -1.0};
+  bool histogram_empty_ = true;
   vtkSmartPointer<vtkActor> scan_, fit_;
   std::vector<vtkSmartPointer<vtkActor>> landmarks_[2];
   std::string caption_text_;
@@ -542,6 +721,7 @@ private:
   bool scan_points_ = false;
   bool fit_has_scalars_ = false;
   bool split_ = false;
+  bool layered_ = false;
   bool layout_valid_ = false;
 };
 
@@ -1058,6 +1238,28 @@ runInteractive (SceneSource&, ViewState, const std::string&, const std::vector<s
 }
 
 #endif
+
+RgbImage
+renderTurntable (const Scene& scene, const ViewState& state, int views)
+{
+  const std::vector<double> azimuths = turntableAzimuths (views);
+  if (static_cast<long> (state.width) * views > 16384)
+    throw InvalidInputError ("--turntable " + std::to_string (views) + " pictures of " + std::to_string (state.width) +
+                             " pixels: wider than 16384 in all (use a smaller --size)");
+  RgbImage strip;
+  strip.width = state.width * views;
+  strip.height = state.height;
+  strip.rgb.assign (static_cast<std::size_t> (strip.width) * strip.height * 3, 0);
+  ViewState turned = state;
+  for (int k = 0; k < views; ++k) {
+    turned.azimuth_deg = azimuths[static_cast<std::size_t> (k)];
+    const RgbImage picture = renderToImage (scene, turned);
+    for (int y = 0; y < picture.height; ++y)
+      std::copy_n (picture.rgb.begin () + 3 * static_cast<std::ptrdiff_t> (y) * picture.width, 3 * picture.width,
+                   strip.rgb.begin () + 3 * (static_cast<std::ptrdiff_t> (y) * strip.width + k * picture.width));
+  }
+  return strip;
+}
 
 void
 savePng (const std::string& path, const RgbImage& image)

@@ -41,14 +41,28 @@ struct FrameFiles
 std::vector<FrameFiles>
 listFrameFiles (const std::string& directory);
 
+/** \brief Mean over vertices of |x_{t+1} - 2 x_t + x_{t-1}| (mm) for every frame of \a frames (3 x vertices each)
+  * but the first and last, NaN there and wherever the three frames' vertex counts differ: the jitter mlw_track's
+  * summary reports per sequence, per frame. */
+std::vector<double>
+frameJitter (const std::vector<Eigen::Matrix3Xd>& frames);
+
 /** \brief Plays a sequence folder: space plays and pauses, the arrows step, frames the tracker skipped (status
-  * other than ok in frames.csv) are left out. The caption shows the frame number and its residual. */
+  * other than ok in frames.csv) are left out. The caption shows the frame number and its residual; a plot under the
+  * view the residual (frames.csv rms_mm) and the jitter (frameJitter of the frame meshes, every frame read once at
+  * the start) of every played frame, the current one marked. */
 class SequenceSource : public SceneSource
 {
 public:
   /** \brief Lists \a directory and loads its first frame; throws FileError as listFrameFiles and
     * loadFramesCsv do, and when every frame was skipped. */
   explicit SequenceSource (const std::string& directory);
+
+  /** \brief Colours every frame by its distance to the ground truth of the same frame number in \a directory
+    * (NNN.obj or any mesh listFrameFiles finds there, in the frames' coordinates, as mlw_synth writes
+    * ground_truth/F001/Happy), with the caption's face line (regionSummary); a frame without one stays plain.
+    * Throws FileError as listFrameFiles does. */
+  void setGroundTruth (const std::string& directory);
 
   const Scene& scene () const override { return scene_; }
   std::vector<KeyBinding> keyBindings () const override;
@@ -72,6 +86,8 @@ private:
   std::string directory_;
   std::vector<FrameFiles> frames_;  ///< the played ones
   std::map<int, FrameRecord> records_;
+  std::map<int, std::string> ground_truth_;  ///< frame number -> mesh
+  ScenePlot plot_;
   std::size_t skipped_ = 0;
   std::size_t current_ = 0;
   bool playing_ = false;

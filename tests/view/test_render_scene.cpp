@@ -13,6 +13,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <map>
 
 using namespace pcl::mlwave;
@@ -214,6 +216,121 @@ TEST (RenderScene, SideBySideDrawsTheScanLeftAndTheColouredFitRight)
   EXPECT_EQ (right_grey, 0u);
 }
 
+TEST (RenderScene, AnOpaqueScanALittleInFrontNeverSpecklesTheFitsColours)
+{
+  MLW_REQUIRE_DISPLAY ();
+  // The scan plane 0.5 mm in front of the fit, as a noisy scan is in places, and wider than it.
+  view::Scene scene = displacedPlanes (-0.5);
+  scene.scan = planeMesh (130.0, 0.0);
+  view::ViewState state = bareState ();
+  ASSERT_FALSE (state.translucent_scan) << "the default: opaque";
+  const Rgb colour = view::colourMap (0.1);
+  const auto inside = [] (const RgbImage& image, const std::function<bool (const Rgb&)>& test) {
+    std::size_t count = 0;  // the middle half of the image, inside the fit plane's square
+    for (int y = image.height / 4; y < 3 * image.height / 4; ++y)
+      for (int x = image.width / 4; x < 3 * image.width / 4; ++x)
+        count += test (image.at (x, y)) ? 1 : 0;
+    return count;
+  };
+  const RgbImage opaque = view::renderToImage (scene, state);
+  const std::size_t middle = static_cast<std::size_t> (opaque.width / 2) * (opaque.height / 2);
+  EXPECT_EQ (inside (opaque, [&] (const Rgb& p) { return near (p, colour, 6); }), middle);
+  // The scan shows around the fit in its own grey.
+  EXPECT_GT (countPixels (opaque, [] (const Rgb& p) { return !isBackground (p) && p[0] == p[1] && p[1] == p[2]; }), 0u);
+  // Translucent (key o): the scan's grey mixes into every colour.
+  state.translucent_scan = true;
+  const RgbImage translucent = view::renderToImage (scene, state);
+  EXPECT_EQ (inside (translucent, [&] (const Rgb& p) { return near (p, colour, 6); }), 0u);
+}
+
+TEST (RenderScene, FilledVerticesAreDrawnGreyAndTheRestInTheColourMap)
+{
+  MLW_REQUIRE_DISPLAY ();
+  view::Scene scene = displacedPlanes (5.0);
+  scene.scan = Mesh ();
+  // The left half of the fit (x < 0) without data.
+  for (Eigen::Index v = 0; v < scene.fit.numVertices (); ++v)
+    if (scene.fit.vertices (0, v) < -1e-9)
+      scene.fit_scalars[v] = std::numeric_limits<double>::quiet_NaN ();
+  const RgbImage image = view::renderToImage (scene, bareState ());
+  std::size_t left_grey = 0, right_red = 0, left_red = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const Rgb p = image.at (x, y);
+      if (x < image.width / 2 - 3)
+        left_grey += near (p, view::palette::kScan, 6) ? 1 : 0, left_red += near (p, view::colourMap (1.0), 6) ? 1 : 0;
+      else if (x > image.width / 2 + 3)
+        right_red += near (p, view::colourMap (1.0), 6) ? 1 : 0;
+    }
+  const double half_plane = 0.5 * kPlaneFraction * image.width * image.height;
+  EXPECT_GT (left_grey, 0.9 * half_plane);
+  EXPECT_GT (right_red, 0.9 * half_plane);
+  EXPECT_EQ (left_red, 0u);
+}
+
+TEST (RenderScene, TheHistogramShowsTheSharesOfTheDistancesInTheirColours)
+{
+  MLW_REQUIRE_DISPLAY ();
+  // A quarter of the fit's vertices at 0.1 mm, three quarters at 4.9 mm: two bars, the second three times as tall.
+  view::Scene scene = displacedPlanes (0.0);
+  scene.scan = Mesh ();
+  for (Eigen::Index v = 0; v < scene.fit_scalars.size (); ++v)
+    scene.fit_scalars[v] = v % 4 == 0 ? 0.1 : 4.9;
+  view::ViewState state = bareState (400, 300);
+  state.show_caption = true;       // the histogram goes with the caption ...
+  state.camera = view::CameraView::Left;  // ... and the plane seen edge-on leaves it alone in the picture
+  const RgbImage image = view::renderToImage (scene, state);
+  const Rgb low = view::colourMap (0.025), high = view::colourMap (0.975);
+  std::size_t low_pixels = 0, high_pixels = 0;
+  int low_top = image.height, high_top = image.height;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      if (image.at (x, y) == low) {
+        ++low_pixels;
+        low_top = std::min (low_top, y);
+      }
+      if (image.at (x, y) == high) {
+        ++high_pixels;
+        high_top = std::min (high_top, y);
+      }
+    }
+  ASSERT_GT (low_pixels, 20u);
+  EXPECT_NEAR (double (high_pixels) / low_pixels, 3.0, 0.4);
+  // Bottom left, below the middle of the picture; the bars stand on one base line.
+  EXPECT_GT (low_top, image.height / 2);
+  EXPECT_LT (high_top, low_top);
+  state.show_histogram = false;
+  const RgbImage hidden = view::renderToImage (scene, state);
+  EXPECT_EQ (countColour (hidden, low) + countColour (hidden, high), 0u);
+}
+
+TEST (RenderScene, ATurntableStripHoldsTheViewsFromRightToLeftSideBySide)
+{
+  MLW_REQUIRE_DISPLAY ();
+  view::Scene scene = displacedPlanes (5.0);
+  scene.scan = Mesh ();
+  const view::ViewState state = bareState (120, 120);
+  const RgbImage strip = view::renderTurntable (scene, state, 3);
+  ASSERT_EQ (strip.width, 360);
+  ASSERT_EQ (strip.height, 120);
+  const RgbImage front = view::renderToImage (scene, state);
+  // The middle picture is the front view; at +-90 degrees the plane is seen edge-on.
+  RgbImage tiles[3];
+  for (int k = 0; k < 3; ++k) {
+    tiles[k].width = tiles[k].height = 120;
+    for (int y = 0; y < 120; ++y)
+      for (int x = 0; x < 120; ++x) {
+        const Rgb p = strip.at (k * 120 + x, y);
+        tiles[k].rgb.insert (tiles[k].rgb.end (), p.begin (), p.end ());
+      }
+  }
+  EXPECT_EQ (differingPixels (tiles[1], front), 0u);
+  EXPECT_NEAR (coverage (tiles[1]), kPlaneFraction, 0.02);
+  EXPECT_LT (coverage (tiles[0]), 0.03);
+  EXPECT_LT (coverage (tiles[2]), 0.03);
+  EXPECT_THROW (view::renderTurntable (scene, state, 0), InvalidInputError);
+}
+
 TEST (RenderScene, AScanWithoutFacesIsDrawnAsPoints)
 {
   MLW_REQUIRE_DISPLAY ();
@@ -246,6 +363,39 @@ TEST (RenderScene, SequenceRendersTheRequestedFrame)
   EXPECT_EQ (differingPixels (plane, view::renderToImage (sequence.scene (), state)), 0u);
 }
 
+TEST (RenderScene, TheSequencePlotShowsBothSeriesAndMarksTheCurrentFrame)
+{
+  MLW_REQUIRE_DISPLAY ();
+  test::ScratchDir dir;
+  for (int k = 0; k < 5; ++k)
+    saveMesh (dir.file (std::to_string (k) + ".obj"), planeMesh (80.0, k % 2 ? 1.0 : 0.0, 4));
+  dir.write ("frames.csv", "frame,rms_mm\n0,0.1\n1,0.2\n2,0.3\n3,0.4\n4,0.5\n");
+  view::SequenceSource sequence (dir.path ().string ());
+  view::ViewState state = bareState (400, 300);
+  state.show_caption = true;
+  state.camera = view::CameraView::Left;  // the planes edge-on: the plot alone at the bottom
+  const RgbImage first = view::renderToImage (sequence.scene (), state);
+  sequence.handleKey ("End");
+  const RgbImage last = view::renderToImage (sequence.scene (), state);
+  const Rgb residual = sequence.scene ().plot.series.at (0).colour, jitter = sequence.scene ().plot.series.at (1).colour;
+  EXPECT_GT (countColour (first, residual), 50u);
+  EXPECT_GT (countColour (first, jitter), 50u);
+  // The marker: a vertical line in the text colour at the left end of the plot for the first frame, the right
+  // end for the last.
+  const auto markerPixels = [] (const RgbImage& image, double at) {
+    std::size_t count = 0;
+    const int x0 = static_cast<int> (at * image.width);
+    for (int y = static_cast<int> (0.84 * image.height); y < static_cast<int> (0.94 * image.height); ++y)
+      for (int x = x0 - 3; x <= x0 + 3; ++x)
+        count += image.at (x, y) == view::palette::kText ? 1 : 0;
+    return count;
+  };
+  EXPECT_GT (markerPixels (first, 0.36), 20u);
+  EXPECT_EQ (markerPixels (first, 0.86), 0u);
+  EXPECT_GT (markerPixels (last, 0.86), 20u);
+  EXPECT_EQ (markerPixels (last, 0.36), 0u);
+}
+
 TEST (RenderScene, ExplorerIdentityAndExpressionChangeTheImageDifferently)
 {
   MLW_REQUIRE_DISPLAY ();
@@ -265,6 +415,48 @@ TEST (RenderScene, ExplorerIdentityAndExpressionChangeTheImageDifferently)
   EXPECT_GT (differingPixels (mean, identity), face / 4);
   EXPECT_GT (differingPixels (mean, expression), face / 20);
   EXPECT_GT (differingPixels (identity, expression), face / 4);
-  // At the mean the face is at distance 0 from itself: all of the map's low end.
-  EXPECT_TRUE (near (view::colourMap (0.0), dominantColour (mean), 40));
+  // At the mean the face is at distance 0 from itself: nothing for the colour map to say, all neutral grey.
+  const std::size_t grey = countPixels (mean, [] (const Rgb& p) { return !isBackground (p) && p[0] == p[1] && p[1] == p[2]; });
+  EXPECT_GT (grey, 0.99 * face);
+  EXPECT_LT (countPixels (identity, [] (const Rgb& p) { return !isBackground (p) && p[0] == p[1] && p[1] == p[2]; }),
+             0.5 * face);
+}
+
+TEST (RenderScene, ExplorerFaceDirectionsDrawASymmetricMeanFaceAndColourWhatMoved)
+{
+  MLW_REQUIRE_DISPLAY ();
+  auto model = std::make_shared<const MultilinearWaveletModel> (loadModel (MLW_SOURCE_DIR "/models/default.mlw.gz"));
+  const auto& c = model->getCoefficients ();
+  view::ShapeExplorer explorer (model, "default");
+  explorer.setFaces ({{"a", c.identity_mean + c.identity_stddev, c.expression_mean},
+                      {"b", c.identity_mean, c.expression_mean + c.expression_stddev}});
+  view::ViewState state = bareState (240, 240);
+  state.show_landmarks = false;
+  state.range_max = view::ShapeExplorer::kSuggestedRangeMax;
+  const RgbImage mean = view::renderToImage (explorer.scene (), state);
+  // The mean face's silhouette (with its eye and mouth openings) is its own mirror image about its middle column.
+  int left = mean.width, right = -1;
+  for (int y = 0; y < mean.height; ++y)
+    for (int x = 0; x < mean.width; ++x)
+      if (!isBackground (mean.at (x, y)))
+        left = std::min (left, x), right = std::max (right, x);
+  ASSERT_LT (left, right);
+  std::size_t both = 0, either = 0;
+  for (int y = 0; y < mean.height; ++y)
+    for (int x = left; x <= right; ++x) {
+      const bool here = !isBackground (mean.at (x, y)), mirrored = !isBackground (mean.at (left + right - x, y));
+      both += here && mirrored;
+      either += here || mirrored;
+    }
+  EXPECT_GT (double (both) / either, 0.97) << "silhouette symmetry (intersection over union)";
+  const double covered = coverage (mean);
+  EXPECT_GT (covered, 0.2);  // the framing sphere around a face taller than wide: 0.27 here
+  EXPECT_LT (covered, 0.5);
+  // Towards face b's expression: the mouth region moves and is coloured, the rest stays grey.
+  explorer.setExpression (1, 1.0);
+  const RgbImage moved = view::renderToImage (explorer.scene (), state);
+  const std::size_t face = moved.width * moved.height - countPixels (moved, isBackground);
+  const std::size_t grey = countPixels (moved, [] (const Rgb& p) { return !isBackground (p) && p[0] == p[1] && p[1] == p[2]; });
+  EXPECT_LT (grey, face) << "something moved";
+  EXPECT_GT (differingPixels (mean, moved), face / 50);
 }

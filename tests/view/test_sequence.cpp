@@ -157,3 +157,65 @@ TEST (SequenceSource, ASequenceWithEveryFrameSkippedIsAFileError)
   dir.write ("frames.csv", "frame,status\n0,ok\n0,ok\n");
   MLW_EXPECT_FILE_ERROR (view::SequenceSource (dir.path ().string ()), "frames.csv:3", FileError::Location::Line);
 }
+
+TEST (SequenceSource, JitterIsTheMeanSecondDifferenceOfTheFrames)
+{
+  const Eigen::Matrix3Xd still = planeMesh (10.0, 0.0, 2).vertices;
+  Eigen::Matrix3Xd up = still;
+  up.row (2).array () += 1.0;
+  // 0, 1, 0, 0: the second differences of the middle frames are -2 and 1 (mm, every vertex alike).
+  const std::vector<double> jitter = view::frameJitter ({still, up, still, still});
+  ASSERT_EQ (jitter.size (), 4u);
+  EXPECT_TRUE (std::isnan (jitter[0]));
+  EXPECT_NEAR (jitter[1], 2.0, 1e-12);
+  EXPECT_NEAR (jitter[2], 1.0, 1e-12);
+  EXPECT_TRUE (std::isnan (jitter[3]));
+  // A frame of another vertex count has no jitter, nor do its neighbours' that need it.
+  const std::vector<double> mixed = view::frameJitter ({still, up, planeMesh (10.0, 0.0, 3).vertices, still});
+  EXPECT_TRUE (std::isnan (mixed[1]));
+  EXPECT_TRUE (std::isnan (mixed[2]));
+}
+
+TEST (SequenceSource, ThePlotHoldsTheResidualAndTheJitterOfEveryPlayedFrame)
+{
+  test::ScratchDir dir;
+  for (int k = 0; k < 4; ++k)
+    saveMesh (dir.file (std::to_string (k) + ".obj"), planeMesh (80.0, k == 1 ? 1.0 : 0.0, 4));
+  dir.write ("frames.csv", "frame,status,rms_mm\n0,ok,0.5\n1,ok,0.25\n2,lost,\n3,ok,0.125\n");
+  view::SequenceSource sequence (dir.path ().string ());
+  const view::ScenePlot& plot = sequence.scene ().plot;
+  ASSERT_EQ (plot.series.size (), 2u);
+  EXPECT_EQ (plot.series[0].values, (std::vector<double> {0.5, 0.25, 0.125})) << "frame 2 was skipped";
+  ASSERT_EQ (plot.series[1].values.size (), 3u);
+  EXPECT_NEAR (plot.series[1].values[1], 2.0, 1e-12) << "frames 0, 1, 3 at z = 0, 1, 0";
+  EXPECT_EQ (plot.marker, 0);
+  sequence.handleKey ("End");
+  EXPECT_EQ (sequence.scene ().plot.marker, 2);
+}
+
+TEST (SequenceSource, WithGroundTruthEveryFrameIsColouredByItsDistanceToItsOwn)
+{
+  test::ScratchDir dir;
+  std::filesystem::create_directories (dir.path () / "fit");
+  std::filesystem::create_directories (dir.path () / "truth");
+  for (int k = 0; k < 3; ++k) {
+    saveMesh (dir.file ("fit/00" + std::to_string (k) + ".obj"), planeMesh (80.0, 0.0, 4));
+    if (k != 2)  // the last frame has no ground truth
+      saveMesh (dir.file ("truth/00" + std::to_string (k) + ".obj"), planeMesh (100.0, 0.5 * (k + 1), 4));
+  }
+  view::SequenceSource sequence (dir.file ("fit"));
+  EXPECT_EQ (sequence.scene ().fit_scalars.size (), 0) << "plain without ground truth";
+  sequence.setGroundTruth (dir.file ("truth"));
+  ASSERT_EQ (sequence.scene ().fit_scalars.size (), 25);
+  EXPECT_NEAR (sequence.scene ().fit_scalars.maxCoeff (), 0.5, 1e-9);
+  EXPECT_EQ (sequence.scene ().scalar_name, "distance to the ground truth");
+  sequence.handleKey ("Right");
+  EXPECT_NEAR (sequence.scene ().fit_scalars.minCoeff (), 1.0, 1e-9) << "frame 1 against its own ground truth";
+  std::string caption;
+  for (const std::string& line : sequence.scene ().caption)
+    caption += line + "\n";
+  EXPECT_NE (caption.find ("face (25 vertices): median 1.00 mm"), std::string::npos) << caption;
+  sequence.handleKey ("Right");
+  EXPECT_EQ (sequence.scene ().fit_scalars.size (), 0) << "frame 2 has none";
+  MLW_EXPECT_FILE_ERROR (sequence.setGroundTruth (dir.file ("missing")), "missing", FileError::Location::None);
+}
