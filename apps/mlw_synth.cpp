@@ -114,6 +114,16 @@ main (int argc, char** argv)
   for (CLI::App* command : {scans, sequences})
     command->add_option ("--depth-sigma", depth_sigma, "depth noise along the rays, mm (default 0.3)")
       ->check (CLI::NonNegativeNumber);
+  std::optional<double> frame_yaw, frame_pitch;
+  std::optional<std::string> scan_unit;
+  bool true_landmarks = false;
+  scans->add_option ("--frame-yaw", frame_yaw, "store each scan turned by a random yaw in +/- DEG about y (default 0)")
+    ->check (CLI::Range (0.0, 180.0));
+  scans->add_option ("--frame-pitch", frame_pitch, "then by a random pitch in +/- DEG about x (default 0)")
+    ->check (CLI::Range (0.0, 90.0));
+  scans->add_option ("--unit", scan_unit, "unit of the written coordinates: mm (default), cm or m")
+    ->check (CLI::IsMember ({"mm", "cm", "m"}));
+  scans->add_flag ("--true-landmarks", true_landmarks, "also write the exact landmarks (no annotation noise) as STEM_gt.lm3");
   std::optional<int> frames;
   std::optional<std::string> expressions;
   sequences->add_option ("--frames", frames, "frames per sequence (default 100, at 25 fps)")->check (CLI::Range (8, 100000));
@@ -138,6 +148,14 @@ main (int argc, char** argv)
     if (scan_set)
       config.scans.set = *scan_set == "validation" ? ScanSet::Noisy
                          : parseScanSet (scan_set->rfind ("unseen_", 0) == 0 ? scan_set->substr (7) : *scan_set);
+    if (frame_yaw)
+      config.scans.frame_max_yaw_deg = *frame_yaw;
+    if (frame_pitch)
+      config.scans.frame_max_pitch_deg = *frame_pitch;
+    if (scan_unit)
+      config.scans.unit = parseLengthUnit (*scan_unit);
+    if (true_landmarks)
+      config.scans.true_landmarks = true;
     if (depth_sigma)
       (set == "scans" ? config.scans.scan : config.sequences.scan).noise.depth_sigma = *depth_sigma;
     if (frames)

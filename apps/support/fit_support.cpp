@@ -5,6 +5,7 @@
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/multilinear_wavelet_model.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
+#include <pcl/mlwave/fitting/automatic_initialisation.h>
 #include <pcl/mlwave/fitting/unit_check.h>
 #include <pcl/mlwave/io/fit_result_io.h>
 #include <pcl/mlwave/io/file_bytes.h>
@@ -25,7 +26,9 @@ void
 addScanFlags (CLI::App& app, ScanFlags& flags)
 {
   app.add_option ("--scan,-s", flags.scan, "scan: .bnt .wrl .obj .ply .off .stl .pcd (also .gz)")->required ();
-  app.add_option ("--landmarks,-l", flags.landmarks, "landmarks: Bosphorus .lm3, BU .bnd, or text 'name x y z'")->required ();
+  app.add_option ("--landmarks,-l", flags.landmarks,
+                  "landmarks: Bosphorus .lm3, BU .bnd, or text 'name x y z' (optional: without them the face and its "
+                  "pose are found from the scan's geometry)");
   addLandmarkMappingOption (app, flags.landmark_mapping,
                             "landmark name table (YAML; default: " + dataFile ("launch_configs/landmarks/bosphorus.yaml") +
                               " for .lm3, bu3dfe_bnd.yaml beside it for .bnd; 'none': the file uses template names)");
@@ -82,6 +85,24 @@ loadScanInput (const ScanFlags& flags, const MultilinearWaveletModel& model)
   if (input.scan.vertices.cols () < kMinimumScanPoints)
     throw InvalidInputError (flags.scan + ": " + std::to_string (input.scan.vertices.cols ()) +
                              " points; a face scan to fit needs at least " + std::to_string (kMinimumScanPoints));
+  if (flags.landmarks.empty ()) {
+    // No landmarks: the scan's spread against the mean face's says its unit.
+    input.scan.convertTo (LengthUnit::Millimetre);
+    const std::optional<LengthUnit> likely = estimateScanUnit (model, input.scan.vertices);
+    if (likely && *likely != LengthUnit::Millimetre) {
+      std::ostringstream message;
+      message << flags.scan << ": the scan spreads like a face in " << toString (*likely) << ", not in "
+              << toString (given);
+      if (flags.unit == "auto") {
+        input.scan.vertices *= millimetresPer (*likely);
+        message << "; converted (--unit auto)";
+      }
+      else
+        message << "; pass --unit auto if it is";
+      input.warnings.push_back (message.str ());
+    }
+    return input;
+  }
   const LandmarkSet raw = loadLandmarks (flags.landmarks, given);
   input.landmarks = mapLandmarks (raw, flags.landmarks, flags.landmark_mapping, &input.warnings);
   const std::string table = flags.landmark_mapping.empty () ? defaultLandmarkMapping (flags.landmarks) : flags.landmark_mapping;
@@ -194,7 +215,8 @@ summariseDistances (const FitResult& result)
 
 void
 saveFitReport (const std::string& path, const ScanFlags& scan, const std::string& model, const std::string& config,
-               const FittingOptions& options, const FitResult& result, const FitQuality& quality)
+               const FittingOptions& options, const FitResult& result, const FitQuality& quality,
+               const std::string& pose_yaml)
 {
   const FitReport& report = result.report;
   std::ostringstream out;
@@ -233,6 +255,7 @@ saveFitReport (const std::string& path, const ScanFlags& scan, const std::string
         << ", converged: " << (pass.converged ? "true" : "false") << ", landmark_rms_mm: " << pass.landmark_rms
         << ", scale: " << pass.similarity_scale
         << ", seconds: " << pass.seconds << "}\n";
+  out << pose_yaml;
   writeFileAtomically (path, out.str ());
 }
 
@@ -256,7 +279,7 @@ FitQuality
 saveFitOutputs (const std::string& output, const MultilinearWaveletFitter& fitter, const FitResult& result,
                 const LandmarkSet& data_landmarks, bool model_frame, const ScanFlags& scan, const std::string& model_path,
                 const std::string& config_path, const FittingOptions& options, const Mesh& scan_mesh,
-                const std::function<void (const std::string&)>& moved)
+                const std::function<void (const std::string&)>& moved, const std::string& pose_yaml)
 {
   const MultilinearWaveletModel& model = fitter.getModel ();
   const Eigen::Matrix3Xd& vertices = model_frame ? result.model_shape : result.fitted_vertices;
@@ -271,10 +294,58 @@ saveFitOutputs (const std::string& output, const MultilinearWaveletFitter& fitte
   saveSimilarity (set.staged (1), result.similarity);
   saveVertexDistances (set.staged (2), result, quality, model.getFaceTemplate ().grid ().cols);
   saveLandmarks (set.staged (3), fitter.modelLandmarks (vertices, data_landmarks));
-  saveFitReport (set.staged (4), scan, model_path, config_path, options, result, quality);
+  saveFitReport (set.staged (4), scan, model_path, config_path, options, result, quality, pose_yaml);
   saveMesh (set.staged (5), mesh);
   set.commit (moved);
   return quality;
+}
+
+std::string
+poseReportYaml (const AutomaticInitialisation* automatic)
+{
+  std::ostringstream out;
+  out << std::setprecision (6);
+  if (!automatic)
+    return "pose:\n  found_by: landmarks\n";
+  out << "# the pose without landmarks: the mean face placed on the scan (automatic_initialisation.h)\n"
+      << "pose:\n  found_by: automatic\n  method: \"" << automatic->method << "\"\n"
+      << "  mean_face_coverage: " << automatic->coverage << "\n  median_distance_mm: " << automatic->median_distance
+      << "\n  robust_residual_mm2: " << automatic->robust_residual << "\n  runner_up_ratio: " << automatic->runner_up_ratio
+      << "\n  initial_scale: " << automatic->similarity.scale << "\n  hypotheses:\n";
+  for (const PoseHypothesis& hypothesis : automatic->hypotheses)
+    out << "    - {start: \"" << hypothesis.start << "\", robust_residual_mm2: " << hypothesis.robust_residual
+        << ", coverage: " << hypothesis.coverage << ", scale: " << hypothesis.transform.scale << "}\n";
+  return out.str ();
+}
+
+void
+checkDetectedLandmarksPath (const std::string& path)
+{
+  const std::string extension = formatExtension (path);
+  if (extension == ".bnd")
+    throw InvalidInputError (path + ": detected landmarks cannot be written as BU .bnd (its 83 rows need points the "
+                                    "face template does not define); use .lm3 or .txt");
+  if (extension != ".lm3" && extension != ".txt" && extension != ".lmk" && extension != ".xyz")
+    throw InvalidInputError (path + ": detected landmarks are written as .lm3 or text (.txt, .lmk, .xyz), not '" +
+                             extension + "'");
+  checkOutputPath (path);
+}
+
+void
+saveDetectedLandmarks (const std::string& path, const LandmarkSet& landmarks)
+{
+  checkDetectedLandmarksPath (path);
+  if (formatExtension (path) != ".lm3") {
+    saveLandmarks (path, landmarks);
+    return;
+  }
+  const LandmarkMapping table = loadLandmarkMapping (dataFile ("launch_configs/landmarks/bosphorus.yaml"));
+  LandmarkSet labelled;
+  labelled.setUnit (landmarks.getUnit ());
+  for (const auto& [label, name] : table.entries ())
+    if (const Landmark* landmark = landmarks.find (name))
+      labelled.add (label, landmark->position);
+  saveLandmarks (path, labelled);
 }
 
 void

@@ -20,6 +20,7 @@ namespace pcl {
 namespace mlwave {
 class MultilinearWaveletModel;
 class MultilinearWaveletFitter;
+struct AutomaticInitialisation;
 }
 } // namespace pcl
 
@@ -56,7 +57,8 @@ struct ScanInput
 constexpr long kMinimumScanPoints = 100;
 
 /** Loads the scan and landmarks, maps landmark names, checks the unit against the landmarks of \a model's mean
-  * face. Throws InvalidInputError for a scan of fewer than kMinimumScanPoints points or no usable landmark (naming
+  * face. Without landmarks (flags.landmarks empty) the unit is checked against the scan's spread instead
+  * (estimateScanUnit) and the landmark set is left empty. Throws InvalidInputError for a scan of fewer than kMinimumScanPoints points or no usable landmark (naming
   * the files); misspelled landmark labels are dropped with a warning. */
 ScanInput
 loadScanInput (const ScanFlags& flags, const pcl::mlwave::MultilinearWaveletModel& model);
@@ -94,10 +96,30 @@ saveVertexDistances (const std::string& path, const pcl::mlwave::FitResult& resu
                      const pcl::mlwave::FitQuality& quality, int grid_columns);
 
 /** The fit report as YAML: inputs, options, similarity, distance statistics, per-pass convergence, timing. */
+/** \a pose_yaml (YAML lines, e.g. poseReportYaml) is appended as it is. */
 void
 saveFitReport (const std::string& path, const ScanFlags& scan, const std::string& model, const std::string& config,
                const pcl::mlwave::FittingOptions& options, const pcl::mlwave::FitResult& result,
-               const pcl::mlwave::FitQuality& quality);
+               const pcl::mlwave::FitQuality& quality, const std::string& pose_yaml = {});
+
+/** The report's `pose:` section: how the pose was found ("landmarks", or the automatic initialisation's method,
+  * coverage, residuals and refined hypotheses), so that a user can judge a landmark-free fit. */
+std::string
+poseReportYaml (const pcl::mlwave::AutomaticInitialisation* automatic);
+
+/** mlw_fit's exit code for a scan fitted without landmarks that holds no face (NoFaceError). */
+constexpr int kNoFaceExitCode = 5;
+
+/** Checks that detected landmarks can be written to \a path: a Bosphorus .lm3 or a text file (.txt, .lmk, .xyz);
+  * a BU .bnd is refused (its 83-row layout needs points the template does not define). Throws InvalidInputError. */
+void
+checkDetectedLandmarksPath (const std::string& path);
+
+/** Writes \a landmarks (template names) to \a path: .lm3 under the Bosphorus labels of
+  * launch_configs/landmarks/bosphorus.yaml (landmarks it does not map are left out), text files under template
+  * names. Atomic. */
+void
+saveDetectedLandmarks (const std::string& path, const pcl::mlwave::LandmarkSet& landmarks);
 
 /** The outputs of one fit, as mlw_fit writes them: the sidecars BASE.weights.txt, BASE.transform.txt,
   * BASE.distances.csv, BASE.landmarks.txt, BASE.report.yaml (BASE = \a output without its extension), then the
@@ -120,7 +142,7 @@ saveFitOutputs (const std::string& output, const pcl::mlwave::MultilinearWavelet
                 const pcl::mlwave::FitResult& result, const pcl::mlwave::LandmarkSet& data_landmarks, bool model_frame,
                 const ScanFlags& scan, const std::string& model_path, const std::string& config_path,
                 const pcl::mlwave::FittingOptions& options, const pcl::mlwave::Mesh& scan_mesh,
-                const std::function<void (const std::string&)>& moved = {});
+                const std::function<void (const std::string&)>& moved = {}, const std::string& pose_yaml = {});
 
 /** Median and fraction under 1 mm of the distances of vertices with a correspondence. */
 struct DistanceSummary

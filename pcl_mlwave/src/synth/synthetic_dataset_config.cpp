@@ -298,6 +298,19 @@ parseSyntheticConfig (std::string_view text, const std::string& source, const st
     handlers["wide_identity_factor"] = [&] (const YAML::Node& n, const std::string& k) {
       scans.wide_identity_factor = reader.number (n, k, 0.1, 10);
     };
+    handlers["frame_max_yaw_deg"] = [&] (const YAML::Node& n, const std::string& k) { scans.frame_max_yaw_deg = reader.number (n, k, 0, 180); };
+    handlers["frame_max_pitch_deg"] = [&] (const YAML::Node& n, const std::string& k) {
+      scans.frame_max_pitch_deg = reader.number (n, k, 0, 90);
+    };
+    handlers["unit"] = [&] (const YAML::Node& n, const std::string& k) {
+      try {
+        scans.unit = parseLengthUnit (reader.scalar<std::string> (n, k));
+      }
+      catch (const InvalidInputError& error) {
+        reader.fail (n, k + ": " + error.what ());
+      }
+    };
+    handlers["true_landmarks"] = [&] (const YAML::Node& n, const std::string& k) { scans.true_landmarks = reader.scalar<bool> (n, k); };
   }
   else {
     SequenceOptions& sequences = config.sequences;

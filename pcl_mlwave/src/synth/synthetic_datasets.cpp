@@ -40,6 +40,7 @@ constexpr std::uint64_t kOccludedScanStreams = 0x5EED'0003'0000'0000ULL;
 constexpr std::uint64_t kSequenceStreams = 0x5EED'0004'0000'0000ULL;
 constexpr std::uint64_t kWideIdentityStreams = 0x5EED'0005'0000'0000ULL;
 constexpr std::uint64_t kLandmarkNoiseStreams = 0x5EED'0006'0000'0000ULL;
+constexpr std::uint64_t kScanFrameStreams = 0x5EED'0007'0000'0000ULL;
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -494,9 +495,52 @@ generateScans (const SyntheticFaceSource& source, const ScanSetOptions& options)
       visible.add (landmark.name, position);
     }
     scan.bnt.image_file = name + ".png";
+    LandmarkSet exact;
+    for (const Landmark& landmark : scan.landmarks)
+      exact.add (landmark.name, scan.ground_truth.vertices.col (landmark.vertex_index));
+
+    // The frame the scan is stored in: turned about the face's centre, then into the output unit.
+    if (options.frame_max_yaw_deg > 0.0 || options.frame_max_pitch_deg > 0.0 || options.unit != LengthUnit::Millimetre) {
+      SeededRandom frame_random =
+        SeededRandom::stream (purposeSeed (options.seed, kScanFrameStreams), static_cast<std::uint64_t> (indices[s]) * 1024 + k);
+      const double yaw = frame_random.uniform (-options.frame_max_yaw_deg, options.frame_max_yaw_deg);
+      const double pitch = frame_random.uniform (-options.frame_max_pitch_deg, options.frame_max_pitch_deg);
+      const Eigen::Vector3d centre = scan.ground_truth.vertices.rowwise ().mean ();
+      const double unit_scale = 1.0 / millimetresPer (options.unit);
+      Eigen::Affine3d frame = Eigen::Affine3d::Identity ();
+      frame.scale (unit_scale);
+      frame.translate (centre);
+      frame.rotate (Eigen::AngleAxisd (yaw * kPi / 180.0, Eigen::Vector3d::UnitY ()));
+      frame.rotate (Eigen::AngleAxisd (pitch * kPi / 180.0, Eigen::Vector3d::UnitX ()));
+      frame.translate (-centre);
+      for (Eigen::Index p = 0; p < scan.bnt.numPixels (); ++p)
+        if (scan.bnt.isValid (p)) {
+          const Eigen::Vector3d point = frame * Eigen::Vector3d (scan.bnt.x[p], scan.bnt.y[p], scan.bnt.z[p]);
+          scan.bnt.x[p] = point.x ();
+          scan.bnt.y[p] = point.y ();
+          scan.bnt.z[p] = point.z ();
+        }
+      const auto moved = [&] (const LandmarkSet& landmarks) {
+        LandmarkSet result;
+        for (const Landmark& landmark : landmarks) {
+          Eigen::Matrix3Xd position = frame * landmark.position;
+          roundCoordinates (position, options.decimals);
+          result.add (landmark.name, position.col (0), landmark.vertex_index);
+        }
+        return result;
+      };
+      visible = moved (visible);
+      exact = moved (exact);
+      scan.ground_truth.vertices = frame * scan.ground_truth.vertices;
+      roundCoordinates (scan.ground_truth.vertices, options.decimals);
+      scan.pose = frame * scan.pose;
+      scan.scale *= unit_scale;
+    }
 
     out.write (record.stem + ".bnt", formatBnt (scan.bnt));
     out.write (record.stem + ".lm3", formatLm3 (visible));
+    if (options.true_landmarks)
+      out.write (record.stem + "_gt.lm3", formatLm3 (exact));
     out.write (record.stem + "_gt.obj", formatObj (scan.ground_truth));
     record.scale = scan.scale;
     record.pose = scan.pose;
@@ -512,6 +556,9 @@ generateScans (const SyntheticFaceSource& source, const ScanSetOptions& options)
   extra += "max_rotation_deg: " + number (options.scan.max_rotation_deg) + "\n";
   extra += "target_valid_points: " + std::to_string (options.scan.target_valid_points) + "\n";
   extra += "landmark_noise: " + number (options.landmark_noise) + "\n";
+  extra += "frame_max_yaw_deg: " + number (options.frame_max_yaw_deg) + "\n";
+  extra += "frame_max_pitch_deg: " + number (options.frame_max_pitch_deg) + "\n";
+  extra += "unit: " + toString (options.unit) + "\n";
   extra += "wide_identity_fraction: " + number (options.wide_identity_fraction) + "\n";
   out.write ("generation.yaml", generationYaml ("scans", options, source, extra));
   std::string manifest = "scan,landmarks,ground_truth,subject,identity_index,expression,fraction,occlusion,facial_hair,"

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <pcl/mlwave/fitting/automatic_initialisation.h>
 #include <pcl/mlwave/fitting/fit_result.h>
 #include <pcl/mlwave/fitting/fitting_options.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
@@ -11,6 +12,7 @@
 #include <pcl/registration/registration.h>
 
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace pcl {
@@ -24,8 +26,10 @@ namespace mlwave {
   * cloud holds the fitted surface's unmasked grid vertices in the target's frame, in grid order;
   * getFinalTransformation () is the similarity model -> target. Target normals are used where the point type
   * has finite ones, estimated from neighbours where it has none; point-to-point is used where no normal can
-  * be had. Without landmarks, the guess passed to align () must be the model -> target similarity.
-  * Errors (too few landmarks, landmarks off the surface, no model) throw pcl::mlwave exceptions.
+  * be had. Without landmarks (setTargetLandmarks not called, or given an empty set) a guess passed to align () is
+  * taken as the model -> target similarity; with no guess either (identity) the face and its pose are found on the
+  * target (initialisePoseAutomatically; getAutomaticInitialisation () says how well) and a target holding no face
+  * throws NoFaceError. Errors (too few landmarks, landmarks off the surface, no model) throw pcl::mlwave exceptions.
   *
   * The pcl::Registration knobs map onto the fitting options: setMaxCorrespondenceDistance () is tau
   * (max_correspondence_distance, mm) and setMaximumIterations () the Levenberg-Marquardt iterations per solve
@@ -55,6 +59,15 @@ public:
   /** \brief Landmarks on the target, named as the template names them (any subset). */
   void setTargetLandmarks (const LandmarkSet& landmarks) { landmarks_ = landmarks; }
   const LandmarkSet& getTargetLandmarks () const { return landmarks_; }
+
+  /** \brief How a fit without landmarks and guess finds the pose (automatic_initialisation.h). */
+  void setAutomaticInitialisationOptions (const AutomaticInitialisationOptions& options)
+  {
+    options.validate ();
+    initialisation_options_ = options;
+  }
+  /** \brief The pose found by the last align () without landmarks and guess; empty otherwise. */
+  const std::optional<AutomaticInitialisation>& getAutomaticInitialisation () const { return initialisation_; }
 
   /** \brief Neighbours for normals estimated on a target without them. */
   void setNormalEstimationNeighbours (int neighbours) { normal_neighbours_ = neighbours; }
@@ -88,6 +101,8 @@ private:
   LandmarkSet landmarks_;
   int normal_neighbours_ = 12;
   FitResult result_;
+  AutomaticInitialisationOptions initialisation_options_;
+  std::optional<AutomaticInitialisation> initialisation_;
 };
 
 } // namespace mlwave

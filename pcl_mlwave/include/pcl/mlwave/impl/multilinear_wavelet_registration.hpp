@@ -1,6 +1,7 @@
 #pragma once
 
 #include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/fitting/automatic_initialisation.h>
 #include <pcl/mlwave/fitting/fitting_target.h>
 #include <pcl/mlwave/multilinear_wavelet_registration.h>
 #include <pcl/mlwave/pcl_conversions.h>
@@ -107,7 +108,16 @@ MultilinearWaveletRegistration<PointT>::computeTransformation (PointCloud& outpu
     target.estimateNormals (normal_neighbours_);
 
   FittingStart start;
-  if (landmarks_.empty ()) {
+  initialisation_.reset ();
+  if (landmarks_.empty () && guess.isIdentity ()) {
+    // No landmarks and no guess: the face and its pose are found on the target (throws NoFaceError without one).
+    AutomaticInitialisationOptions initialisation = initialisation_options_;
+    initialisation.threads = options.threads;
+    initialisation_ = initialisePoseAutomatically (*model_, target, initialisation);
+    start.similarity = initialisation_->similarity;
+    start.run_initialisation = false;
+  }
+  else if (landmarks_.empty ()) {
     // No landmarks: the guess is the similarity, and there is no initialisation stage.
     const Eigen::Matrix3d linear = guess.template topLeftCorner<3, 3> ().template cast<double> ();
     SimilarityTransform similarity;

@@ -122,6 +122,16 @@ struct ScanSetOptions : SyntheticRunOptions
     * +/- 2 sigma of the identity space that training saw. */
   double wide_identity_fraction = 0.0;
   double wide_identity_factor = 1.6;
+  /** The frame the scans are stored in, as scanners and data sets choose their own: after scanning, the whole scan
+    * (range image points, landmarks, ground truth, pose) is turned by a random yaw (about y) uniform in
+    * +/- frame_max_yaw_deg, then a pitch (about x) in +/- frame_max_pitch_deg, about the scanned face's centre.
+    * 0, 0: the camera frame (y up, face to +z). Drawn from a stream of its own: the scans are otherwise the same. */
+  double frame_max_yaw_deg = 0.0;
+  double frame_max_pitch_deg = 0.0;
+  /** Unit of the written coordinates (.bnt, .lm3, _gt.obj); the manifest's pose maps model mm into it. */
+  LengthUnit unit = LengthUnit::Millimetre;
+  /** Also write the exact landmark positions (no annotation noise) as STEM_gt.lm3, for measuring detected ones. */
+  bool true_landmarks = false;
 };
 
 /** \brief The Bosphorus file stem of one scan: "bs003_E_HAPPY_0", "bs003_N_N_0", "bs003_O_EYE_0". */

@@ -1,0 +1,127 @@
+#pragma once
+
+#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/fitting/fitting_target.h>
+#include <pcl/mlwave/fitting/similarity_estimation.h>
+#include <pcl/mlwave/landmark_set.h>
+#include <pcl/mlwave/multilinear_wavelet_model.h>
+#include <pcl/mlwave/units.h>
+
+#include <Eigen/Core>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace pcl {
+namespace mlwave {
+
+/** \brief The scan holds no face that the model's mean face can be placed on (a plane, a sphere, random points),
+  * or the pose hypotheses disagree: an error of its own, never a silent bad fit. mlw_fit exits with code 5. */
+class NoFaceError : public InvalidInputError
+{
+public:
+  using InvalidInputError::InvalidInputError;
+};
+
+/** \brief How the automatic initialisation searches and when it accepts a pose. The defaults were chosen on the
+  * validation scans (docs/fitting/automatic_initialisation.md). */
+struct AutomaticInitialisationOptions
+{
+  /** In-plane rotations tried about each candidate viewing axis (every 360 / n degrees). */
+  int roll_steps = 12;
+  /** Tilt of the candidate viewing axes away from the scan's thinnest principal axis (degrees; 0: that axis only).
+    * Four tilted axes (+/- about both other principal axes) are tried beside it, both ways round. */
+  double tilt_deg = 25.0;
+  /** Model points (unmasked mean-face vertices, evenly thinned) of the coarse search and of the refinement. */
+  int coarse_points = 300;
+  int fine_points = 1500;
+  /** ICP rounds of every coarse hypothesis and of each refined one. */
+  int coarse_rounds = 6;
+  int fine_rounds = 25;
+  /** Hypotheses kept from the coarse search for refinement (distinct by more than distinct_rotation_deg). */
+  int refined_hypotheses = 5;
+  double distinct_rotation_deg = 15.0;
+  /** Robust residual: each model point's distance to the scan truncated at this (mm), squared, averaged. */
+  double residual_truncation = 10.0;
+  /** A model point within this of the scan (mm) counts as covered. */
+  double inlier_distance = 3.0;
+  /** Acceptance: covered share of the mean face at the best pose, and share of the scan near the posed mean face.
+    * The mean face reaches beyond what a frontal scan measures (ears, neck) and differs from every identity, so a
+    * face covers only about half of it within 3 mm; a plane, a sphere or random points cover a quarter or less. */
+  double min_coverage = 0.35;
+  double min_scan_coverage = 0.3;
+  /** Acceptance: the similarity scale (scan in mm) must lie in this range; faces differ by far less. */
+  double min_scale = 0.75;
+  double max_scale = 1.35;
+  /** Acceptance: a hypothesis more than ambiguity_rotation_deg from the best whose robust residual is within this
+    * factor of the best's makes the pose ambiguous (a sphere, a cylinder). */
+  double ambiguity_ratio = 1.15;
+  double ambiguity_rotation_deg = 30.0;
+  /** sigma of ln s in the refinement's scale prior (0: scale fixed at 1). */
+  double scale_prior_sigma = 0.1;
+  /** Worker threads for the nearest-neighbour searches (0: all cores). */
+  unsigned threads = 0;
+
+  /** \brief Throws InvalidInputError naming the first field out of its range. */
+  void validate () const;
+};
+
+/** \brief One refined pose hypothesis. */
+struct PoseHypothesis
+{
+  SimilarityTransform transform;  ///< model -> scan (mm)
+  double robust_residual = 0.0;   ///< mean truncated squared distance of the mean face to the scan (mm^2)
+  double coverage = 0.0;          ///< share of mean-face points within inlier_distance of the scan
+  double scan_coverage = 0.0;     ///< share of scan points within inlier_distance of the posed mean face
+  double median_distance = 0.0;   ///< over the covered points (mm)
+  std::string start;              ///< where its search started, e.g. "axis +0 roll 90"
+};
+
+/** \brief What the automatic initialisation found: the pose of the mean face on the scan, the model's landmarks placed
+  * by it, and how sure it is. */
+struct AutomaticInitialisation
+{
+  SimilarityTransform similarity;       ///< model -> scan (mm)
+  /** The template landmarks on the mean face under the found similarity, each moved onto its nearest scan point when
+    * that lies within residual_truncation (scan frame, mm, template names). */
+  LandmarkSet landmarks;
+  double coverage = 0.0;                ///< share of the mean face within inlier_distance of the scan
+  double scan_coverage = 0.0;           ///< share of the scan within inlier_distance of the posed mean face
+  double median_distance = 0.0;         ///< of the covered points (mm)
+  double robust_residual = 0.0;         ///< of the best hypothesis (mm^2)
+  /** Residual of the best hypothesis over that of the best one that disagrees (more than ambiguity_rotation_deg
+    * apart); 0 when every hypothesis agreed. Near 1: the pose is ambiguous. */
+  double runner_up_ratio = 0.0;
+  /** One line: how the pose was found, e.g. "automatic: 120 starts, 5 refined, best from axis -0 roll 30". */
+  std::string method;
+  std::vector<PoseHypothesis> hypotheses;  ///< the refined ones, best first
+};
+
+/** \brief The unit a scan's coordinates are probably in, from its spread against the mean face's (scans in mm hold
+  * a face about as wide as the model's; cm a tenth of it, m a thousandth). Empty: the spread matches no unit (within
+  * a factor 2.5), e.g. a scene far larger than a face. */
+std::optional<LengthUnit>
+estimateScanUnit (const MultilinearWaveletModel& model, const Eigen::Matrix3Xd& scan_points);
+
+/** \brief Places the model's mean face on a scan without landmarks: the pose that landmarks would otherwise give.
+  *
+  * Candidate orientations align the mean face's thinnest principal axis (its viewing direction) with the scan's, both
+  * ways round and tilted, at roll_steps in-plane rotations, the centroids matched. Every candidate gets a few rounds of
+  * robust rigid ICP (refineSimilarity, Cauchy, point-to-plane) on a thinned mean face; the best distinct ones are
+  * refined with more points, tighter correspondence gates and the scale free under a prior. The best by robust
+  * residual wins. The scan must be in mm (convert with estimateScanUnit first).
+  *
+  * Throws NoFaceError, naming the reason, when the best pose covers less than min_coverage of the face, has a scale
+  * outside [min_scale, max_scale], or a disagreeing hypothesis fits almost as well (ambiguity_ratio).
+  */
+AutomaticInitialisation
+initialisePoseAutomatically (const MultilinearWaveletModel& model, const FittingTarget& target,
+                             const AutomaticInitialisationOptions& options = AutomaticInitialisationOptions ());
+
+/** \brief The angle (degrees) of the rotation a^T b. */
+double
+rotationAngleDeg (const Eigen::Matrix3d& a, const Eigen::Matrix3d& b);
+
+} // namespace mlwave
+} // namespace pcl

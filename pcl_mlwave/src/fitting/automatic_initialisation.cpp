@@ -1,0 +1,370 @@
+#include <pcl/mlwave/fitting/automatic_initialisation.h>
+#include <pcl/mlwave/fitting/similarity_refinement.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <numeric>
+#include <sstream>
+
+namespace pcl {
+namespace mlwave {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+void
+require (bool condition, const std::string& field, const std::string& range)
+{
+  if (!condition)
+    throw InvalidInputError ("automatic initialisation: " + field + " must be " + range);
+}
+
+/** Centroid, principal axes (columns, variance descending) and RMS radius of a point set. */
+struct PrincipalFrame
+{
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero ();
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity ();
+  double rms_radius = 0.0;
+};
+
+PrincipalFrame
+principalFrame (const Eigen::Matrix3Xd& points)
+{
+  PrincipalFrame frame;
+  frame.centroid = points.rowwise ().mean ();
+  const Eigen::Matrix3Xd centred = points.colwise () - frame.centroid;
+  const Eigen::Matrix3d covariance = centred * centred.transpose () / static_cast<double> (points.cols ());
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver (covariance);
+  for (int k = 0; k < 3; ++k)
+    frame.axes.col (k) = solver.eigenvectors ().col (2 - k);  // eigenvalues come ascending
+  frame.rms_radius = std::sqrt (covariance.trace ());
+  return frame;
+}
+
+/** Every \a step-th column, about \a wanted in all. */
+Eigen::Matrix3Xd
+thinned (const Eigen::Matrix3Xd& points, int wanted)
+{
+  const Eigen::Index n = points.cols ();
+  if (wanted <= 0 || n <= wanted)
+    return points;
+  Eigen::Matrix3Xd out (3, wanted);
+  for (int i = 0; i < wanted; ++i)
+    out.col (i) = points.col (static_cast<Eigen::Index> ((static_cast<double> (i) + 0.5) * n / wanted));
+  return out;
+}
+
+/** The unmasked vertices of the model's mean face. */
+Eigen::Matrix3Xd
+meanFacePoints (const MultilinearWaveletModel& model)
+{
+  const Eigen::Matrix3Xd mean = model.meanShape ();
+  const FaceTemplate& face = model.getFaceTemplate ();
+  Eigen::Matrix3Xd points (3, mean.cols ());
+  Eigen::Index kept = 0;
+  for (Eigen::Index g = 0; g < mean.cols (); ++g)
+    if (!face.isMasked (g))
+      points.col (kept++) = mean.col (g);
+  points.conservativeResize (3, kept);
+  return points;
+}
+
+struct Score
+{
+  double residual = 0.0;
+  double coverage = 0.0;       ///< of the mean face by the scan
+  double scan_coverage = 0.0;  ///< of the scan sample by the mean face
+  double median = 0.0;
+};
+
+/** Truncated mean squared distance and the share within the inlier distance, of \a queries to \a surface. */
+void
+oneWay (const FittingTarget& surface, const Eigen::Matrix3Xd& queries, const AutomaticInitialisationOptions& options,
+        double& residual, double& coverage, double* median)
+{
+  const std::vector<NearestTargetPoint> nearest = surface.nearest (queries, options.threads);
+  const double cap = options.residual_truncation * options.residual_truncation;
+  const double inlier = options.inlier_distance * options.inlier_distance;
+  residual = 0.0;
+  std::vector<double> covered;
+  for (const NearestTargetPoint& n : nearest) {
+    residual += std::min (n.squared_distance, cap);
+    if (n.squared_distance < inlier)
+      covered.push_back (std::sqrt (n.squared_distance));
+  }
+  const double count = static_cast<double> (std::max<std::size_t> (1, nearest.size ()));
+  residual /= count;
+  coverage = static_cast<double> (covered.size ()) / count;
+  if (median && !covered.empty ()) {
+    std::nth_element (covered.begin (), covered.begin () + static_cast<std::ptrdiff_t> (covered.size () / 2), covered.end ());
+    *median = covered[covered.size () / 2];
+  }
+}
+
+/** Both ways: the posed mean face to the scan, and a sample of the scan back to the (unposed) mean face through the
+  * inverse pose, so that a pose leaving the scan's face outside the model scores as badly as one leaving the model
+  * off the scan. The residual is the mean of both (mm^2, scan frame). */
+Score
+score (const FittingTarget& target, const FittingTarget& mean_face, const Eigen::Matrix3Xd& model_points,
+       const Eigen::Matrix3Xd& scan_sample, const SimilarityTransform& transform,
+       const AutomaticInitialisationOptions& options)
+{
+  Score result;
+  double forward = 0.0, backward = 0.0;
+  oneWay (target, transform.apply (model_points), options, forward, result.coverage, &result.median);
+  // Back in the model frame distances shrink by the scale: scaled back to scan mm.
+  const SimilarityTransform inverse = transform.inverse ();
+  AutomaticInitialisationOptions back = options;
+  back.residual_truncation /= transform.scale;
+  back.inlier_distance /= transform.scale;
+  oneWay (mean_face, inverse.apply (scan_sample), back, backward, result.scan_coverage, nullptr);
+  result.residual = 0.5 * (forward + backward * transform.scale * transform.scale);
+  return result;
+}
+
+/** Robust ICP: \a rounds of nearest neighbours within a gate shrinking geometrically from \a first_gate to
+  * \a last_gate (mm), each followed by two Gauss-Newton steps of refineSimilarity (Cauchy, point-to-plane where
+  * the scan has normals). The scale is refined from round \a scale_from on (never when negative). */
+SimilarityTransform
+robustIcp (const FittingTarget& target, const Eigen::Matrix3Xd& model_points, SimilarityTransform transform, int rounds,
+           double first_gate, double last_gate, int scale_from, const AutomaticInitialisationOptions& options)
+{
+  const bool has_normals = target.normals ().cols () > 0;
+  for (int round = 0; round < rounds; ++round) {
+    const double t = rounds > 1 ? static_cast<double> (round) / (rounds - 1) : 1.0;
+    const double gate = first_gate * std::pow (last_gate / first_gate, t);
+    const std::vector<NearestTargetPoint> nearest = target.nearest (transform.apply (model_points), options.threads);
+    SimilarityRefinementProblem problem;
+    problem.model_points.resize (3, model_points.cols ());
+    problem.targets.resize (3, model_points.cols ());
+    if (has_normals)
+      problem.normals.resize (3, model_points.cols ());
+    Eigen::Index pairs = 0;
+    for (Eigen::Index i = 0; i < model_points.cols (); ++i) {
+      const NearestTargetPoint& n = nearest[static_cast<std::size_t> (i)];
+      if (n.index < 0 || n.squared_distance > gate * gate)
+        continue;
+      problem.model_points.col (pairs) = model_points.col (i);
+      problem.targets.col (pairs) = target.points ().col (n.index);
+      if (has_normals)
+        problem.normals.col (pairs) = target.normals ().col (n.index);
+      ++pairs;
+    }
+    problem.model_points.conservativeResize (3, pairs);
+    problem.targets.conservativeResize (3, pairs);
+    if (has_normals)
+      problem.normals.conservativeResize (3, pairs);
+    SimilarityRefinementOptions refinement;
+    refinement.iterations = 2;
+    refinement.loss = SurfaceLoss::Cauchy;
+    refinement.loss_scale = std::max (1.0, 0.25 * gate);
+    refinement.fit_scale = scale_from >= 0 && round >= scale_from && options.scale_prior_sigma > 0.0;
+    refinement.min_pairs = 30;
+    // The fitter's convention: the prior costs as much as every pair 1 mm off at one sigma.
+    if (refinement.fit_scale)
+      problem.scale_prior_weight = 2.0 * static_cast<double> (pairs) /
+                                   (options.scale_prior_sigma * options.scale_prior_sigma);
+    const SimilarityRefinementResult result = refineSimilarity (transform, problem, refinement);
+    if (!result.refined)
+      break;
+    transform = result.transform;
+  }
+  return transform;
+}
+
+Eigen::Matrix3d
+axisRotation (const Eigen::Vector3d& axis, double degrees)
+{
+  return Eigen::AngleAxisd (degrees * kPi / 180.0, axis.normalized ()).toRotationMatrix ();
+}
+
+struct Candidate
+{
+  SimilarityTransform transform;
+  Score score;
+  std::string start;
+};
+
+std::string
+formatNumber (double value, int precision)
+{
+  std::ostringstream out;
+  out << std::fixed << std::setprecision (precision) << value;
+  return out.str ();
+}
+
+} // namespace
+
+void
+AutomaticInitialisationOptions::validate () const
+{
+  require (roll_steps >= 1 && roll_steps <= 360, "roll_steps", "in [1, 360]");
+  require (tilt_deg >= 0.0 && tilt_deg < 90.0, "tilt_deg", "in [0, 90)");
+  require (coarse_points >= 30 && fine_points >= 30, "coarse_points and fine_points", ">= 30");
+  require (coarse_rounds >= 1 && fine_rounds >= 1, "coarse_rounds and fine_rounds", ">= 1");
+  require (refined_hypotheses >= 1, "refined_hypotheses", ">= 1");
+  require (distinct_rotation_deg >= 0.0, "distinct_rotation_deg", ">= 0");
+  require (residual_truncation > 0.0 && inlier_distance > 0.0, "residual_truncation and inlier_distance", "> 0");
+  require (min_coverage >= 0.0 && min_coverage <= 1.0, "min_coverage", "in [0, 1]");
+  require (min_scan_coverage >= 0.0 && min_scan_coverage <= 1.0, "min_scan_coverage", "in [0, 1]");
+  require (min_scale > 0.0 && min_scale <= 1.0 && max_scale >= 1.0, "min_scale / max_scale", "0 < min <= 1 <= max");
+  require (ambiguity_ratio >= 1.0, "ambiguity_ratio", ">= 1");
+  require (ambiguity_rotation_deg > 0.0, "ambiguity_rotation_deg", "> 0");
+  require (scale_prior_sigma >= 0.0, "scale_prior_sigma", ">= 0");
+}
+
+double
+rotationAngleDeg (const Eigen::Matrix3d& a, const Eigen::Matrix3d& b)
+{
+  const double cosine = std::clamp (0.5 * ((a.transpose () * b).trace () - 1.0), -1.0, 1.0);
+  return std::acos (cosine) * 180.0 / kPi;
+}
+
+std::optional<LengthUnit>
+estimateScanUnit (const MultilinearWaveletModel& model, const Eigen::Matrix3Xd& scan_points)
+{
+  if (scan_points.cols () < 3)
+    return std::nullopt;
+  const double model_radius = principalFrame (meanFacePoints (model)).rms_radius;
+  const double ratio = principalFrame (scan_points).rms_radius / model_radius;
+  for (LengthUnit unit : {LengthUnit::Millimetre, LengthUnit::Centimetre, LengthUnit::Metre}) {
+    const double expected = 1.0 / millimetresPer (unit);
+    if (ratio > expected / 2.5 && ratio < expected * 2.5)
+      return unit;
+  }
+  return std::nullopt;
+}
+
+AutomaticInitialisation
+initialisePoseAutomatically (const MultilinearWaveletModel& model, const FittingTarget& target,
+                             const AutomaticInitialisationOptions& options)
+{
+  options.validate ();
+  if (target.size () < 30)
+    throw NoFaceError ("the scan has " + std::to_string (target.size ()) + " points: too few to hold a face");
+  const Eigen::Matrix3Xd face_points = meanFacePoints (model);
+  const Eigen::Matrix3Xd coarse = thinned (face_points, options.coarse_points);
+  const Eigen::Matrix3Xd fine = thinned (face_points, options.fine_points);
+  const PrincipalFrame model_frame = principalFrame (face_points);
+  const PrincipalFrame scan_frame = principalFrame (target.points ());
+  const FittingTarget mean_face (face_points);
+  const Eigen::Matrix3Xd scan_coarse = thinned (target.points (), options.coarse_points);
+  const Eigen::Matrix3Xd scan_fine = thinned (target.points (), options.fine_points);
+
+  // The model's viewing axis points out of the face: towards the nose tip where the template names one, else +z.
+  Eigen::Vector3d model_depth = model_frame.axes.col (2);
+  const FaceTemplate& face = model.getFaceTemplate ();
+  const Eigen::Vector3d front = face.findLandmark ("nose_tip")
+                                  ? Eigen::Vector3d (face.landmarkPosition ("nose_tip", model.meanShape ()) - model_frame.centroid)
+                                  : Eigen::Vector3d::UnitZ ();
+  if (model_depth.dot (front) < 0.0)
+    model_depth = -model_depth;
+  Eigen::Matrix3d model_basis;
+  model_basis.col (0) = model_frame.axes.col (0);
+  model_basis.col (1) = model_depth.cross (model_basis.col (0)).normalized ();
+  model_basis.col (2) = model_depth;
+
+  // Coarse search: viewing axes (the scan's thinnest axis both ways, and tilted), rolls about each.
+  std::vector<std::pair<Eigen::Matrix3d, std::string>> tilts = {{Eigen::Matrix3d::Identity (), "0"}};
+  if (options.tilt_deg > 0.0)
+    for (int k = 0; k < 2; ++k)
+      for (double sign : {1.0, -1.0})
+        tilts.emplace_back (axisRotation (scan_frame.axes.col (k), sign * options.tilt_deg),
+                            std::string (sign > 0 ? "+" : "-") + (k == 0 ? "a" : "b"));
+  std::vector<Candidate> candidates;
+  for (double way : {1.0, -1.0})
+    for (const auto& [tilt, tilt_name] : tilts) {
+      const Eigen::Vector3d depth = tilt * (way * scan_frame.axes.col (2));
+      Eigen::Vector3d across = scan_frame.axes.col (0) - scan_frame.axes.col (0).dot (depth) * depth;
+      if (across.norm () < 1e-6)
+        across = scan_frame.axes.col (1) - scan_frame.axes.col (1).dot (depth) * depth;
+      Eigen::Matrix3d scan_basis;
+      scan_basis.col (0) = across.normalized ();
+      scan_basis.col (1) = depth.cross (scan_basis.col (0)).normalized ();
+      scan_basis.col (2) = depth;
+      for (int r = 0; r < options.roll_steps; ++r) {
+        const double roll = 360.0 * r / options.roll_steps;
+        Candidate candidate;
+        candidate.transform.rotation = scan_basis * axisRotation (Eigen::Vector3d::UnitZ (), roll) * model_basis.transpose ();
+        candidate.transform.translation = scan_frame.centroid - candidate.transform.rotation * model_frame.centroid;
+        candidate.transform = robustIcp (target, coarse, candidate.transform, options.coarse_rounds, 40.0, 12.0, -1, options);
+        candidate.score = score (target, mean_face, coarse, scan_coarse, candidate.transform, options);
+        candidate.start = std::string ("axis ") + (way > 0 ? "+" : "-") + tilt_name + " roll " + formatNumber (roll, 0);
+        candidates.push_back (std::move (candidate));
+      }
+    }
+  const auto byResidual = [] (const Candidate& a, const Candidate& b) { return a.score.residual < b.score.residual; };
+  std::sort (candidates.begin (), candidates.end (), byResidual);
+
+  // Refinement of the best distinct starts: more points, tighter gates, the scale free under its prior.
+  std::vector<Candidate> refined;
+  std::vector<Eigen::Matrix3d> chosen;
+  for (const Candidate& candidate : candidates) {
+    if (static_cast<int> (chosen.size ()) >= options.refined_hypotheses)
+      break;
+    const bool distinct = std::none_of (chosen.begin (), chosen.end (), [&] (const Eigen::Matrix3d& rotation) {
+      return rotationAngleDeg (rotation, candidate.transform.rotation) < options.distinct_rotation_deg;
+    });
+    if (!distinct)
+      continue;
+    chosen.push_back (candidate.transform.rotation);
+    Candidate result = candidate;
+    result.transform = robustIcp (target, fine, candidate.transform, options.fine_rounds, 20.0, 4.0,
+                                  options.fine_rounds / 5, options);
+    result.score = score (target, mean_face, fine, scan_fine, result.transform, options);
+    refined.push_back (std::move (result));
+  }
+  std::sort (refined.begin (), refined.end (), byResidual);
+
+  AutomaticInitialisation outcome;
+  const Candidate& best = refined.front ();
+  outcome.similarity = best.transform;
+  outcome.coverage = best.score.coverage;
+  outcome.scan_coverage = best.score.scan_coverage;
+  outcome.median_distance = best.score.median;
+  outcome.robust_residual = best.score.residual;
+  for (const Candidate& candidate : refined) {
+    outcome.hypotheses.push_back ({candidate.transform, candidate.score.residual, candidate.score.coverage,
+                                   candidate.score.scan_coverage, candidate.score.median, candidate.start});
+    if (outcome.runner_up_ratio == 0.0 &&
+        rotationAngleDeg (candidate.transform.rotation, best.transform.rotation) > options.ambiguity_rotation_deg)
+      outcome.runner_up_ratio = best.score.residual / std::max (candidate.score.residual, 1e-12);
+  }
+  outcome.method = "automatic: " + std::to_string (candidates.size ()) + " starts, " + std::to_string (refined.size ()) +
+                   " refined, best from " + best.start;
+
+  const std::string found = "mean face at its best pose: " + formatNumber (100.0 * outcome.coverage, 1) +
+                            " % within " + formatNumber (options.inlier_distance, 1) + " mm of the scan, " +
+                            formatNumber (100.0 * outcome.scan_coverage, 1) + " % of the scan near it, scale " +
+                            formatNumber (outcome.similarity.scale, 3);
+  if (outcome.coverage < options.min_coverage || outcome.scan_coverage < options.min_scan_coverage)
+    throw NoFaceError ("no face found: " + found + " (a face: at least " + formatNumber (100.0 * options.min_coverage, 0) +
+                       " % and " + formatNumber (100.0 * options.min_scan_coverage, 0) + " %)");
+  if (outcome.similarity.scale < options.min_scale || outcome.similarity.scale > options.max_scale)
+    throw NoFaceError ("no face found: " + found + " (a face in mm has a scale in [" + formatNumber (options.min_scale, 2) +
+                       ", " + formatNumber (options.max_scale, 2) + "]; wrong --unit?)");
+  if (outcome.runner_up_ratio * options.ambiguity_ratio > 1.0)
+    throw NoFaceError ("no face found: the pose is ambiguous, a hypothesis " +
+                       formatNumber (options.ambiguity_rotation_deg, 0) + "+ degrees away fits almost as well (residual ratio " +
+                       formatNumber (outcome.runner_up_ratio, 3) + "); " + found);
+
+  // The model's landmarks under the pose, each moved onto the scan where the scan is near.
+  const LandmarkSet on_mean = face.landmarkPositions (model.meanShape ());
+  for (const Landmark& landmark : on_mean) {
+    Eigen::Vector3d position = outcome.similarity.apply (landmark.position);
+    const NearestTargetPoint nearest = target.nearest (position);
+    if (nearest.index >= 0 && nearest.squared_distance < options.residual_truncation * options.residual_truncation)
+      position = target.points ().col (nearest.index);
+    outcome.landmarks.add (landmark.name, position);
+  }
+  return outcome;
+}
+
+} // namespace mlwave
+} // namespace pcl

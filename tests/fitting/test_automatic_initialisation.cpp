@@ -1,0 +1,141 @@
+// The automatic initialisation (fitting without landmarks) on the shipped sample scan of the default model: the pose
+// found without landmarks agrees with the landmarks' pose, in a turned frame and in cm too, and scans that hold no
+// face are refused with NoFaceError.
+#include <pcl/mlwave/fitting/automatic_initialisation.h>
+#include <pcl/mlwave/io/mesh_io.h>
+#include <pcl/mlwave/io/model_io.h>
+#include <pcl/mlwave/landmark_mapping.h>
+
+#include <Eigen/Geometry>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <random>
+
+namespace {
+
+using namespace pcl::mlwave;
+
+const std::string kSample = MLW_SOURCE_DIR "/data/sample/bs000_E_HAPPY_0";
+
+const MultilinearWaveletModel&
+defaultModel ()
+{
+  static const MultilinearWaveletModel model = loadModel (MLW_SOURCE_DIR "/models/default.mlw.gz");
+  return model;
+}
+
+const Mesh&
+sampleScan ()
+{
+  static const Mesh scan = loadMesh (kSample + ".bnt.gz");
+  return scan;
+}
+
+/** The pose that the sample's own (noisy) landmarks give: mean-face landmarks onto them. */
+SimilarityTransform
+landmarkPose ()
+{
+  const LandmarkMapping mapping = loadLandmarkMapping (MLW_SOURCE_DIR "/launch_configs/landmarks/bosphorus.yaml");
+  const LandmarkSet data = mapping.apply (loadLandmarks (kSample + ".lm3"), UnmappedLandmarks::Skip);
+  const MultilinearWaveletModel& model = defaultModel ();
+  return SimilarityEstimation::estimate (model.getFaceTemplate ().landmarkPositions (model.meanShape ()), data).transform;
+}
+
+Eigen::Matrix3Xd
+posedPoints (const Eigen::Matrix3Xd& points, const Eigen::Matrix3d& rotation, double scale)
+{
+  return scale * (rotation * points);
+}
+
+TEST (AutomaticInitialisation, FindsTheLandmarkPoseOfTheSampleScanWithoutLandmarks)
+{
+  const FittingTarget target = FittingTarget::fromMesh (sampleScan ());
+  const AutomaticInitialisation found = initialisePoseAutomatically (defaultModel (), target);
+  const SimilarityTransform truth = landmarkPose ();
+  // The landmarks are noisy and the mean face is not this identity: a few degrees and percent apart at most.
+  EXPECT_LT (rotationAngleDeg (found.similarity.rotation, truth.rotation), 6.0) << found.method;
+  EXPECT_NEAR (found.similarity.scale / truth.scale, 1.0, 0.05);
+  // The face's centre lands where the landmark pose puts it (translations alone depend on the model origin).
+  const Eigen::Vector3d centre = defaultModel ().meanShape ().rowwise ().mean ();
+  EXPECT_LT ((found.similarity.apply (centre) - truth.apply (centre)).norm (), 5.0);
+  EXPECT_GT (found.coverage, 0.4);
+  EXPECT_GT (found.scan_coverage, 0.4);
+  EXPECT_EQ (found.landmarks.size (), defaultModel ().getFaceTemplate ().landmarks ().size ());
+  // The placed nose tip lies on the scan near the annotated one.
+  const LandmarkMapping mapping = loadLandmarkMapping (MLW_SOURCE_DIR "/launch_configs/landmarks/bosphorus.yaml");
+  const LandmarkSet annotated = mapping.apply (loadLandmarks (kSample + ".lm3"), UnmappedLandmarks::Skip);
+  EXPECT_LT ((found.landmarks.find ("nose_tip")->position - annotated.find ("nose_tip")->position).norm (), 6.0);
+}
+
+TEST (AutomaticInitialisation, FindsThePoseOfATurnedCentimetreScan)
+{
+  // Yaw 45 degrees and pitch -30 degrees of the whole scan frame, coordinates in cm: the unit is recognised, and
+  // after converting, the pose found is the turned one of the upright scan.
+  const FittingTarget upright = FittingTarget::fromMesh (sampleScan ());
+  const AutomaticInitialisation reference = initialisePoseAutomatically (defaultModel (), upright);
+  for (const auto& [yaw, pitch] : {std::pair {45.0, -30.0}, std::pair {-45.0, 30.0}}) {
+    const Eigen::Matrix3d turn = (Eigen::AngleAxisd (yaw * M_PI / 180.0, Eigen::Vector3d::UnitY ()) *
+                                  Eigen::AngleAxisd (pitch * M_PI / 180.0, Eigen::Vector3d::UnitX ()))
+                                   .toRotationMatrix ();
+    Mesh turned = sampleScan ();
+    turned.vertices = posedPoints (sampleScan ().vertices, turn, 0.1);
+    turned.normals.resize (3, 0);
+    ASSERT_EQ (estimateScanUnit (defaultModel (), turned.vertices), LengthUnit::Centimetre);
+    turned.vertices *= 10.0;
+    const AutomaticInitialisation found = initialisePoseAutomatically (defaultModel (), FittingTarget::fromMesh (turned));
+    EXPECT_LT (rotationAngleDeg (found.similarity.rotation, turn * reference.similarity.rotation), 3.0)
+      << "yaw " << yaw << ", pitch " << pitch << ": " << found.method;
+    EXPECT_NEAR (found.similarity.scale / reference.similarity.scale, 1.0, 0.02);
+  }
+  EXPECT_EQ (estimateScanUnit (defaultModel (), sampleScan ().vertices), LengthUnit::Millimetre);
+  EXPECT_EQ (estimateScanUnit (defaultModel (), sampleScan ().vertices * 1e-3), LengthUnit::Metre);
+  EXPECT_FALSE (estimateScanUnit (defaultModel (), sampleScan ().vertices * 30.0).has_value ());
+}
+
+/** A cloud of \a n points with the spread of a face scan. */
+FittingTarget
+cloud (const std::function<Eigen::Vector3d (std::mt19937&)>& draw, int n)
+{
+  std::mt19937 rng (7);
+  Mesh mesh;
+  mesh.vertices.resize (3, n);
+  for (int i = 0; i < n; ++i)
+    mesh.vertices.col (i) = draw (rng);
+  return FittingTarget::fromMesh (mesh);
+}
+
+TEST (AutomaticInitialisation, RefusesScansThatHoldNoFace)
+{
+  std::uniform_real_distribution<double> unit (-1.0, 1.0);
+  std::normal_distribution<double> normal;
+  const FittingTarget plane =
+    cloud ([&] (std::mt19937& rng) { return Eigen::Vector3d (90.0 * unit (rng), 110.0 * unit (rng), 0.0); }, 8000);
+  const FittingTarget sphere = cloud (
+    [&] (std::mt19937& rng) {
+      Eigen::Vector3d d (normal (rng), normal (rng), std::abs (normal (rng)));
+      return Eigen::Vector3d (95.0 * d.normalized ());
+    },
+    8000);
+  const FittingTarget random =
+    cloud ([&] (std::mt19937& rng) { return Eigen::Vector3d (80.0 * unit (rng), 100.0 * unit (rng), 50.0 * unit (rng)); }, 8000);
+  for (const auto& [name, target] : {std::pair<std::string, const FittingTarget*> {"plane", &plane},
+                                     {"half sphere", &sphere}, {"random points", &random}}) {
+    try {
+      initialisePoseAutomatically (defaultModel (), *target);
+      ADD_FAILURE () << name << ": a face was found";
+    }
+    catch (const NoFaceError& error) {
+      EXPECT_NE (std::string (error.what ()).find ("no face found"), std::string::npos) << name << ": " << error.what ();
+    }
+  }
+  EXPECT_THROW (initialisePoseAutomatically (defaultModel (), FittingTarget (Eigen::Matrix3Xd::Random (3, 10))),
+                NoFaceError);
+  AutomaticInitialisationOptions bad;
+  bad.min_coverage = 1.5;
+  EXPECT_THROW (bad.validate (), InvalidInputError);
+}
+
+} // namespace
