@@ -16,6 +16,7 @@
 #include "app_support.h"
 #include "chart_png.h"
 #include "fit_evaluation_run.h"
+#include "initialisation_evaluation.h"
 
 #include <chrono>
 #include <cmath>
@@ -327,11 +328,27 @@ main (int argc, char** argv)
   fit_command->add_flag ("!--no-vertex-files", fit.vertex_files, "write no per-vertex CSV files");
   fit_command->add_flag ("!--no-plots", fit_plots, "write no PNG charts");
 
+  mlw_app::InitialisationEvaluationArguments init;
+  CLI::App* init_command = app.add_subcommand (
+    "init", "fit the MLW model to `mlw_synth scans` sets with and without landmarks: ground-truth error, the pose found "
+            "(rotation, scale) and the detected landmarks against the exact ones (init_*.csv, init_summary.md into --out)");
+  init_command->footer (mlw_app::standardFooter ());
+  init_command->add_option ("--set", init.sets, "test set directory (manifest.csv inside); repeatable")->required ();
+  mlw_app::addOutputOption (*init_command, init.output, "output directory");
+  mlw_app::addModelOption (*init_command, init.model, "MLW model (default " + mlw_app::dataFile ("models/default.mlw.gz") + ")");
+  init_command->add_option ("--config", init.config, "launch config of both fits")->capture_default_str ();
+  init_command->add_option ("--count", init.count, "scans per set (0: all)")->check (mlw_app::atLeast (0));
+  mlw_app::addThreadsOption (*init_command, init.threads);
+
   if (const auto done = mlw_app::parse (app, argc, argv))
     return *done;
   return mlw_app::run ("mlw_eval", [&] {
     if (quality_command->parsed ())
       return runQuality (quality);
+    if (init_command->parsed ()) {
+      std::cout << mlw_app::runInitialisationEvaluation (init, [] (const std::string& line) { std::cerr << "mlw_eval init: " << line << "\n"; });
+      return 0;
+    }
     return runFit (fit, fit_configs, fit_plots);
   });
 }

@@ -309,7 +309,8 @@ poseReportYaml (const AutomaticInitialisation* automatic)
     return "pose:\n  found_by: landmarks\n";
   out << "# the pose without landmarks: the mean face placed on the scan (automatic_initialisation.h)\n"
       << "pose:\n  found_by: automatic\n  method: \"" << automatic->method << "\"\n"
-      << "  mean_face_coverage: " << automatic->coverage << "\n  median_distance_mm: " << automatic->median_distance
+      << "  mean_face_coverage: " << automatic->coverage << "\n  scan_coverage: " << automatic->scan_coverage
+      << "\n  median_distance_mm: " << automatic->median_distance
       << "\n  robust_residual_mm2: " << automatic->robust_residual << "\n  runner_up_ratio: " << automatic->runner_up_ratio
       << "\n  initial_scale: " << automatic->similarity.scale << "\n  hypotheses:\n";
   for (const PoseHypothesis& hypothesis : automatic->hypotheses)

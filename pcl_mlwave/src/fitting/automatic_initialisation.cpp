@@ -107,23 +107,33 @@ oneWay (const FittingTarget& surface, const Eigen::Matrix3Xd& queries, const Aut
   }
 }
 
-/** Both ways: the posed mean face to the scan, and a sample of the scan back to the (unposed) mean face through the
-  * inverse pose, so that a pose leaving the scan's face outside the model scores as badly as one leaving the model
-  * off the scan. The residual is the mean of both (mm^2, scan frame). */
+/** Both ways: the posed core of the mean face to the scan, and the scan points near the posed core (within the core
+  * radius of its centre, in the model frame through the inverse pose) back to the whole mean face, so that a pose
+  * leaving the scan's face outside the model scores as badly as one leaving the model off the scan. The residual is
+  * the mean of both (mm^2, scan frame). */
 Score
 score (const FittingTarget& target, const FittingTarget& mean_face, const Eigen::Matrix3Xd& model_points,
-       const Eigen::Matrix3Xd& scan_sample, const SimilarityTransform& transform,
-       const AutomaticInitialisationOptions& options)
+       const Eigen::Vector3d& core_centre, double core_radius, const Eigen::Matrix3Xd& scan_sample,
+       const SimilarityTransform& transform, const AutomaticInitialisationOptions& options)
 {
   Score result;
   double forward = 0.0, backward = 0.0;
   oneWay (target, transform.apply (model_points), options, forward, result.coverage, &result.median);
-  // Back in the model frame distances shrink by the scale: scaled back to scan mm.
-  const SimilarityTransform inverse = transform.inverse ();
+  const Eigen::Matrix3Xd back_points = transform.inverse ().apply (scan_sample);
+  Eigen::Matrix3Xd near (3, back_points.cols ());
+  Eigen::Index kept = 0;
+  for (Eigen::Index i = 0; i < back_points.cols (); ++i)
+    if ((back_points.col (i) - core_centre).squaredNorm () < core_radius * core_radius)
+      near.col (kept++) = back_points.col (i);
+  near.conservativeResize (3, kept);
+  // Back in the model frame distances shrink by the scale: the gates follow, the residual is scaled back to scan mm.
   AutomaticInitialisationOptions back = options;
   back.residual_truncation /= transform.scale;
   back.inlier_distance /= transform.scale;
-  oneWay (mean_face, inverse.apply (scan_sample), back, backward, result.scan_coverage, nullptr);
+  if (kept > 0)
+    oneWay (mean_face, near, back, backward, result.scan_coverage, nullptr);
+  else
+    backward = back.residual_truncation * back.residual_truncation;
   result.residual = 0.5 * (forward + backward * transform.scale * transform.scale);
   return result;
 }
@@ -205,6 +215,8 @@ void
 AutomaticInitialisationOptions::validate () const
 {
   require (roll_steps >= 1 && roll_steps <= 360, "roll_steps", "in [1, 360]");
+  require (core_radius >= 0.0, "core_radius", ">= 0");
+  require (centre_shift >= 0.0, "centre_shift", ">= 0");
   require (tilt_deg >= 0.0 && tilt_deg < 90.0, "tilt_deg", "in [0, 90)");
   require (coarse_points >= 30 && fine_points >= 30, "coarse_points and fine_points", ">= 30");
   require (coarse_rounds >= 1 && fine_rounds >= 1, "coarse_rounds and fine_rounds", ">= 1");
@@ -214,6 +226,7 @@ AutomaticInitialisationOptions::validate () const
   require (min_coverage >= 0.0 && min_coverage <= 1.0, "min_coverage", "in [0, 1]");
   require (min_scan_coverage >= 0.0 && min_scan_coverage <= 1.0, "min_scan_coverage", "in [0, 1]");
   require (min_scale > 0.0 && min_scale <= 1.0 && max_scale >= 1.0, "min_scale / max_scale", "0 < min <= 1 <= max");
+  require (max_residual > 0.0, "max_residual", "> 0");
   require (ambiguity_ratio >= 1.0, "ambiguity_ratio", ">= 1");
   require (ambiguity_rotation_deg > 0.0, "ambiguity_rotation_deg", "> 0");
   require (scale_prior_sigma >= 0.0, "scale_prior_sigma", ">= 0");
@@ -249,9 +262,23 @@ initialisePoseAutomatically (const MultilinearWaveletModel& model, const Fitting
   if (target.size () < 30)
     throw NoFaceError ("the scan has " + std::to_string (target.size ()) + " points: too few to hold a face");
   const Eigen::Matrix3Xd face_points = meanFacePoints (model);
-  const Eigen::Matrix3Xd coarse = thinned (face_points, options.coarse_points);
-  const Eigen::Matrix3Xd fine = thinned (face_points, options.fine_points);
-  const PrincipalFrame model_frame = principalFrame (face_points);
+  const FaceTemplate& face = model.getFaceTemplate ();
+  // The core of the face, about the nose tip: what a frontal scan measures (not the ears, neck and sides).
+  const Eigen::Vector3d core_centre = face.findLandmark ("nose_tip")
+                                        ? face.landmarkPosition ("nose_tip", model.meanShape ())
+                                        : Eigen::Vector3d (face_points.rowwise ().mean ());
+  Eigen::Matrix3Xd core (3, face_points.cols ());
+  Eigen::Index in_core = 0;
+  for (Eigen::Index i = 0; i < face_points.cols (); ++i)
+    if (options.core_radius <= 0.0 || (face_points.col (i) - core_centre).norm () < options.core_radius)
+      core.col (in_core++) = face_points.col (i);
+  core.conservativeResize (3, in_core);
+  if (in_core < 100)
+    core = face_points;
+  const double core_radius = options.core_radius > 0.0 ? options.core_radius : std::numeric_limits<double>::infinity ();
+  const Eigen::Matrix3Xd coarse = thinned (core, options.coarse_points);
+  const Eigen::Matrix3Xd fine = thinned (core, options.fine_points);
+  const PrincipalFrame model_frame = principalFrame (core);
   const PrincipalFrame scan_frame = principalFrame (target.points ());
   const FittingTarget mean_face (face_points);
   const Eigen::Matrix3Xd scan_coarse = thinned (target.points (), options.coarse_points);
@@ -259,7 +286,6 @@ initialisePoseAutomatically (const MultilinearWaveletModel& model, const Fitting
 
   // The model's viewing axis points out of the face: towards the nose tip where the template names one, else +z.
   Eigen::Vector3d model_depth = model_frame.axes.col (2);
-  const FaceTemplate& face = model.getFaceTemplate ();
   const Eigen::Vector3d front = face.findLandmark ("nose_tip")
                                   ? Eigen::Vector3d (face.landmarkPosition ("nose_tip", model.meanShape ()) - model_frame.centroid)
                                   : Eigen::Vector3d::UnitZ ();
@@ -277,6 +303,12 @@ initialisePoseAutomatically (const MultilinearWaveletModel& model, const Fitting
       for (double sign : {1.0, -1.0})
         tilts.emplace_back (axisRotation (scan_frame.axes.col (k), sign * options.tilt_deg),
                             std::string (sign > 0 ? "+" : "-") + (k == 0 ? "a" : "b"));
+  // Centres: the scan's centroid, and shifted along its two largest axes (an occluding hand or hair moves the centroid).
+  std::vector<Eigen::Vector3d> offsets = {Eigen::Vector3d::Zero ()};
+  if (options.centre_shift > 0.0)
+    for (int k = 0; k < 2; ++k)
+      for (double sign : {1.0, -1.0})
+        offsets.push_back (sign * options.centre_shift * scan_frame.axes.col (k));
   std::vector<Candidate> candidates;
   for (double way : {1.0, -1.0})
     for (const auto& [tilt, tilt_name] : tilts) {
@@ -288,16 +320,18 @@ initialisePoseAutomatically (const MultilinearWaveletModel& model, const Fitting
       scan_basis.col (0) = across.normalized ();
       scan_basis.col (1) = depth.cross (scan_basis.col (0)).normalized ();
       scan_basis.col (2) = depth;
-      for (int r = 0; r < options.roll_steps; ++r) {
-        const double roll = 360.0 * r / options.roll_steps;
-        Candidate candidate;
-        candidate.transform.rotation = scan_basis * axisRotation (Eigen::Vector3d::UnitZ (), roll) * model_basis.transpose ();
-        candidate.transform.translation = scan_frame.centroid - candidate.transform.rotation * model_frame.centroid;
-        candidate.transform = robustIcp (target, coarse, candidate.transform, options.coarse_rounds, 40.0, 12.0, -1, options);
-        candidate.score = score (target, mean_face, coarse, scan_coarse, candidate.transform, options);
-        candidate.start = std::string ("axis ") + (way > 0 ? "+" : "-") + tilt_name + " roll " + formatNumber (roll, 0);
-        candidates.push_back (std::move (candidate));
-      }
+      for (int r = 0; r < options.roll_steps; ++r)
+        for (std::size_t o = 0; o < offsets.size (); ++o) {
+          const double roll = 360.0 * r / options.roll_steps;
+          Candidate candidate;
+          candidate.transform.rotation = scan_basis * axisRotation (Eigen::Vector3d::UnitZ (), roll) * model_basis.transpose ();
+          candidate.transform.translation = scan_frame.centroid + offsets[o] - candidate.transform.rotation * model_frame.centroid;
+          candidate.transform = robustIcp (target, coarse, candidate.transform, options.coarse_rounds, 40.0, 12.0, -1, options);
+          candidate.score = score (target, mean_face, coarse, core_centre, core_radius, scan_coarse, candidate.transform, options);
+          candidate.start = std::string ("axis ") + (way > 0 ? "+" : "-") + tilt_name + " roll " + formatNumber (roll, 0) +
+                            (o == 0 ? std::string () : " shift " + std::to_string (o));
+          candidates.push_back (std::move (candidate));
+        }
     }
   const auto byResidual = [] (const Candidate& a, const Candidate& b) { return a.score.residual < b.score.residual; };
   std::sort (candidates.begin (), candidates.end (), byResidual);
@@ -317,7 +351,7 @@ initialisePoseAutomatically (const MultilinearWaveletModel& model, const Fitting
     Candidate result = candidate;
     result.transform = robustIcp (target, fine, candidate.transform, options.fine_rounds, 20.0, 4.0,
                                   options.fine_rounds / 5, options);
-    result.score = score (target, mean_face, fine, scan_fine, result.transform, options);
+    result.score = score (target, mean_face, fine, core_centre, core_radius, scan_fine, result.transform, options);
     refined.push_back (std::move (result));
   }
   std::sort (refined.begin (), refined.end (), byResidual);
@@ -346,6 +380,10 @@ initialisePoseAutomatically (const MultilinearWaveletModel& model, const Fitting
   if (outcome.coverage < options.min_coverage || outcome.scan_coverage < options.min_scan_coverage)
     throw NoFaceError ("no face found: " + found + " (a face: at least " + formatNumber (100.0 * options.min_coverage, 0) +
                        " % and " + formatNumber (100.0 * options.min_scan_coverage, 0) + " %)");
+  if (outcome.robust_residual > options.max_residual)
+    throw NoFaceError ("no face found: the best pose fits with a robust residual of " +
+                       formatNumber (outcome.robust_residual, 1) + " mm^2 (a face: at most " +
+                       formatNumber (options.max_residual, 1) + "); " + found);
   if (outcome.similarity.scale < options.min_scale || outcome.similarity.scale > options.max_scale)
     throw NoFaceError ("no face found: " + found + " (a face in mm has a scale in [" + formatNumber (options.min_scale, 2) +
                        ", " + formatNumber (options.max_scale, 2) + "]; wrong --unit?)");

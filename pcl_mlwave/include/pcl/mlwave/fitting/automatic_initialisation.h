@@ -28,6 +28,13 @@ public:
   * validation scans (docs/fitting/automatic_initialisation.md). */
 struct AutomaticInitialisationOptions
 {
+  /** The mean face is placed by its core: the unmasked vertices within this distance (mm) of the template's nose tip
+    * (0: all), the part a frontal scan measures; the ears, neck and sides would pull it towards whatever else the scan
+    * holds. */
+  double core_radius = 80.0;
+  /** Besides the scan's centroid, starts shifted by this (mm) both ways along the scan's two largest principal axes:
+    * an occluding hand or hair moves the centroid off the face (0: the centroid only). */
+  double centre_shift = 0.0;
   /** In-plane rotations tried about each candidate viewing axis (every 360 / n degrees). */
   int roll_steps = 12;
   /** Tilt of the candidate viewing axes away from the scan's thinnest principal axis (degrees; 0: that axis only).
@@ -40,23 +47,25 @@ struct AutomaticInitialisationOptions
   int coarse_rounds = 6;
   int fine_rounds = 25;
   /** Hypotheses kept from the coarse search for refinement (distinct by more than distinct_rotation_deg). */
-  int refined_hypotheses = 5;
+  int refined_hypotheses = 8;
   double distinct_rotation_deg = 15.0;
   /** Robust residual: each model point's distance to the scan truncated at this (mm), squared, averaged. */
   double residual_truncation = 10.0;
   /** A model point within this of the scan (mm) counts as covered. */
   double inlier_distance = 3.0;
-  /** Acceptance: covered share of the mean face at the best pose, and share of the scan near the posed mean face.
-    * The mean face reaches beyond what a frontal scan measures (ears, neck) and differs from every identity, so a
-    * face covers only about half of it within 3 mm; a plane, a sphere or random points cover a quarter or less. */
-  double min_coverage = 0.35;
-  double min_scan_coverage = 0.3;
+  /** Acceptance: covered share of the mean-face core at the best pose, and share of the scan near it. Faces of the
+    * validation set: 0.6 to 0.9 both; a plane or random points: a quarter; a half sphere: a half. */
+  double min_coverage = 0.45;
+  double min_scan_coverage = 0.4;
+  /** Acceptance: the best robust residual (mm^2). Faces of the validation set: 5 to 14; a half sphere 35, a head-sized
+    * half ellipsoid 25, and a hand over the mouth or an eye (where the pose found is wrong) 25 to 26. */
+  double max_residual = 18.0;
   /** Acceptance: the similarity scale (scan in mm) must lie in this range; faces differ by far less. */
   double min_scale = 0.75;
   double max_scale = 1.35;
   /** Acceptance: a hypothesis more than ambiguity_rotation_deg from the best whose robust residual is within this
     * factor of the best's makes the pose ambiguous (a sphere, a cylinder). */
-  double ambiguity_ratio = 1.15;
+  double ambiguity_ratio = 1.25;
   double ambiguity_rotation_deg = 30.0;
   /** sigma of ln s in the refinement's scale prior (0: scale fixed at 1). */
   double scale_prior_sigma = 0.1;
@@ -112,8 +121,9 @@ estimateScanUnit (const MultilinearWaveletModel& model, const Eigen::Matrix3Xd& 
   * refined with more points, tighter correspondence gates and the scale free under a prior. The best by robust
   * residual wins. The scan must be in mm (convert with estimateScanUnit first).
   *
-  * Throws NoFaceError, naming the reason, when the best pose covers less than min_coverage of the face, has a scale
-  * outside [min_scale, max_scale], or a disagreeing hypothesis fits almost as well (ambiguity_ratio).
+  * Throws NoFaceError, naming the reason, when the best pose covers less than min_coverage of the face core (or
+  * min_scan_coverage of the scan), fits worse than max_residual, has a scale outside [min_scale, max_scale], or a
+  * disagreeing hypothesis fits almost as well (ambiguity_ratio): never a silent bad pose.
   */
 AutomaticInitialisation
 initialisePoseAutomatically (const MultilinearWaveletModel& model, const FittingTarget& target,

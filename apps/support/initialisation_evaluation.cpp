@@ -1,0 +1,285 @@
+#include "initialisation_evaluation.h"
+#include "app_support.h"
+#include "fit_support.h"
+
+#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/fitting/automatic_initialisation.h>
+#include <pcl/mlwave/fitting/fit_evaluation.h>
+#include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
+#include <pcl/mlwave/io/csv.h>
+#include <pcl/mlwave/io/file_bytes.h>
+#include <pcl/mlwave/io/mesh_io.h>
+#include <pcl/mlwave/io/model_io.h>
+#include <pcl/mlwave/landmark_mapping.h>
+#include <pcl/mlwave/launch_config.h>
+#include <pcl/mlwave/occlusion.h>
+#include <pcl/mlwave/triangle_mesh_search.h>
+
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <map>
+#include <sstream>
+
+using namespace pcl::mlwave;
+namespace fs = std::filesystem;
+
+namespace mlw_app {
+
+namespace {
+
+struct Entry
+{
+  std::string scan, landmarks, ground_truth, true_landmarks, occlusion;
+  SimilarityTransform pose;  ///< true model -> scan similarity, scan frame in mm
+};
+
+/** The set's coordinate unit, from generation.yaml's "unit:" line (mm when absent: sets made before the option). */
+LengthUnit
+setUnit (const fs::path& set)
+{
+  const fs::path path = set / "generation.yaml";
+  if (!fs::exists (path))
+    return LengthUnit::Millimetre;
+  std::istringstream in (readFileBytes (path.string ()));
+  std::string line;
+  while (std::getline (in, line))
+    if (line.rfind ("unit: ", 0) == 0)
+      return parseLengthUnit (line.substr (6));
+  return LengthUnit::Millimetre;
+}
+
+std::vector<Entry>
+loadEntries (const fs::path& set, LengthUnit unit)
+{
+  const std::string path = (set / "manifest.csv").string ();
+  std::istringstream in (readFileBytes (path));
+  std::string line;
+  if (!std::getline (in, line))
+    throw FileError (path, "empty manifest");
+  const std::vector<std::string> header = splitCsvRow (line, path, 1);
+  const auto column = [&] (const std::string& name) {
+    const auto found = std::find (header.begin (), header.end (), name);
+    if (found == header.end ())
+      throw FileError (path, "no column '" + name + "' (not a `mlw_synth scans` manifest?)");
+    return static_cast<std::size_t> (found - header.begin ());
+  };
+  const std::size_t scan = column ("scan"), landmarks = column ("landmarks"), truth = column ("ground_truth"),
+                    occlusion = column ("occlusion"), m00 = column ("m00");
+  std::vector<Entry> entries;
+  std::size_t number = 1;
+  while (std::getline (in, line)) {
+    ++number;
+    if (line.empty ())
+      continue;
+    const std::vector<std::string> fields = splitCsvRow (line, path, number);
+    if (fields.size () < header.size ())
+      throw FileError::atLine (path, number, "expected " + std::to_string (header.size ()) + " fields");
+    Entry entry;
+    entry.scan = (set / fields[scan]).string ();
+    entry.landmarks = (set / fields[landmarks]).string ();
+    entry.ground_truth = (set / fields[truth]).string ();
+    entry.occlusion = fields[occlusion];
+    const std::string stem = fields[truth].substr (0, fields[truth].size () - std::string ("_gt.obj").size ());
+    entry.true_landmarks = (set / (stem + "_gt.lm3")).string ();
+    Eigen::Matrix<double, 3, 4> pose;
+    try {
+      for (int k = 0; k < 12; ++k)
+        pose (k / 4, k % 4) = std::stod (fields[m00 + static_cast<std::size_t> (k)]) * millimetresPer (unit);
+    }
+    catch (const std::exception&) {
+      throw FileError::atLine (path, number, "bad pose matrix");
+    }
+    const Eigen::Matrix3d linear = pose.leftCols<3> ();
+    entry.pose.scale = std::cbrt (linear.determinant ());
+    entry.pose.rotation = linear / entry.pose.scale;
+    entry.pose.translation = pose.col (3);
+    entries.push_back (std::move (entry));
+  }
+  return entries;
+}
+
+struct Pool
+{
+  std::vector<double> truth;  ///< ground-truth errors of evaluated vertices
+  std::vector<double> rotation_errors, scale_errors, initial_rotation_errors;
+  std::map<std::string, std::vector<double>> landmark_errors;
+  int scans = 0, failed = 0, no_face = 0;
+};
+
+std::string
+fixed (double value, int precision)
+{
+  std::ostringstream out;
+  out << std::fixed << std::setprecision (precision) << value;
+  return out.str ();
+}
+
+double
+maximum (const std::vector<double>& values)
+{
+  return values.empty () ? std::nan ("") : *std::max_element (values.begin (), values.end ());
+}
+
+} // namespace
+
+std::string
+runInitialisationEvaluation (const InitialisationEvaluationArguments& arguments,
+                             const std::function<void (const std::string&)>& log)
+{
+  const std::string model_path = arguments.model.empty () ? dataFile ("models/default.mlw.gz") : arguments.model;
+  const auto model = std::make_shared<const MultilinearWaveletModel> (loadModel (model_path));
+  const std::string config = fs::exists (arguments.config) ? arguments.config
+                                                           : dataFile ("launch_configs/" + arguments.config);
+  FittingOptions options = loadFittingOptions (LaunchConfig::load (config));
+  options.threads = arguments.threads;
+  MultilinearWaveletFitter fitter (model);
+  fitter.setOptions (options);
+  const FaceTemplate& face = model->getFaceTemplate ();
+  const LandmarkMapping bosphorus = loadLandmarkMapping (dataFile ("launch_configs/landmarks/bosphorus.yaml"));
+  AutomaticInitialisationOptions initialisation;
+  initialisation.threads = arguments.threads;
+
+  std::ostringstream scans_csv, landmarks_csv, markdown;
+  scans_csv << std::setprecision (9)
+            << "set,scan,method,status,below_1mm,median_mm,rotation_error_deg,scale_error,initial_rotation_error_deg,"
+               "initial_scale_error,mean_face_coverage,scan_coverage,runner_up_ratio,seconds\n";
+  landmarks_csv << std::setprecision (9) << "set,scan,method,landmark,error_mm\n";
+  markdown << "Methods: `landmarks`: mlw_fit with the set's (noisy) landmarks and the set's unit; `automatic`: mlw_fit "
+              "without landmarks and with --unit auto (pose, unit and landmarks found from the scan). Config: "
+           << fs::path (config).filename ().string ()
+           << ". % < 1 mm: ground-truth error of evaluated vertices pooled over the set (occluded scans: unoccluded region). "
+              "Rotation and scale: the fit's similarity against the manifest's true pose (max over the set); "
+              "initial: the automatic initialisation alone. Landmarks: the fitted face's template landmarks against the "
+              "exact ones (STEM_gt.lm3).\n\n";
+
+  for (const std::string& set_dir : arguments.sets) {
+    const fs::path set (set_dir);
+    const std::string set_name = set.filename ().empty () ? set.parent_path ().filename ().string () : set.filename ().string ();
+    const LengthUnit unit = setUnit (set);
+    std::vector<Entry> entries = loadEntries (set, unit);
+    if (arguments.count > 0 && static_cast<int> (entries.size ()) > arguments.count)
+      entries.resize (static_cast<std::size_t> (arguments.count));
+    std::map<std::string, Pool> pools;
+    for (const Entry& entry : entries) {
+      Mesh truth_mesh = loadMesh (entry.ground_truth, unit);
+      truth_mesh.convertTo (LengthUnit::Millimetre);
+      const TriangleMeshSearch truth_search (truth_mesh);
+      LandmarkSet exact;
+      if (fs::exists (entry.true_landmarks)) {
+        exact = bosphorus.apply (loadLandmarks (entry.true_landmarks, unit), UnmappedLandmarks::Skip);
+        exact.convertTo (LengthUnit::Millimetre);
+      }
+      std::vector<std::uint8_t> region;
+      if (!entry.occlusion.empty () && entry.occlusion != "none")
+        region = face.regionMask (FaceTemplate::unoccludedRegionName (parseOcclusion (entry.occlusion)));
+      const std::string scan_name = fs::path (entry.scan).stem ().string ();
+      for (const std::string method : {"landmarks", "automatic"}) {
+        Pool& pool = pools[method];
+        ++pool.scans;
+        ScanFlags flags;
+        flags.scan = entry.scan;
+        const bool automatic = method == std::string ("automatic");
+        flags.landmarks = automatic ? std::string () : entry.landmarks;
+        flags.unit = automatic ? "auto" : toString (unit);
+        scans_csv << set_name << ',' << scan_name << ',' << method << ',';
+        const auto start = std::chrono::steady_clock::now ();
+        try {
+          const ScanInput input = loadScanInput (flags, *model);
+          const FittingTarget target = FittingTarget::fromMesh (input.scan);
+          FittingStart fit_start;
+          std::optional<AutomaticInitialisation> found;
+          if (automatic) {
+            found = initialisePoseAutomatically (*model, target, initialisation);
+            fit_start.similarity = found->similarity;
+            fit_start.run_initialisation = false;
+          }
+          const FitResult result = fitter.fit (target, automatic ? LandmarkSet () : input.landmarks, fit_start);
+          const double seconds = std::chrono::duration<double> (std::chrono::steady_clock::now () - start).count ();
+          const TriangleMeshSearch scan_search (input.scan);
+          const FitErrors errors = measureFitErrors (face, result, truth_search, scan_search, region);
+          const std::vector<double> truth = selectErrors (errors.ground_truth_error, errors.evaluated);
+          const ErrorSummary summary = summariseErrors (truth);
+          pool.truth.insert (pool.truth.end (), truth.begin (), truth.end ());
+          const double rotation_error = rotationAngleDeg (result.similarity.rotation, entry.pose.rotation);
+          const double scale_error = result.similarity.scale / entry.pose.scale - 1.0;
+          pool.rotation_errors.push_back (rotation_error);
+          pool.scale_errors.push_back (std::abs (scale_error));
+          scans_csv << "ok," << summary.below_1mm << ',' << summary.median << ',' << rotation_error << ',' << scale_error << ',';
+          if (found) {
+            const double initial = rotationAngleDeg (found->similarity.rotation, entry.pose.rotation);
+            pool.initial_rotation_errors.push_back (initial);
+            scans_csv << initial << ',' << found->similarity.scale / entry.pose.scale - 1.0 << ',' << found->coverage << ','
+                      << found->scan_coverage << ',' << found->runner_up_ratio;
+          }
+          else
+            scans_csv << ",,,,";
+          scans_csv << ',' << seconds << '\n';
+          if (!exact.empty ())
+            for (const Landmark& detected : fitter.modelLandmarks (result.fitted_vertices, exact)) {
+              const double error = (detected.position - exact.find (detected.name)->position).norm ();
+              pool.landmark_errors[detected.name].push_back (error);
+              landmarks_csv << set_name << ',' << scan_name << ',' << method << ',' << detected.name << ',' << error << '\n';
+            }
+          log (set_name + "/" + scan_name + " " + method + ": " + fixed (100.0 * summary.below_1mm, 1) + " % < 1 mm, rotation " +
+               fixed (rotation_error, 2) + " deg, scale " + fixed (100.0 * scale_error, 2) + " %" +
+               (found ? ", initial rotation " + fixed (pool.initial_rotation_errors.back (), 2) + " deg" : std::string ()) +
+               ", " + fixed (seconds, 1) + " s");
+        }
+        catch (const NoFaceError& error) {
+          ++pool.no_face;
+          scans_csv << "no_face,,,,,,,,,,\n";
+          log (set_name + "/" + scan_name + " " + method + ": no face: " + error.what ());
+        }
+        catch (const MlwException& error) {
+          ++pool.failed;
+          scans_csv << "failed,,,,,,,,,,\n";
+          log (set_name + "/" + scan_name + " " + method + ": failed: " + error.what ());
+        }
+      }
+    }
+
+    markdown << "## " << set_name << " (" << entries.size () << " scans, " << toString (unit) << ", " << set.string ()
+             << ")\n\n| method | % < 1 mm (ground truth) | median (mm) | rotation error: max (deg) | scale error: max (%) | "
+                "initial rotation error: max (deg) | no face / failed |\n|---|---|---|---|---|---|---|\n";
+    for (const std::string method : {"landmarks", "automatic"}) {
+      const Pool& pool = pools[method];
+      const ErrorSummary summary = summariseErrors (pool.truth);
+      markdown << "| " << method << " | " << fixed (100.0 * summary.below_1mm, 1) << " | " << fixed (summary.median, 3) << " | "
+               << fixed (maximum (pool.rotation_errors), 2) << " | " << fixed (100.0 * maximum (pool.scale_errors), 2) << " | "
+               << (pool.initial_rotation_errors.empty () ? std::string ("-") : fixed (maximum (pool.initial_rotation_errors), 2))
+               << " | " << pool.no_face << " / " << pool.failed << " |\n";
+    }
+    if (!pools["automatic"].landmark_errors.empty ()) {
+      markdown << "\nLandmark error (mm) against the exact landmarks: mean / max over the set.\n\n"
+                  "| landmark | landmarks: mean | landmarks: max | automatic: mean | automatic: max |\n|---|---|---|---|---|\n";
+      std::vector<double> all_landmarked, all_automatic;
+      for (const Landmark& landmark : face.landmarkPositions (model->meanShape ())) {
+        const auto& a = pools["landmarks"].landmark_errors[landmark.name];
+        const auto& b = pools["automatic"].landmark_errors[landmark.name];
+        if (a.empty () && b.empty ())
+          continue;
+        all_landmarked.insert (all_landmarked.end (), a.begin (), a.end ());
+        all_automatic.insert (all_automatic.end (), b.begin (), b.end ());
+        markdown << "| " << landmark.name << " | " << fixed (summariseErrors (a).mean, 2) << " | " << fixed (maximum (a), 2)
+                 << " | " << fixed (summariseErrors (b).mean, 2) << " | " << fixed (maximum (b), 2) << " |\n";
+      }
+      markdown << "| **all** | " << fixed (summariseErrors (all_landmarked).mean, 2) << " | " << fixed (maximum (all_landmarked), 2)
+               << " | " << fixed (summariseErrors (all_automatic).mean, 2) << " | " << fixed (maximum (all_automatic), 2)
+               << " |\n";
+    }
+    markdown << "\n";
+  }
+  fs::create_directories (arguments.output);
+  const fs::path out (arguments.output);
+  writeFileAtomically ((out / "init_scans.csv").string (), scans_csv.str ());
+  writeFileAtomically ((out / "init_landmarks.csv").string (), landmarks_csv.str ());
+  writeFileAtomically ((out / "init_summary.md").string (), markdown.str ());
+  return markdown.str ();
+}
+
+} // namespace mlw_app
