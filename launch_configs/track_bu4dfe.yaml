@@ -1,7 +1,10 @@
-# mlw_track parameters: BU-4DFE-style motion sequences (paper sections 5.3 and 6.4).
+# mlw_track parameters: BU-4DFE-style motion sequences (paper sections 5.3 and 6.4), with the pose tracked from
+# the surface on every frame (issue 14).
 #   build/apps/mlw_track --input SEQUENCES --output tracked --config launch_configs/track_bu4dfe.yaml
-# The first frame is a full static fit; every later frame starts from the previous one with identity fixed and
-# the temporal term rho_T |X - X_prev|^2 / |X| on. Unknown keys are errors.
+# The first frame is a full static fit with the calibrated static settings (fit_static.yaml); every later frame
+# starts from the previous one with identity fixed and the temporal term rho_T |X - X_prev|^2 / |X| on, and its
+# similarity refined from the dense surface before every surface pass, so the head may turn on frames without
+# landmarks. Unknown keys are errors.
 fit:
   solver: level                   # level: one Ceres problem per level; paper: each coefficient on its own
   # Initialisation (frames with landmarks): landmarks + prior + smoothing on levels 0..2, similarity re-solved.
@@ -9,17 +12,25 @@ fit:
   landmark_passes: 4
   landmark_smoothing_weight: 1000
   landmark_box_half_width: 1.0    # lambda, in training standard deviations (paper: 1)
-  # Surface fitting: similarity fixed, nearest neighbours recomputed every pass; level j gets 6 - j passes.
+  # Surface fitting: nearest neighbours recomputed every pass; level j gets 6 - j passes.
   surface_passes: [6, 5, 4, 3, 2, 1]
   smoothing_weight: 0             # rho_S (the paper's tracking uses the static fit's 0)
-  surface_box_half_width: 0.5     # lambda (paper: 0.5)
+  surface_box_half_width: 3       # lambda (paper: 0.5), widened as in fit_static.yaml
+  surface_landmark_weight: 0.03   # rho_L during surface fitting: annotations are 2-3 mm off
+  # Pose from the surface on every frame: before every surface pass of levels 0..5 the similarity is refined from
+  # the dense point-to-plane correspondences (robust, Huber 1 mm), starting from the previous frame's pose.
+  similarity_refinement_last_level: 5
+  similarity_refinement_iterations: 5
+  similarity_refinement_scale: true
+  scale_prior_sigma: 0.02
   max_correspondence_distance: 10 # tau, mm
   max_normal_angle_deg: 180
   vertex_sampling_levels: 2
-  landmark_weight: 1.0            # rho_L
+  landmark_weight: 1.0            # rho_L during initialisation
   temporal_weight: 1.0            # rho_T (paper: 1); 0 fits every frame on its own from the previous one
   max_solver_iterations: 10
   max_linear_solver_iterations: 20
+  initial_trust_region_radius: 0.1
   threads: 0                      # all cores; a fixed count gives reproducible (resumable) results
   min_landmarks: 4
   max_landmark_surface_distance: 15   # mm; a frame whose landmarks fail this is tracked without them

@@ -62,6 +62,66 @@ HeadMotion::value (const Wave (&waves)[2], double t) const
   return sum;  // zero at t = 0: the sequence starts from the given pose
 }
 
+FacialActivity::FacialActivity (int frames, double fps, double blinks_per_minute, bool speech, SeededRandom& random)
+: fps_ (fps)
+{
+  if (!(fps > 0.0) || !(blinks_per_minute >= 0.0))
+    throw InvalidInputError ("facial activity: fps must be positive and the blink rate >= 0");
+  const double duration = frames / fps;
+  if (blinks_per_minute > 0.0) {
+    const double interval = 60.0 / blinks_per_minute;
+    blink_sigma_ = std::max (0.25, 2.0 / fps) / 2.355;  // the pulse's full width at half maximum
+    for (double t = random.uniform (0.0, std::min (interval, duration)); t < duration;
+         t += -std::log (std::max (1e-12, random.uniform ())) * interval)
+      blink_times_.push_back (t);
+  }
+  if (speech) {
+    static const std::vector<std::vector<std::string>> visemes = {
+      {"mouthFunnel"}, {"mouthPucker"}, {"mouthPress_L", "mouthPress_R"}, {"mouthStretch_L", "mouthStretch_R"},
+      {"mouthRollLower", "mouthRollUpper"}, {"mouthShrugUpper"}};
+    for (double t = 0.0; t < duration;) {
+      Syllable syllable;
+      syllable.start = t;
+      syllable.duration = 1.0 / random.uniform (3.5, 4.5);
+      syllable.jaw = random.uniform (0.1, 0.4);
+      syllable.strength = random.uniform (0.3, 0.8);
+      syllable.shapes = visemes[std::min (visemes.size () - 1, static_cast<std::size_t> (random.uniform () * visemes.size ()))];
+      t += syllable.duration;
+      syllables_.push_back (std::move (syllable));
+    }
+  }
+}
+
+BlendWeights
+FacialActivity::weights (int frame) const
+{
+  const double t = frame / fps_;
+  BlendWeights weights;
+  double blink = 0.0;
+  for (double centre : blink_times_)
+    blink = std::max (blink, std::exp (-0.5 * (t - centre) * (t - centre) / (blink_sigma_ * blink_sigma_)));
+  if (blink > 1e-3) {
+    weights["eyeBlink_L"] = blink;
+    weights["eyeBlink_R"] = blink;
+  }
+  for (const Syllable& syllable : syllables_)
+    if (t >= syllable.start && t < syllable.start + syllable.duration) {
+      const double phase = std::sin (kPi * (t - syllable.start) / syllable.duration);
+      weights["jawOpen"] = syllable.jaw * phase * phase;
+      for (const std::string& shape : syllable.shapes)
+        weights[shape] = syllable.strength * phase * phase;
+    }
+  return weights;
+}
+
+BlendWeights
+FacialActivity::combine (BlendWeights base, const BlendWeights& extra)
+{
+  for (const auto& [shape, weight] : extra)
+    base[shape] = std::clamp (base[shape] + weight, 0.0, 1.0);
+  return base;
+}
+
 Eigen::Affine3d
 HeadMotion::pose (int frame, const Eigen::Vector3d& centre) const
 {

@@ -306,6 +306,19 @@ parseSyntheticConfig (std::string_view text, const std::string& source, const st
     handlers["fps"] = [&] (const YAML::Node& n, const std::string& k) { sequences.fps = reader.number (n, k, 1, 1000); };
     handlers["expressions"] = [&] (const YAML::Node& n, const std::string& k) { sequences.expressions = reader.names (n, k); };
     handlers["subject_prefix"] = [&] (const YAML::Node& n, const std::string& k) { sequences.subject_prefix = reader.scalar<std::string> (n, k); };
+    handlers["blinks_per_minute"] = [&] (const YAML::Node& n, const std::string& k) {
+      sequences.blinks_per_minute = reader.number (n, k, 0, 600);
+    };
+    handlers["speech"] = [&] (const YAML::Node& n, const std::string& k) { sequences.speech = reader.scalar<bool> (n, k); };
+    handlers["landmark_frames"] = [&] (const YAML::Node& n, const std::string& k) {
+      const std::string text = reader.scalar<std::string> (n, k);
+      try {
+        sequences.landmark_frames = parseLandmarkFrames (text);
+      }
+      catch (const InvalidInputError& error) {
+        reader.fail (n, error.what ());
+      }
+    };
     handlers["head_motion"] = [&] (const YAML::Node& node, const std::string&) {
       HeadMotion::Amplitudes& motion = sequences.head_motion;
       reader.walk (node, "head_motion", {

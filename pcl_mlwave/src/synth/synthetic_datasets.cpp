@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -553,7 +554,20 @@ struct SequencePlan
   double scale = 1.0;
   Eigen::Vector3d centre = Eigen::Vector3d::Zero ();
   Eigen::VectorXd coefficients;
+  bool unseen = false;           ///< an unseen kind: apex drawn for this sequence
+  BlendWeights apex;
+  std::unique_ptr<FacialActivity> activity;  ///< blinks and speech (null when both are off)
 };
+
+/** "MIX" -> "Mix": the folder of an unseen kind's sequences. */
+std::string
+kindFolder (const std::string& kind)
+{
+  std::string folder = kind;
+  for (std::size_t k = 1; k < folder.size (); ++k)
+    folder[k] = static_cast<char> (std::tolower (static_cast<unsigned char> (folder[k])));
+  return folder;
+}
 
 struct FrameRecord
 {
@@ -584,6 +598,27 @@ bndOnFrame (const LandmarkSet& truth, const Eigen::Matrix3Xd& frame_vertices, do
 }
 } // namespace
 
+std::string
+toString (SequenceOptions::LandmarkFrames frames)
+{
+  switch (frames) {
+    case SequenceOptions::LandmarkFrames::All: return "all";
+    case SequenceOptions::LandmarkFrames::First: return "first";
+    case SequenceOptions::LandmarkFrames::None: return "none";
+  }
+  return "all";
+}
+
+SequenceOptions::LandmarkFrames
+parseLandmarkFrames (const std::string& text)
+{
+  for (SequenceOptions::LandmarkFrames frames : {SequenceOptions::LandmarkFrames::All, SequenceOptions::LandmarkFrames::First,
+                                                 SequenceOptions::LandmarkFrames::None})
+    if (text == toString (frames))
+      return frames;
+  throw InvalidInputError ("landmark_frames must be all, first or none, not '" + text + "'");
+}
+
 SyntheticRunSummary
 generateSequences (const SyntheticFaceSource& source, const SequenceOptions& options)
 {
@@ -592,6 +627,12 @@ generateSequences (const SyntheticFaceSource& source, const SequenceOptions& opt
     throw InvalidInputError ("sequences: no expressions");
   if (!(options.fps > 0.0))
     throw InvalidInputError ("sequences: fps must be positive");
+  if (!(options.blinks_per_minute >= 0.0))
+    throw InvalidInputError ("sequences: blinks_per_minute must be >= 0");
+  const UnseenExpressions unseen (source.recipes, source.kit->expressionNames ());
+  for (const std::string& code : options.expressions)
+    if (!UnseenExpressions::isKind (code))
+      source.recipes.expression (code);  // unknown codes fail before any work
   const auto start = std::chrono::steady_clock::now ();
   const int modes = source.kit->numIdentityModes ();
   const std::uint64_t sequence_seed = purposeSeed (options.seed, kSequenceStreams);
@@ -608,13 +649,20 @@ generateSequences (const SyntheticFaceSource& source, const SequenceOptions& opt
       SequencePlan plan;
       plan.subject = subjects.back ();
       plan.identity_index = indices.back ();
-      plan.code = source.recipes.expression (options.expressions[e]).code;
-      plan.folder = source.recipes.expression (plan.code).name;
+      plan.unseen = UnseenExpressions::isKind (options.expressions[e]);
+      plan.code = plan.unseen ? options.expressions[e] : source.recipes.expression (options.expressions[e]).code;
+      plan.folder = plan.unseen ? kindFolder (plan.code) : source.recipes.expression (plan.code).name;
       SeededRandom random = SeededRandom::stream (sequence_seed, static_cast<std::uint64_t> (plan.identity_index) * 1024 + e);
       plan.timeline = std::make_unique<ExpressionTimeline> (options.frames, random);
       plan.motion = std::make_unique<HeadMotion> (options.head_motion, random, options.fps);
       plan.start_pose = randomScanPose (centre, options.scan, random, plan.scale);
       plan.frame_seed = random.next ();
+      // Drawn after everything above, so that the sequences without them stay as they were.
+      if (plan.unseen)
+        plan.apex = unseen.draw (plan.code, random);
+      if (options.blinks_per_minute > 0.0 || options.speech)
+        plan.activity = std::make_unique<FacialActivity> (options.frames, options.fps, options.blinks_per_minute,
+                                                          options.speech, random);
       plan.centre = centre;
       plan.coefficients = coefficients;
       plans.push_back (std::move (plan));
@@ -631,8 +679,15 @@ generateSequences (const SyntheticFaceSource& source, const SequenceOptions& opt
     FrameRecord& record = records[item];
     SeededRandom random = SeededRandom::stream (plan.frame_seed, static_cast<std::uint64_t> (f));
     record.intensity = plan.timeline->intensity (f);
-    const Mesh face =
-      faceMesh (source, source.generator->face (plan.coefficients, source.recipes.blendWeights (plan.code, record.intensity)));
+    BlendWeights blend;
+    if (plan.unseen)
+      for (const auto& [shape, weight] : plan.apex)
+        blend[shape] = weight * record.intensity;
+    else
+      blend = source.recipes.blendWeights (plan.code, record.intensity);
+    if (plan.activity)
+      blend = FacialActivity::combine (std::move (blend), plan.activity->weights (f));
+    const Mesh face = faceMesh (source, source.generator->face (plan.coefficients, blend));
     record.pose = plan.motion->pose (f, plan.start_pose * plan.centre) * plan.start_pose;
     SimulatedScan scan = scanPosedFace (face, source.bosphorusLandmarks (face.vertices), record.pose, plan.scale,
                                         std::nullopt, options.scan, random);
@@ -645,7 +700,10 @@ generateSequences (const SyntheticFaceSource& source, const SequenceOptions& opt
 
     const std::string relative = plan.subject + "/" + plan.folder + "/" + padded (f, 3);
     out.write (relative + ".wrl", formatWrl (frame));
-    out.write ("landmarks/" + relative + ".bnd", formatBnd (bndOnFrame (truth, frame.vertices, 2.0, record.landmarks_on_vertices)));
+    const LandmarkSet on_frame = bndOnFrame (truth, frame.vertices, 2.0, record.landmarks_on_vertices);
+    if (options.landmark_frames == SequenceOptions::LandmarkFrames::All ||
+        (options.landmark_frames == SequenceOptions::LandmarkFrames::First && f == 0))
+      out.write ("landmarks/" + relative + ".bnd", formatBnd (on_frame));
     out.write ("ground_truth/" + relative + ".obj", formatObj (scan.ground_truth));
     record.valid_points = frame.numVertices ();
     bar.advance ();
@@ -665,6 +723,18 @@ generateSequences (const SyntheticFaceSource& source, const SequenceOptions& opt
             ", offset_start: " + std::to_string (plan.timeline->offsetStart ()) +
             ", offset_end: " + std::to_string (plan.timeline->offsetEnd ()) + "}\n";
     yaml += "scale: " + number (plan.scale) + "\n";
+    if (plan.unseen) {
+      yaml += "apex: {";
+      for (auto it = plan.apex.begin (); it != plan.apex.end (); ++it)
+        yaml += (it == plan.apex.begin () ? "" : ", ") + it->first + ": " + number (it->second);
+      yaml += "}\n";
+    }
+    if (plan.activity && !plan.activity->blinkTimes ().empty ()) {
+      yaml += "blink_seconds: [";
+      for (std::size_t b = 0; b < plan.activity->blinkTimes ().size (); ++b)
+        yaml += (b ? ", " : "") + number (plan.activity->blinkTimes ()[b]);
+      yaml += "]\n";
+    }
     yaml += "# pose: the 3 x 4 similarity face model -> scan coordinates, row-major\n";
     yaml += "per_frame:\n";
     for (std::size_t f = 0; f < frames; ++f) {
@@ -685,6 +755,12 @@ generateSequences (const SyntheticFaceSource& source, const SequenceOptions& opt
   std::string extra = "frames: " + std::to_string (options.frames) + "\nfps: " + number (options.fps) + "\n";
   extra += "depth_sigma: " + number (options.scan.noise.depth_sigma) + "\n";
   extra += "target_valid_points: " + std::to_string (options.scan.target_valid_points) + "\n";
+  if (options.blinks_per_minute > 0.0 || options.speech || options.landmark_frames != SequenceOptions::LandmarkFrames::All)
+    extra += "blinks_per_minute: " + number (options.blinks_per_minute) + "\nspeech: " +
+             (options.speech ? "true" : "false") + "\nlandmark_frames: " + toString (options.landmark_frames) + "\n";
+  if (options.blinks_per_minute > 0.0 || options.speech || options.landmark_frames != SequenceOptions::LandmarkFrames::All)
+    extra += "blinks_per_minute: " + number (options.blinks_per_minute) + "\nspeech: " +
+             (options.speech ? "true" : "false") + "\nlandmark_frames: " + toString (options.landmark_frames) + "\n";
   out.write ("generation.yaml", generationYaml ("sequences", options, source, extra));
   out.write ("manifest.csv", manifest);
 

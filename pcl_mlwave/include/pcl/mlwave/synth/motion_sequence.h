@@ -1,8 +1,12 @@
 #pragma once
 
+#include <pcl/mlwave/synth/expression_recipes.h>
 #include <pcl/mlwave/synth/seeded_random.h>
 
 #include <Eigen/Geometry>
+
+#include <string>
+#include <vector>
 
 namespace pcl {
 namespace mlwave {
@@ -61,6 +65,39 @@ private:
   double fps_;
   Wave angles_[3][2];
   Wave shifts_[3][2];
+};
+
+/** \brief Fast facial motion on top of a sequence's expression: blinks and speech-like mouth motion.
+  *
+  * Blinks: a Poisson process of \a blinks_per_minute, the first one within the first mean interval (so that a short
+  * sequence holds one); each is a Gaussian pulse of both eyeBlink shapes, 0.25 s wide or two frame intervals when the
+  * sequence is sampled coarser. Speech: syllables at 3.5 to 4.5 per second, each a sin^2 pulse of jawOpen (0.1..0.4)
+  * and one viseme (funnel, pucker, press, stretch, roll, shrug) at 0.3..0.8.
+  */
+class FacialActivity
+{
+public:
+  /** \brief Draws the blink times and syllables of \a frames frames at \a fps. */
+  FacialActivity (int frames, double fps, double blinks_per_minute, bool speech, SeededRandom& random);
+
+  /** \brief The shape weights at \a frame (empty when neither is on). */
+  BlendWeights weights (int frame) const;
+
+  /** \brief \a base with \a extra added, each weight clamped to [0, 1]. */
+  static BlendWeights combine (BlendWeights base, const BlendWeights& extra);
+
+  const std::vector<double>& blinkTimes () const { return blink_times_; }
+
+private:
+  struct Syllable
+  {
+    double start, duration, jaw, strength;
+    std::vector<std::string> shapes;
+  };
+  double fps_;
+  double blink_sigma_ = 0.0;
+  std::vector<double> blink_times_;
+  std::vector<Syllable> syllables_;
 };
 
 } // namespace mlwave

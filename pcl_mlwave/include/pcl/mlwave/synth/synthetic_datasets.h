@@ -154,9 +154,28 @@ struct SequenceOptions : SyntheticRunOptions
   std::string subject_prefix = "F";                  ///< BU-4DFE names subjects F001 / M001
   HeadMotion::Amplitudes head_motion;
   ScanSettings scan;                                  ///< the start pose (max_* limits), camera and noise
+  /** Blinks per minute (0: none): each a both-eye eyeBlink pulse of 0.25 s (at least two frame intervals wide, so
+    * that a sampled sequence sees it) at times drawn per sequence. */
+  double blinks_per_minute = 0.0;
+  /** Speech-like mouth motion on top of the expression: jaw opening and one viseme shape per syllable at about
+    * 4 syllables per second, drawn per sequence. */
+  bool speech = false;
+  /** Which frames get a landmarks/.../NNN.bnd: every frame, the first only (as a sequence annotated once), or none
+    * (BU-4DFE ships none). */
+  enum class LandmarkFrames { All, First, None } landmark_frames = LandmarkFrames::All;
 };
 
-/** \brief Writes the sequences: OUT/F001/Happy/000.wrl ... (each frame the triangulated range scan of the
+/** \brief "all", "first" or "none". */
+std::string
+toString (SequenceOptions::LandmarkFrames frames);
+
+/** \brief Parses toString's names; throws InvalidInputError otherwise. */
+SequenceOptions::LandmarkFrames
+parseLandmarkFrames (const std::string& text);
+
+/** \brief Writes the sequences (expressions: BU codes, or the unseen kinds MIX, ASYM, SPEECH, HELD of
+  * synth/unseen_expressions.h, whose apex is drawn per sequence and follows the same onset-apex-offset curve; their
+  * folders are Mix, Asym, Speech, Held): OUT/F001/Happy/000.wrl ... (each frame the triangulated range scan of the
   * posed face, with its own noise), OUT/landmarks/F001/Happy/000.bnd (83 rows: the nearest frame vertex, or -1
   * when none is within 2 mm, and the landmark on the posed ground-truth face), OUT/ground_truth/F001/Happy/000.obj
   * (the posed face region) and OUT/ground_truth/F001/Happy/sequence.yaml (identity, timeline, per-frame
