@@ -31,8 +31,12 @@ main (int argc, char** argv)
     "the --landmarks tree, or NNN.bnd/.lm3/.txt beside the frame; needed on the first frame only.\n"
     "Outputs per sequence (OUTPUT/<sequence>/): NNN.obj (fitted mesh, scan frame), NNN.weights.txt.gz, "
     "NNN.transform.txt, NNN.landmarks.txt, frames.csv (frame,file,status,rms_mm,median_mm,below_1mm,landmarks,"
-    "seconds,converged); OUTPUT/summary.yaml. A rerun resumes after the last frame in frames.csv (--no-resume "
-    "starts over); frames that cannot be read or fitted are skipped and listed.\n"
+    "seconds,converged,coverage,tracking); OUTPUT/summary.yaml. The pose is refined from the surface on every frame; "
+    "a frame whose fit degrades (median distance jump, coverage drop) is refitted from the last good frame and "
+    "flagged in the tracking column (reinitialised, degraded). A rerun resumes after the last frame in frames.csv "
+    "with the settings tracking.yaml records (other settings: refused, --force refits; --no-resume starts over); "
+    "each sequence folder is locked (flock on .mlw_track.lock) while a run writes it; frames that cannot be read or "
+    "fitted are skipped and listed.\n"
     "Exit codes: 0 every sequence got at least one fitted frame, 1 usage error, 2 unreadable or malformed file "
     "(model, config, frames.csv), 3 a sequence with no fitted frame, or invalid input or parameters, 4 other failure.\n" +
     mlw_app::dataDirectoryHelp ());
@@ -58,6 +62,8 @@ main (int argc, char** argv)
   app.add_option ("--temporal-weight", temporal_weight, "rho_T of the temporal term (config fit.temporal_weight)");
   mlw_app::addThreadsOption (app, threads, "worker threads (0: all cores; results are reproducible for a fixed count)");
   app.add_flag ("--resume,!--no-resume", settings.resume, "continue after the frames in frames.csv (default)");
+  app.add_flag ("--force", settings.force,
+                "when a sequence's tracking.yaml records other settings, refit all its frames (default: refuse to resume)");
   mlw_app::addQuietFlag (app, settings.quiet);
   app.add_option ("--stop-after", settings.stop_after, "testing: die by SIGKILL after N frames")->group ("");
   if (const auto done = mlw_app::parse (app, argc, argv))

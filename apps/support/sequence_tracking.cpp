@@ -15,8 +15,14 @@
 #include <pcl/mlwave/tracking/sequence_tracker.h>
 #include <pcl/mlwave/triangle_mesh_search.h>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <cstring>
 #include <chrono>
 #include <cstdlib>
 #include <cmath>
@@ -188,6 +194,7 @@ measureSequence (SequenceSummary& summary, const MultilinearWaveletModel& model,
       const Eigen::VectorXd distances = search.distances (fitted.back ());
       measure.gt_rms = std::sqrt (distances.squaredNorm () / static_cast<double> (distances.size ()));
       measure.gt_median = median (std::vector<double> (distances.data (), distances.data () + distances.size ()));
+      measure.gt_below_1mm = (distances.array () < 1.0).cast<double> ().mean ();
     }
     summary.measures.push_back (measure);
   }
@@ -204,23 +211,44 @@ measureSequence (SequenceSummary& summary, const MultilinearWaveletModel& model,
       summary.gt_rms_mean = rms / count;
       summary.gt_median_mean = med / count;
     }
+    double below = 0.0, worst = 2.0;
+    int measured = 0;
+    for (const FrameMeasure& measure : summary.measures)
+      if (std::isfinite (measure.gt_below_1mm)) {
+        below += measure.gt_below_1mm;
+        worst = std::min (worst, measure.gt_below_1mm);
+        ++measured;
+      }
+    if (measured > 0) {
+      summary.gt_below_1mm_mean = below / measured;
+      summary.gt_below_1mm_min = worst;
+    }
   }
+  // Second differences over successive fitted frames, per frame interval squared: frames a, b, c at spacings
+  // h1 = b - a, h2 = c - b give 2 ((x_c - x_b) / h2 - (x_b - x_a) / h1) / (h1 + h2), which is x_c - 2 x_b + x_a
+  // for neighbours, so that one skipped frame leaves a measure instead of none.
+  const auto second_difference = [&] (const std::vector<Eigen::Matrix3Xd>& shapes, std::size_t k) {
+    const double h1 = numbers[k] - numbers[k - 1], h2 = numbers[k + 1] - numbers[k];
+    return (2.0 * ((shapes[k + 1] - shapes[k]) / h2 - (shapes[k] - shapes[k - 1]) / h1) / (h1 + h2))
+      .colwise ()
+      .norm ()
+      .mean ();
+  };
   double acceleration = 0.0;
   int triples = 0;
-  for (std::size_t k = 1; k + 1 < fitted.size (); ++k)
-    if (numbers[k - 1] + 1 == numbers[k] && numbers[k] + 1 == numbers[k + 1]) {
-      acceleration += (fitted[k + 1] - 2.0 * fitted[k] + fitted[k - 1]).colwise ().norm ().mean ();
-      ++triples;
-    }
+  for (std::size_t k = 1; k + 1 < fitted.size (); ++k) {
+    acceleration += second_difference (fitted, k);
+    ++triples;
+  }
   if (triples > 0)
     summary.jitter_mm = acceleration / triples;
-  // The ground truth's own acceleration (head motion and expression), where its meshes share one vertex order.
+  // The ground truth's own acceleration (head motion and expression) on the same frames, where its meshes share one
+  // vertex order.
   double true_acceleration = 0.0;
   int true_triples = 0;
   for (std::size_t k = 1; k + 1 < truths.size (); ++k)
-    if (numbers[k - 1] + 1 == numbers[k] && numbers[k] + 1 == numbers[k + 1] && truths[k].cols () > 0 &&
-        truths[k - 1].cols () == truths[k].cols () && truths[k + 1].cols () == truths[k].cols ()) {
-      true_acceleration += (truths[k + 1] - 2.0 * truths[k] + truths[k - 1]).colwise ().norm ().mean ();
+    if (truths[k].cols () > 0 && truths[k - 1].cols () == truths[k].cols () && truths[k + 1].cols () == truths[k].cols ()) {
+      true_acceleration += second_difference (truths, k);
       ++true_triples;
     }
   if (true_triples > 0)
@@ -255,6 +283,87 @@ yamlString (const std::string& text)
 
 namespace {
 
+/** An exclusive flock on FOLDER/.mlw_track.lock for the life of the object: two runs writing one sequence's folder
+  * would interleave frames of different settings in one record. The kernel drops the lock when the process dies. */
+class OutputFolderLock
+{
+public:
+  OutputFolderLock (const fs::path& folder, const std::string& tool)
+  {
+    const std::string path = (folder / ".mlw_track.lock").string ();
+    fd_ = ::open (path.c_str (), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0)
+      throw FileError (path, std::string ("cannot open the lock file: ") + std::strerror (errno));
+    if (::flock (fd_, LOCK_EX | LOCK_NB) != 0) {
+      const int error = errno;
+      ::close (fd_);
+      if (error == EWOULDBLOCK)
+        throw InvalidInputError (folder.string () + ": another " + tool +
+                                 " run is writing this output folder (it holds " + path + "); wait for it or use another --output");
+      throw FileError (path, std::string ("cannot lock: ") + std::strerror (error));
+    }
+  }
+  ~OutputFolderLock () { ::close (fd_); }
+  OutputFolderLock (const OutputFolderLock&) = delete;
+  OutputFolderLock& operator= (const OutputFolderLock&) = delete;
+
+private:
+  int fd_ = -1;
+};
+
+/** FNV-1a of \a text: names the config's contents in tracking.yaml. */
+std::string
+checksum (const std::string& text)
+{
+  std::uint64_t hash = 1469598103934665603ull;
+  for (unsigned char c : text) {
+    hash ^= c;
+    hash *= 1099511628211ull;
+  }
+  std::ostringstream out;
+  out << std::hex << std::setw (16) << std::setfill ('0') << hash;
+  return out.str ();
+}
+
+/** tracking.yaml: everything a frame's fit depends on besides its input (the config by path and contents). */
+std::string
+trackingSettingsText (const TrackSettings& settings)
+{
+  std::ostringstream text;
+  const std::string config_bytes = fs::is_regular_file (settings.config_path) ? readFileBytes (settings.config_path) : "";
+  text << std::setprecision (17) << "model: " << yamlString (settings.model_path)
+       << "\nconfig: " << yamlString (settings.config_path) << "\nconfig_fnv1a: " << checksum (config_bytes)
+       << "\ntemporal_weight: " << settings.fit.temporal_weight << "\nidentity_frames: " << settings.track.identity_frames
+       << "\nthreads: " << settings.fit.threads << "\nlandmark_mapping: " << yamlString (settings.landmark_mapping)
+       << "\ndegraded_median_factor: " << settings.track.degraded_median_factor
+       << "\ndegraded_median_jump_mm: " << settings.track.degraded_median_jump_mm
+       << "\ndegraded_coverage_drop: " << settings.track.degraded_coverage_drop
+       << "\nreinitialise_degraded: " << (settings.track.reinitialise_degraded ? "true" : "false") << "\n";
+  return text.str ();
+}
+
+/** The first line where \a recorded and \a now differ, as "recorded 'a', now 'b'". */
+std::string
+firstDifference (const std::string& recorded, const std::string& now)
+{
+  if (recorded.empty ())
+    return "no record of them";
+  std::istringstream a (recorded), b (now);
+  std::string line_a, line_b;
+  while (true) {
+    const bool more_a = static_cast<bool> (std::getline (a, line_a));
+    const bool more_b = static_cast<bool> (std::getline (b, line_b));
+    if (!more_a && !more_b)
+      return "they differ";
+    if (!more_a)
+      line_a.clear ();
+    if (!more_b)
+      line_b.clear ();
+    if (line_a != line_b)
+      return "recorded '" + line_a + "', now '" + line_b + "'";
+  }
+}
+
 /** The fit of one frame written: mesh last, so that a mesh on disk means the frame's files are complete. */
 void
 saveFrame (const fs::path& out_dir, const FrameFile& frame, const MultilinearWaveletFitter& fitter,
@@ -283,42 +392,71 @@ trackSequence (const SequenceInput& sequence, const fs::path& out_dir, const Mul
   summary.name = sequence.name;
   summary.frames = static_cast<int> (sequence.frames.size ());
   fs::create_directories (out_dir);
+  const OutputFolderLock lock (out_dir, kTool);
   const std::string csv_path = (out_dir / "frames.csv").string ();
 
   SequenceTracker tracker (fitter, settings.track);
   std::vector<TrackedFrame> rows;
   std::size_t next = 0;
-  // What the results depend on besides the frames; a restart with other settings is allowed but not equal.
-  std::ostringstream settings_text;
-  settings_text << std::setprecision (17) << "model: " << yamlString (settings.model_path)
-                << "\nconfig: " << yamlString (settings.config_path) << "\ntemporal_weight: " << settings.fit.temporal_weight
-                << "\nidentity_frames: " << settings.track.identity_frames << "\nthreads: " << settings.fit.threads << "\n";
+  // What the results depend on besides the frames: a resume must fit with exactly these.
+  const std::string settings_text = trackingSettingsText (settings);
   const std::string settings_path = (out_dir / "tracking.yaml").string ();
-  const bool resuming = settings.resume && fs::is_regular_file (csv_path);
-  if (resuming && fs::is_regular_file (settings_path) && readFileBytes (settings_path) != settings_text.str ())
-    std::cerr << kTool << ": warning: " << summary.name << ": resuming with other settings than " << settings_path
-              << " records; the frames fitted from now on will differ from an uninterrupted run\n";
-  writeFileAtomically (settings_path, settings_text.str ());
+  bool resuming = settings.resume && fs::is_regular_file (csv_path);
+  if (resuming) {
+    const std::string recorded = fs::is_regular_file (settings_path) ? readFileBytes (settings_path) : std::string ();
+    if (recorded != settings_text) {
+      if (!settings.force)
+        throw InvalidInputError (
+          settings_path + ": the frames in " + csv_path + " were fitted with other settings (" +
+          firstDifference (recorded, settings_text) +
+          "); resuming would mix them: rerun with the same settings, or with --force to refit every frame");
+      std::cerr << kTool << ": " << summary.name << ": other settings than " << settings_path
+                << " records: --force refits every frame\n";
+      resuming = false;
+    }
+  }
+  // Frame 0 has no landmarks, nor any other: fail before anything is written (landmark-free initialisation would
+  // start such a sequence; until it exists, say what is missing).
+  if (!resuming) {
+    bool any_landmarks = false;
+    for (const FrameFile& frame : sequence.frames)
+      any_landmarks = any_landmarks || !findLandmarkFile (frame, sequence.landmark_dirs).empty ();
+    if (!any_landmarks && !sequence.frames.empty ()) {
+      std::string searched;
+      for (const fs::path& folder : sequence.landmark_dirs)
+        searched += folder.string () + ", ";
+      throw InvalidInputError (summary.name + ": no frame has landmarks (looked for " + sequence.frames.front ().stem +
+                               ".bnd/.lm3/.txt in " + searched + "and beside the frames); the first frame needs them "
+                               "to place the face");
+    }
+  }
+  writeFileAtomically (settings_path, settings_text);
   if (resuming) {
     rows = loadTrackedFrames (csv_path);
     // Rows are a prefix of the frame list; the state is rebuilt from the fitted frames' saved files.
     std::vector<std::pair<Eigen::MatrixXd, Eigen::MatrixXd>> weights;
     SimilarityTransform last_similarity;
+    TrackedFrameQuality reference;
     for (const TrackedFrame& row : rows) {
       while (next < sequence.frames.size () && sequence.frames[next].number != row.frame)
         ++next;
       if (next == sequence.frames.size ())
         throw InvalidInputError (csv_path + ": frame " + std::to_string (row.frame) +
                                  " is not an input frame, or out of order (use --no-resume to start over)");
-      if (row.ok ()) {
+      // A degraded frame is kept on disk but not tracked from (SequenceTracker::track).
+      if (row.ok () && row.tracking != toString (FrameTracking::Degraded)) {
         const std::string base = (out_dir / sequence.frames[next].stem).string ();
         const FitWeights saved = loadFitWeights (base + ".weights.txt.gz");
         weights.emplace_back (saved.identity, saved.expression);
         last_similarity = loadSimilarity (base + ".transform.txt");
+        reference.median_mm = row.median_mm;
+        reference.coverage = row.coverage;
       }
       ++next;
     }
-    tracker.restore (SequenceTracker::stateAfter (weights, last_similarity, settings.track));
+    TrackingState state = SequenceTracker::stateAfter (weights, last_similarity, settings.track);
+    state.reference = reference;
+    tracker.restore (std::move (state));
     if (!settings.quiet && !rows.empty ())
       std::cout << kTool << ": " << summary.name << ": resuming after frame " << rows.back ().frame << " ("
                 << tracker.state ().frames_tracked << " fitted)\n";
@@ -360,6 +498,15 @@ trackSequence (const SequenceInput& sequence, const fs::path& out_dir, const Mul
         }
         for (const std::string& warning : result.report.warnings)
           std::cerr << kTool << ": warning: " << frame.path.string () << ": " << warning << "\n";
+        const TrackedFrameOutcome& outcome = tracker.lastOutcome ();
+        if (!outcome.reason.empty ())
+          std::cerr << kTool << ": warning: " << frame.path.string () << ": fit degraded (" << outcome.reason << "), "
+                    << (outcome.tracking == FrameTracking::Reinitialised
+                          ? "refitted from the last good frame"
+                          : "still after a refit from the last good frame: flagged, the next frame starts from the last good one")
+                    << "\n";
+        row.tracking = toString (outcome.tracking);
+        row.coverage = outcome.quality.coverage;
         saveFrame (out_dir, frame, fitter, result, landmarks);
         const mlw_app::DistanceSummary distances = mlw_app::summariseDistances (result);
         double squared = 0.0;
@@ -397,6 +544,11 @@ trackSequence (const SequenceInput& sequence, const fs::path& out_dir, const Mul
       std::chrono::duration<double> (std::chrono::steady_clock::now () - wall_start).count () / summary.frames_this_run;
 
   double fit_seconds = 0.0, median_sum = 0.0;
+  for (const TrackedFrame& row : rows) {
+    summary.timings.push_back ({row.frame, row.ok () ? row.tracking : std::string (), row.seconds});
+    summary.reinitialised += row.tracking == toString (FrameTracking::Reinitialised) ? 1 : 0;
+    summary.degraded += row.tracking == toString (FrameTracking::Degraded) ? 1 : 0;
+  }
   for (const TrackedFrame& row : rows)
     if (row.ok ()) {
       ++summary.fitted;
@@ -432,14 +584,22 @@ formatSummary (const std::vector<SequenceSummary>& summaries, const TrackSetting
         << "\n    wall_seconds_per_frame: " << formatNumber (s.wall_seconds_per_frame, 4)
         << "\n    frames_this_run: " << s.frames_this_run << "\n    jitter_mm: " << formatNumber (s.jitter_mm)
         << "\n    identity_drift_rms_mm: " << formatNumber (s.identity_drift_rms_mm)
-        << "\n    identity_drift_max_mm: " << formatNumber (s.identity_drift_max_mm) << "\n";
+        << "\n    identity_drift_max_mm: " << formatNumber (s.identity_drift_max_mm)
+        << "\n    reinitialised_frames: " << s.reinitialised << "\n    degraded_frames: " << s.degraded
+        << "\n    per_frame:" << (s.timings.empty () ? " []\n" : "\n");
+    for (const FrameTiming& t : s.timings)
+      out << "      - {frame: " << t.frame << ", tracking: " << yamlString (t.tracking)
+          << ", seconds: " << formatNumber (t.seconds, 4) << "}\n";
     if (s.has_ground_truth) {
       out << "    ground_truth:\n      rms_mm_mean: " << formatNumber (s.gt_rms_mean)
           << "\n      jitter_mm: " << formatNumber (s.ground_truth_jitter_mm)
-          << "\n      median_mm_mean: " << formatNumber (s.gt_median_mean) << "\n      per_frame:\n";
+          << "\n      jitter_ratio: " << formatNumber (s.jitter_mm / s.ground_truth_jitter_mm)
+          << "\n      median_mm_mean: " << formatNumber (s.gt_median_mean)
+          << "\n      below_1mm_mean: " << formatNumber (s.gt_below_1mm_mean)
+          << "\n      below_1mm_worst: " << formatNumber (s.gt_below_1mm_min) << "\n      per_frame:\n";
       for (const FrameMeasure& m : s.measures)
         out << "        - {frame: " << m.frame << ", rms_mm: " << formatNumber (m.gt_rms)
-            << ", median_mm: " << formatNumber (m.gt_median) << "}\n";
+            << ", median_mm: " << formatNumber (m.gt_median) << ", below_1mm: " << formatNumber (m.gt_below_1mm) << "}\n";
     }
   }
   return out.str ();
@@ -456,7 +616,8 @@ printSummary (std::ostream& out, const SequenceSummary& s, const std::string& kT
       << " mm";
   if (s.has_ground_truth)
     out << "; ground truth: RMS " << formatNumber (s.gt_rms_mean, 4) << " mm, median " << formatNumber (s.gt_median_mean, 4)
-        << " mm, jitter " << formatNumber (s.ground_truth_jitter_mm, 4) << " mm";
+        << " mm, worst frame " << formatNumber (100.0 * s.gt_below_1mm_min, 3) << " % within 1 mm, jitter "
+        << formatNumber (s.ground_truth_jitter_mm, 4) << " mm";
   out << "\n";
   for (const auto& [frame, status] : s.skipped)
     out << kTool << ": " << s.name << ": frame " << frame << " " << status << "\n";

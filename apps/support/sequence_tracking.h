@@ -58,6 +58,15 @@ struct FrameMeasure
   int frame = 0;
   double gt_rms = std::nan ("");
   double gt_median = std::nan ("");
+  double gt_below_1mm = std::nan ("");  ///< fraction of unmasked fitted vertices within 1 mm of the true surface
+};
+
+/** One frame of the summary's per-frame list. */
+struct FrameTiming
+{
+  int frame = 0;
+  std::string tracking;                 ///< frames.csv's tracking column ("" for a skipped frame)
+  double seconds = std::nan ("");       ///< the fit's own time (with a refit)
 };
 
 /** The summary of one sequence. */
@@ -74,7 +83,14 @@ struct SequenceSummary
   std::vector<FrameMeasure> measures;
   double gt_rms_mean = std::nan ("");
   double gt_median_mean = std::nan ("");
-  double jitter_mm = std::nan ("");           ///< mean |x_{t+1} - 2 x_t + x_{t-1}| over unmasked vertices and frame triples
+  double gt_below_1mm_min = std::nan ("");  ///< the worst frame's fraction within 1 mm of the ground truth
+  double gt_below_1mm_mean = std::nan ("");
+  std::vector<FrameTiming> timings;        ///< every recorded frame, in order
+  int reinitialised = 0;                    ///< frames refitted from the last good one
+  int degraded = 0;                         ///< frames still degraded after the refit (kept, flagged)
+  /** Mean |x_{t+1} - 2 x_t + x_{t-1}| over unmasked vertices and triples of successive fitted frames (per frame
+    * interval squared: a triple around a skipped frame is scaled by its spacing). */
+  double jitter_mm = std::nan ("");
   double ground_truth_jitter_mm = std::nan (""); ///< the same of the ground-truth meshes (the true motion's share)
   double identity_drift_rms_mm = std::nan (""); ///< RMS over fitted frames of the identity shape's distance to their mean
   double identity_drift_max_mm = std::nan ("");
@@ -90,6 +106,8 @@ struct TrackSettings
   pcl::mlwave::TrackingOptions track;
   std::string landmark_mapping;  ///< empty: by landmark format (fit_support's defaultLandmarkMapping)
   bool resume = true;
+  /** Resuming where the folder's tracking.yaml records other settings: refit every frame (true) instead of refusing. */
+  bool force = false;
   bool quiet = false;
   int stop_after = 0;  ///< testing: SIGKILL itself after this many frames of this process (0: never)
 };
@@ -100,7 +118,12 @@ void
 loadTrackConfig (TrackSettings& settings);
 
 /** Tracks \a sequence into \a out_dir (NNN.obj, NNN.weights.txt.gz, NNN.transform.txt, NNN.landmarks.txt,
-  * frames.csv, tracking.yaml), resuming after the frames in frames.csv when settings.resume. */
+  * frames.csv, tracking.yaml), resuming after the frames in frames.csv when settings.resume.
+  *
+  * Holds an exclusive lock (flock) on out_dir/.mlw_track.lock while it runs: a second run on the same folder fails
+  * at once with InvalidInputError naming the folder. Resuming where tracking.yaml records other settings than
+  * \a settings throws InvalidInputError (nothing written) unless settings.force, which refits every frame. A sequence
+  * whose frames have no landmark file at all throws InvalidInputError before anything is written. */
 SequenceSummary
 trackSequence (const SequenceInput& sequence, const std::filesystem::path& out_dir,
                const pcl::mlwave::MultilinearWaveletFitter& fitter, const TrackSettings& settings);

@@ -50,6 +50,8 @@ TEST (SequenceIo, FramesCsvAsMlwTrackWritesIt)
   fitted.landmarks = 12;
   fitted.seconds = 4.23456;
   fitted.converged = true;
+  fitted.coverage = 0.97;
+  fitted.tracking = "reinitialised";
   TrackedFrame skipped;
   skipped.frame = 1;
   skipped.file = "frame, one.wrl";
@@ -57,9 +59,9 @@ TEST (SequenceIo, FramesCsvAsMlwTrackWritesIt)
   skipped.rms_mm = 3.0;  // a skipped frame has no fit: not written
   skipped.seconds = 0.01;
   const std::string text = formatFramesCsv ({fitted, skipped});
-  EXPECT_EQ (text, "frame,file,status,rms_mm,median_mm,below_1mm,landmarks,seconds,converged\n"
-                   "0,000.wrl,ok,0.612346,0.48,0.83,12,4.235,true\n"
-                   "1,\"frame, one.wrl\",skipped: the scan has no points at all,nan,nan,nan,0,0.01,false\n");
+  EXPECT_EQ (text, "frame,file,status,rms_mm,median_mm,below_1mm,landmarks,seconds,converged,coverage,tracking\n"
+                   "0,000.wrl,ok,0.612346,0.48,0.83,12,4.235,true,0.97,reinitialised\n"
+                   "1,\"frame, one.wrl\",skipped: the scan has no points at all,nan,nan,nan,0,0.01,false,nan,\n");
   const FramesCsv csv = parseFramesCsv (text, "frames.csv");
   EXPECT_EQ (csv.columns, framesCsvColumns ());
   ASSERT_EQ (csv.frames.size (), 2u);
@@ -67,6 +69,8 @@ TEST (SequenceIo, FramesCsvAsMlwTrackWritesIt)
   EXPECT_DOUBLE_EQ (csv.frames[0].rms_mm, 0.612346);
   EXPECT_EQ (csv.frames[0].landmarks, 12);
   EXPECT_TRUE (csv.frames[0].converged);
+  EXPECT_DOUBLE_EQ (csv.frames[0].coverage, 0.97);
+  EXPECT_EQ (csv.frames[0].tracking, "reinitialised");
   EXPECT_FALSE (csv.frames[1].ok ());
   EXPECT_EQ (csv.frames[1].file, "frame, one.wrl");
   EXPECT_TRUE (std::isnan (csv.frames[1].rms_mm));

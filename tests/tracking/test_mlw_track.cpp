@@ -7,7 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <csignal>
@@ -163,11 +166,14 @@ TEST_F (MlwTrackTest, TracksEveryFrameWithinAFewMillimetresOfTheGroundTruth)
   const fs::path sequence = reference_ / "F001" / "Happy";
   const std::vector<std::string> rows = lines (test::readAll ((sequence / "frames.csv").string ()));
   ASSERT_EQ (rows.size (), kFrames + 1u);
-  EXPECT_EQ (rows[0], "frame,file,status,rms_mm,median_mm,below_1mm,landmarks,seconds,converged");
+  EXPECT_EQ (rows[0], "frame,file,status,rms_mm,median_mm,below_1mm,landmarks,seconds,converged,coverage,tracking");
   for (int f = 0; f < kFrames; ++f) {
     const std::string row = rows[static_cast<std::size_t> (f + 1)];
     EXPECT_EQ (field (row, 0), std::to_string (f));
     EXPECT_EQ (field (row, 2), "ok") << row;
+    // Frame 0 is the static fit; the later ones are tracked from it (with their own landmarks here).
+    EXPECT_EQ (field (row, 10), f == 0 ? "first" : "landmarks") << row;
+    EXPECT_GT (std::stod (field (row, 9)), 0.8) << row;  // coverage
     // Median distance of the fitted surface to the scan: the fast schedule leaves 1.5 to 2.5 mm near the apex.
     EXPECT_LT (std::stod (field (row, 4)), 3.0) << row;
     char stem[8];
@@ -250,6 +256,83 @@ TEST_F (MlwTrackTest, CorruptFrameIsSkippedAndListedAndTheOthersAreFitted)
   const std::string summary = test::readAll ((output / "summary.yaml").string ());
   EXPECT_NE (summary.find ("fitted: 2"), std::string::npos) << summary;
   EXPECT_NE (summary.find ("- {frame: 1, status: \"skipped: "), std::string::npos) << summary;
+  // Frames 0 and 2 still give one triple for the jitter (scaled by their spacing), of the fit and of the truth.
+  EXPECT_GT (yamlNumber (summary, "jitter_mm"), 0.0) << summary;
+  EXPECT_LT (yamlNumber (summary, "jitter_mm"), 50.0) << summary;
+  EXPECT_GT (yamlNumber (summary, "      jitter_mm"), 0.0) << summary;
+  EXPECT_NE (summary.find ("- {frame: 2, tracking: \"landmarks\", seconds: "), std::string::npos) << summary;
+}
+
+TEST_F (MlwTrackTest, ASecondRunOnALockedOutputFolderFailsNamingIt)
+{
+  ensureData ();
+  if (IsSkipped () || HasFatalFailure ())
+    return;
+  const fs::path output = scratch_->path () / "locked";
+  const fs::path folder = output / "F001" / "Happy";
+  fs::create_directories (folder);
+  // This process holds the lock as a running mlw_track would.
+  const int fd = ::open ((folder / ".mlw_track.lock").c_str (), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE (fd, 0);
+  ASSERT_EQ (::flock (fd, LOCK_EX | LOCK_NB), 0);
+  EXPECT_EQ (track (data_, output), 3);
+  const std::string stderr_text = test::readAll (output.string () + ".stderr");
+  EXPECT_NE (stderr_text.find (folder.string () + ": another mlw_track run is writing this output folder"),
+             std::string::npos)
+    << stderr_text;
+  EXPECT_FALSE (fs::exists (folder / "frames.csv"));
+  EXPECT_FALSE (fs::exists (folder / "tracking.yaml"));
+  ::close (fd);
+}
+
+TEST_F (MlwTrackTest, ResumingWithOtherSettingsIsRefusedAndForceRefits)
+{
+  ensureReference ();
+  if (IsSkipped () || HasFatalFailure ())
+    return;
+  const fs::path output = scratch_->path () / "other_settings";
+  fs::copy (reference_, output, fs::copy_options::recursive);
+  const fs::path folder = output / "F001" / "Happy";
+  fs::remove (folder / "002.obj");  // as if cut off after frame 1
+  const std::vector<std::string> all = lines (test::readAll ((folder / "frames.csv").string ()));
+  std::string two_rows = all[0] + "\n" + all[1] + "\n" + all[2] + "\n";
+  std::ofstream (folder / "frames.csv") << two_rows;
+  const std::string record = test::readAll ((folder / "tracking.yaml").string ());
+  EXPECT_NE (record.find ("temporal_weight: 1\n"), std::string::npos) << record;
+
+  EXPECT_EQ (track (data_, output, "--temporal-weight 0"), 3);
+  const std::string stderr_text = test::readAll (output.string () + ".stderr");
+  EXPECT_NE (stderr_text.find ("were fitted with other settings (recorded 'temporal_weight: 1', now 'temporal_weight: 0')"),
+             std::string::npos)
+    << stderr_text;
+  EXPECT_NE (stderr_text.find ("--force"), std::string::npos) << stderr_text;
+  // Nothing of the old record was rewritten.
+  EXPECT_EQ (test::readAll ((folder / "tracking.yaml").string ()), record);
+  EXPECT_EQ (test::readAll ((folder / "frames.csv").string ()), two_rows);
+  EXPECT_FALSE (fs::exists (folder / "002.obj"));
+
+  // --force refits from frame 0 with the new settings (killed after its first frame to keep the test short).
+  EXPECT_EQ (track (data_, output, "--temporal-weight 0 --force --stop-after 1"), 128 + SIGKILL);
+  EXPECT_NE (test::readAll ((folder / "tracking.yaml").string ()).find ("temporal_weight: 0\n"), std::string::npos);
+  const std::vector<std::string> refitted = lines (test::readAll ((folder / "frames.csv").string ()));
+  ASSERT_EQ (refitted.size (), 2u);
+  EXPECT_EQ (field (refitted[1], 0), "0");
+}
+
+TEST_F (MlwTrackTest, SequenceWithoutAnyLandmarksIsAClearErrorBeforeAnyOutput)
+{
+  ensureData ();
+  if (IsSkipped () || HasFatalFailure ())
+    return;
+  const fs::path copy = scratch_->path () / "no_landmarks";
+  fs::copy (data_, copy, fs::copy_options::recursive);
+  fs::remove_all (copy / "landmarks");
+  const fs::path output = scratch_->path () / "no_landmarks_output";
+  EXPECT_EQ (track (copy, output), 3);
+  const std::string stderr_text = test::readAll (output.string () + ".stderr");
+  EXPECT_NE (stderr_text.find ("F001/Happy: no frame has landmarks (looked for 000.bnd/.lm3/.txt"), std::string::npos)
+    << stderr_text;
+  EXPECT_FALSE (fs::exists (output / "F001" / "Happy" / "frames.csv"));
 }
 
 TEST_F (MlwTrackTest, SequenceWithoutAFittedFrameExitsWithThree)

@@ -68,6 +68,8 @@ problemOf (const TrackedFrame& frame)
     return "rms_mm and median_mm must be distances in mm (>= 0) or nan";
   if (ok && !(std::isnan (frame.below_1mm) || (frame.below_1mm >= 0.0 && frame.below_1mm <= 1.0)))
     return "below_1mm must be a fraction in [0, 1] or nan";
+  if (ok && !(std::isnan (frame.coverage) || (frame.coverage >= 0.0 && frame.coverage <= 1.0)))
+    return "coverage must be a fraction in [0, 1] or nan";
   if (frame.landmarks < 0)
     return "landmarks must be >= 0";
   if (!distance (frame.seconds))
@@ -91,7 +93,8 @@ const std::vector<std::string>&
 framesCsvColumns ()
 {
   static const std::vector<std::string> columns = {"frame",   "file",      "status",  "rms_mm",   "median_mm",
-                                                   "below_1mm", "landmarks", "seconds", "converged"};
+                                                   "below_1mm", "landmarks", "seconds", "converged",
+                                                   "coverage",  "tracking"};
   return columns;
 }
 
@@ -168,6 +171,10 @@ parseFramesCsv (std::string_view text, const std::string& source)
         fail ("converged '" + *converged + "' is not true or false");
       frame.converged = value == "true";
     }
+    if (const std::string* coverage = field (9); coverage && frame.ok () && !parseNumber (*coverage, frame.coverage))
+      fail ("coverage '" + *coverage + "' is not a number");
+    if (const std::string* tracking = field (10))
+      frame.tracking = *tracking;
     const std::string problem = problemOf (frame);
     if (!problem.empty ())
       fail (problem);
@@ -207,7 +214,8 @@ formatFramesCsv (const std::vector<TrackedFrame>& frames)
     text += std::to_string (frame.frame) + "," + csvField (trim (frame.file)) + "," + csvField (status) +
             "," + formatNumber (ok ? frame.rms_mm : nan, 6) + "," + formatNumber (ok ? frame.median_mm : nan, 6) + "," +
             formatNumber (ok ? frame.below_1mm : nan, 6) + "," + std::to_string (frame.landmarks) + "," +
-            formatNumber (frame.seconds, 4) + "," + (frame.converged ? "true" : "false") + "\n";
+            formatNumber (frame.seconds, 4) + "," + (frame.converged ? "true" : "false") + "," +
+            formatNumber (ok ? frame.coverage : nan, 6) + "," + csvField (trim (frame.tracking)) + "\n";
   }
   return text;
 }

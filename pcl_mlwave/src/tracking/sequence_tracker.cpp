@@ -1,7 +1,13 @@
 #include <pcl/mlwave/tracking/sequence_tracker.h>
 
 #include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/face_template.h>
 #include <pcl/mlwave/fitting/fitting_target.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
 
 namespace pcl {
 namespace mlwave {
@@ -11,6 +17,61 @@ TrackingOptions::validate () const
 {
   if (identity_frames < 1)
     throw InvalidInputError ("identity_frames must be at least 1, not " + std::to_string (identity_frames));
+  const auto nonNegative = [] (double value) { return std::isfinite (value) && value >= 0.0; };
+  if (!nonNegative (degraded_median_factor) || !nonNegative (degraded_median_jump_mm) ||
+      !nonNegative (degraded_coverage_drop))
+    throw InvalidInputError ("degraded_median_factor, degraded_median_jump_mm and degraded_coverage_drop must be "
+                             "finite and >= 0");
+}
+
+std::string
+toString (FrameTracking tracking)
+{
+  switch (tracking) {
+    case FrameTracking::First: return "first";
+    case FrameTracking::Tracked: return "tracked";
+    case FrameTracking::Landmarks: return "landmarks";
+    case FrameTracking::Reinitialised: return "reinitialised";
+    case FrameTracking::Degraded: return "degraded";
+  }
+  return "tracked";
+}
+
+TrackedFrameQuality
+TrackedFrameQuality::of (const FitResult& result, const FaceTemplate& face)
+{
+  std::vector<double> used;
+  for (Eigen::Index g = 0; g < result.vertex_distances.size (); ++g)
+    if (result.vertex_has_correspondence[static_cast<std::size_t> (g)])
+      used.push_back (result.vertex_distances[g]);
+  TrackedFrameQuality quality;
+  const double unmasked = static_cast<double> (face.numUnmasked ());
+  quality.coverage = unmasked > 0 ? static_cast<double> (used.size ()) / unmasked : 0.0;
+  if (!used.empty ()) {
+    std::nth_element (used.begin (), used.begin () + static_cast<std::ptrdiff_t> (used.size () / 2), used.end ());
+    quality.median_mm = used[used.size () / 2];
+  }
+  return quality;
+}
+
+std::string
+SequenceTracker::degradation (const TrackedFrameQuality& quality, const TrackedFrameQuality& reference,
+                              const TrackingOptions& options)
+{
+  std::ostringstream reason;
+  reason << std::setprecision (3);
+  if (!std::isfinite (quality.median_mm))
+    return "no vertex has a scan correspondence";
+  if (std::isfinite (reference.median_mm) && quality.median_mm > options.degraded_median_factor * reference.median_mm &&
+      quality.median_mm > reference.median_mm + options.degraded_median_jump_mm) {
+    reason << "median distance " << quality.median_mm << " mm after " << reference.median_mm << " mm";
+    return reason.str ();
+  }
+  if (quality.coverage < reference.coverage - options.degraded_coverage_drop) {
+    reason << "coverage " << quality.coverage << " after " << reference.coverage;
+    return reason.str ();
+  }
+  return "";
 }
 
 SequenceTracker::SequenceTracker (const MultilinearWaveletFitter& fitter, const TrackingOptions& options)
@@ -49,8 +110,43 @@ SequenceTracker::track (const FittingTarget& target, const LandmarkSet& landmark
 {
   if (state_.empty () && landmarks.empty ())
     throw InvalidInputError ("the first frame of a sequence needs landmarks");
+  const FaceTemplate& face = fitter_.getModel ().getFaceTemplate ();
+  TrackedFrameOutcome outcome;
+  const bool first = state_.empty ();
   FitResult result = fitter_.fit (target, landmarks, nextStart (!landmarks.empty ()));
-  advance (state_, result.identity_weights, result.expression_weights, result.similarity, options_);
+  outcome.tracking = first ? FrameTracking::First : landmarks.empty () ? FrameTracking::Tracked : FrameTracking::Landmarks;
+  outcome.quality = TrackedFrameQuality::of (result, face);
+  if (!first)
+    outcome.reason = degradation (outcome.quality, state_.reference, options_);
+  if (!outcome.reason.empty () && options_.reinitialise_degraded) {
+    // From the last good frame's pose and identity, the expression reset: a fit that followed a wrong expression or
+    // pose into a local minimum starts over; no temporal term pulls it back there.
+    FittingStart start = nextStart (!landmarks.empty ());
+    start.expression_weights = fitter_.getModel ().getCoefficients ().expression_mean;
+    start.previous_shape = Eigen::Matrix3Xd ();
+    FitResult refit = fitter_.fit (target, landmarks, start);
+    outcome.refit_seconds = refit.report.total_seconds;
+    const TrackedFrameQuality quality = TrackedFrameQuality::of (refit, face);
+    if (std::isfinite (quality.median_mm) &&
+        (!std::isfinite (outcome.quality.median_mm) || quality.median_mm < outcome.quality.median_mm)) {
+      refit.report.total_seconds += result.report.total_seconds;
+      result = std::move (refit);
+      outcome.quality = quality;
+    }
+    else
+      result.report.total_seconds += outcome.refit_seconds;
+    const std::string still = degradation (outcome.quality, state_.reference, options_);
+    outcome.tracking = still.empty () ? FrameTracking::Reinitialised : FrameTracking::Degraded;
+    if (!still.empty ())
+      outcome.reason = still;
+  }
+  else if (!outcome.reason.empty ())
+    outcome.tracking = FrameTracking::Degraded;
+  if (outcome.tracking != FrameTracking::Degraded) {
+    advance (state_, result.identity_weights, result.expression_weights, result.similarity, options_);
+    state_.reference = outcome.quality;
+  }
+  outcome_ = outcome;
   return result;
 }
 

@@ -4,9 +4,12 @@
   * its frame number (000.wrl, 001.wrl, ... or 12.obj.gz) and, for a tracked sequence, frames.csv with one row of
   * results per frame:
   *
-  *     frame,file,status,rms_mm,median_mm,below_1mm,landmarks,seconds,converged
-  *     0,000.wrl,ok,0.61,0.48,0.83,12,4.2,true
-  *     1,001.wrl,skipped: the scan has no points,nan,nan,nan,0,0.01,false
+  *     frame,file,status,rms_mm,median_mm,below_1mm,landmarks,seconds,converged,coverage,tracking
+  *     0,000.wrl,ok,0.61,0.48,0.83,12,4.2,true,0.97,first
+  *     1,001.wrl,skipped: the scan has no points,nan,nan,nan,0,0.01,false,nan,
+  *
+  * tracking says how the frame was tracked (SequenceTracker's FrameTracking: first, tracked, landmarks,
+  * reinitialised, degraded); files written before the column existed read as "" there.
   */
 
 #include <limits>
@@ -35,6 +38,8 @@ struct TrackedFrame
   int landmarks = 0;             ///< landmarks used
   double seconds = std::numeric_limits<double>::quiet_NaN ();    ///< the fit's own time
   bool converged = false;
+  double coverage = std::numeric_limits<double>::quiet_NaN ();  ///< fraction of fitted vertices with a scan correspondence
+  std::string tracking;          ///< how the frame was tracked ("tracked", "reinitialised", ...; "" when unknown)
 
   bool ok () const { return status == "ok"; }
 };

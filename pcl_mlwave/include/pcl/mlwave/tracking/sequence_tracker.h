@@ -6,11 +6,14 @@
 
 #include <Eigen/Core>
 
+#include <limits>
+#include <string>
 #include <vector>
 
 namespace pcl {
 namespace mlwave {
 
+class FaceTemplate;
 class FittingTarget;
 
 /** \brief How a sequence is tracked (paper section 5.3); the temporal weight rho_T is
@@ -21,8 +24,54 @@ struct TrackingOptions
     * paper's suggested extension); 1 fits it on the first frame only, as the paper does. */
   int identity_frames = 1;
 
-  /** \brief Throws InvalidInputError when identity_frames < 1. */
+  /** A later frame is degraded when its median distance to the scan (nearest points, corresponded vertices) exceeds
+    * both degraded_median_factor x and degraded_median_jump_mm + the last good frame's, or its coverage (fraction of
+    * fitted vertices with a correspondence) falls more than degraded_coverage_drop below the last good frame's:
+    * the signature of a lost pose. */
+  double degraded_median_factor = 2.0;
+  double degraded_median_jump_mm = 0.3;
+  double degraded_coverage_drop = 0.1;
+  /** Refit a degraded frame once from the last good frame's pose with the expression reset to the training mean and
+    * no temporal term (landmarks re-solve the pose when the frame has them); the better fit is kept. */
+  bool reinitialise_degraded = true;
+
+  /** \brief Throws InvalidInputError when identity_frames < 1 or a degradation threshold is negative or not finite. */
   void validate () const;
+};
+
+/** \brief How one frame was tracked (frames.csv's tracking column). */
+enum class FrameTracking
+{
+  First,          ///< the sequence's first fitted frame: a static fit from its landmarks
+  Tracked,        ///< from the previous frame, pose refined from the surface
+  Landmarks,      ///< from the previous frame with the similarity re-solved from the frame's landmarks
+  Reinitialised,  ///< degraded, refitted from the last good frame (expression reset) and good again
+  Degraded        ///< degraded even after the refit: kept but flagged, the next frame starts from the last good one
+};
+
+/** \brief "first", "tracked", "landmarks", "reinitialised", "degraded". */
+std::string
+toString (FrameTracking tracking);
+
+/** \brief The fit measures the degradation test compares. */
+struct TrackedFrameQuality
+{
+  double median_mm = std::numeric_limits<double>::quiet_NaN ();  ///< of the corresponded vertices' distances
+  double coverage = 0.0;  ///< fraction of unmasked vertices with a correspondence
+
+  /** \brief From the fit's final correspondences (the definition of frames.csv's median_mm). */
+  static TrackedFrameQuality of (const FitResult& result, const FaceTemplate& face);
+};
+
+/** \brief What track () did with the last frame. */
+struct TrackedFrameOutcome
+{
+  FrameTracking tracking = FrameTracking::First;
+  TrackedFrameQuality quality;
+  /** Why the frame was degraded (empty when it was not); says so for a frame refitted successfully too. */
+  std::string reason;
+  /** Seconds of the refit, when there was one (included in the result's report). */
+  double refit_seconds = 0.0;
 };
 
 /** \brief Everything the next frame's fit starts from: enough to resume a sequence from files on disk. */
@@ -37,6 +86,8 @@ struct TrackingState
   SimilarityTransform similarity;
   /** Identity weights of the first min (frames_tracked, K) fitted frames, in order. */
   std::vector<Eigen::MatrixXd> identity_history;
+  /** The last good (not degraded) frame's quality: the reference of the degradation test. */
+  TrackedFrameQuality reference;
 
   bool empty () const { return frames_tracked == 0; }
 };
@@ -57,11 +108,17 @@ public:
   SequenceTracker (const MultilinearWaveletFitter& fitter, const TrackingOptions& options = TrackingOptions ());
 
   /** \brief Fits the next frame (scan frame, mm; landmarks under template names, may be empty after the first
-    * fitted frame) and advances the state. With landmarks the similarity is re-solved from them, otherwise the
-    * previous one is kept. Throws what the fitter throws, and InvalidInputError for the first frame without
-    * landmarks; the state is then unchanged. */
+    * fitted frame) and advances the state. With landmarks the similarity is re-solved from them, otherwise it
+    * starts from the previous one and is refined from the surface when the fitter's options say so
+    * (similarity_refinement_last_level). A degraded frame (TrackingOptions) is refitted from the last good frame;
+    * when it stays degraded it is returned flagged (lastOutcome ()) and the state keeps the last good frame. Throws
+    * what the fitter throws, and InvalidInputError for the first frame without landmarks; the state is then
+    * unchanged. */
   FitResult
   track (const FittingTarget& target, const LandmarkSet& landmarks);
+
+  /** \brief How the last track () went. */
+  const TrackedFrameOutcome& lastOutcome () const { return outcome_; }
 
   /** \brief Where the next frame's fit starts, given whether it has landmarks. */
   FittingStart
@@ -84,6 +141,10 @@ public:
   stateAfter (const std::vector<std::pair<Eigen::MatrixXd, Eigen::MatrixXd>>& weights,
               const SimilarityTransform& last_similarity, const TrackingOptions& options);
 
+  /** \brief Whether \a quality is degraded against \a reference (empty: why not; otherwise the reason). */
+  static std::string
+  degradation (const TrackedFrameQuality& quality, const TrackedFrameQuality& reference, const TrackingOptions& options);
+
   const TrackingOptions& getOptions () const { return options_; }
 
 private:
@@ -95,6 +156,7 @@ private:
   const MultilinearWaveletFitter& fitter_;
   TrackingOptions options_;
   TrackingState state_;
+  TrackedFrameOutcome outcome_;
 };
 
 } // namespace mlwave
