@@ -39,3 +39,35 @@ TEST (HeadMotion, StartsAtIdentityAndMovesSmoothlyWithinItsAmplitudes)
   EXPECT_GT (largest_angle, 0.005);
   EXPECT_LT (largest_step, 1.5);    // mm per frame at 25 fps
 }
+
+TEST (FacialActivity, BlinksCloseBothEyesAndSpeechOpensTheJawPerSyllable)
+{
+  // 2 s at 6 fps: the first blink falls within the sequence, and is at least two frame intervals wide.
+  SeededRandom random (3);
+  const FacialActivity activity (12, 6.0, 15.0, true, random);
+  ASSERT_FALSE (activity.blinkTimes ().empty ());
+  EXPECT_LT (activity.blinkTimes ().front (), 2.0);
+  double blink = 0.0, jaw = 0.0, jaw_min = 1.0;
+  int speaking = 0;
+  for (int f = 0; f < 12; ++f) {
+    BlendWeights weights = activity.weights (f);
+    blink = std::max (blink, weights["eyeBlink_L"]);
+    EXPECT_EQ (weights["eyeBlink_L"], weights["eyeBlink_R"]);
+    jaw = std::max (jaw, weights["jawOpen"]);
+    jaw_min = std::min (jaw_min, weights["jawOpen"]);
+    speaking += weights["jawOpen"] > 0.02 ? 1 : 0;
+  }
+  EXPECT_GT (blink, 0.8);  // the frame nearest the blink shows the eyes almost shut
+  EXPECT_GT (jaw, 0.05);
+  EXPECT_LE (jaw, 0.4);
+  EXPECT_GE (jaw_min, 0.0);
+  EXPECT_GE (speaking, 4) << "syllables at about 4 per second open the jaw on most frames";
+
+  SeededRandom other (3);
+  EXPECT_TRUE (FacialActivity (12, 6.0, 0.0, false, other).weights (5).empty ());
+  const BlendWeights combined = FacialActivity::combine ({{"jawOpen", 0.9}, {"browDown_L", 0.5}}, {{"jawOpen", 0.3}});
+  EXPECT_EQ (combined.at ("jawOpen"), 1.0);  // clamped
+  EXPECT_EQ (combined.at ("browDown_L"), 0.5);
+  SeededRandom third (3);
+  EXPECT_THROW (FacialActivity (12, 0.0, 10.0, false, third), InvalidInputError);
+}

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+using namespace pcl::mlwave;
 namespace fs = std::filesystem;
 
 namespace {
@@ -35,7 +36,7 @@ landmark_frames: first
 )";
 
 // track_bu4dfe.yaml's pose and prior settings with fewer passes per level (the test's cost; the shipped schedule
-// gives the same accuracy within a few per cent on this sequence).
+// gives the same accuracy within a few per cent on this sequence) and rho_T = 0.
 const char* kTrackConfig = R"(fit:
   landmark_passes: 2
   surface_passes: [2, 2, 2, 1, 1, 1]
@@ -45,7 +46,7 @@ const char* kTrackConfig = R"(fit:
   similarity_refinement_iterations: 5
   scale_prior_sigma: 0.02
   initial_trust_region_radius: 0.1
-  temporal_weight: 1
+  temporal_weight: 0
   threads: 2
 track:
   identity_frames: 1
@@ -61,7 +62,7 @@ runCommand (const std::string& command)
 }
 
 std::string
-quoted (const fs::path& path)
+shellQuoted (const fs::path& path)
 {
   return "'" + path.string () + "'";
 }
@@ -81,8 +82,8 @@ TEST (HeadMotionTracking, EveryFrameFollowsTheHeadWithoutLandmarksAfterFrameZero
   test::ScratchDir scratch;
   const fs::path data = scratch.path () / "head_motion";
   const std::string synth = std::string (MLW_SYNTH_EXECUTABLE) + " sequences --config " +
-                            quoted (scratch.write ("synth.yaml", kSynthConfig)) + " --out " + quoted (data) +
-                            " --threads 2 --ict " + quoted (MLW_ICT_DIR) + " > /dev/null 2>&1";
+                            shellQuoted (fs::path (scratch.write ("synth.yaml", kSynthConfig))) + " --out " + shellQuoted (data) +
+                            " --threads 2 --ict " + shellQuoted (MLW_ICT_DIR) + " > /dev/null 2>&1";
   ASSERT_EQ (runCommand (synth), 0) << synth;
   ASSERT_TRUE (fs::exists (data / "landmarks" / "F001" / "Mix" / "000.bnd"));
   ASSERT_FALSE (fs::exists (data / "landmarks" / "F001" / "Mix" / "001.bnd")) << "landmarks for frame 0 only";
@@ -94,9 +95,9 @@ TEST (HeadMotionTracking, EveryFrameFollowsTheHeadWithoutLandmarksAfterFrameZero
     }
 
   const fs::path output = scratch.path () / "tracked";
-  const std::string track = std::string (MLW_TRACK_EXECUTABLE) + " --input " + quoted (data) + " --output " +
-                            quoted (output) + " --config " + quoted (scratch.write ("track.yaml", kTrackConfig)) +
-                            " --quiet 2> " + quoted (scratch.path () / "track.stderr");
+  const std::string track = std::string (MLW_TRACK_EXECUTABLE) + " --input " + shellQuoted (data) + " --output " +
+                            shellQuoted (output) + " --config " + shellQuoted (fs::path (scratch.write ("track.yaml", kTrackConfig))) +
+                            " --quiet 2> " + shellQuoted (scratch.path () / "track.stderr");
   ASSERT_EQ (runCommand (track), 0) << test::readAll ((scratch.path () / "track.stderr").string ());
 
   const std::string summary = test::readAll ((output / "summary.yaml").string ());

@@ -173,7 +173,8 @@ TEST_F (MlwTrackTest, TracksEveryFrameWithinAFewMillimetresOfTheGroundTruth)
     EXPECT_EQ (field (row, 2), "ok") << row;
     // Frame 0 is the static fit; the later ones are tracked from it (with their own landmarks here).
     EXPECT_EQ (field (row, 10), f == 0 ? "first" : "landmarks") << row;
-    EXPECT_GT (std::stod (field (row, 9)), 0.8) << row;  // coverage
+    // Coverage: the template reaches beyond the scanned face (ears, neck) on about a third of its vertices.
+    EXPECT_GT (std::stod (field (row, 9)), 0.5) << row;
     // Median distance of the fitted surface to the scan: the fast schedule leaves 1.5 to 2.5 mm near the apex.
     EXPECT_LT (std::stod (field (row, 4)), 3.0) << row;
     char stem[8];
@@ -240,12 +241,16 @@ TEST_F (MlwTrackTest, CorruptFrameIsSkippedAndListedAndTheOthersAreFitted)
   const fs::path broken = copy / "F001" / "Happy" / "001.wrl";
   const std::string bytes = test::readAll (broken.string ());
   fs::resize_file (broken, bytes.size () / 3);
+  // A fourth frame (frame 2 again), so that frames 0, 2, 3 around the skipped one still measure a jitter.
+  fs::copy_file (copy / "F001" / "Happy" / "002.wrl", copy / "F001" / "Happy" / "003.wrl");
+  fs::copy_file (copy / "ground_truth" / "F001" / "Happy" / "002.obj", copy / "ground_truth" / "F001" / "Happy" / "003.obj");
 
   const fs::path output = scratch_->path () / "corrupt_output";
   ASSERT_EQ (track (copy, output), 0);
   const std::vector<std::string> rows = lines (test::readAll ((output / "F001" / "Happy" / "frames.csv").string ()));
-  ASSERT_EQ (rows.size (), kFrames + 1u);
+  ASSERT_EQ (rows.size (), kFrames + 2u);
   EXPECT_EQ (field (rows[1], 2), "ok");
+  EXPECT_EQ (field (rows[4], 2), "ok");
   EXPECT_EQ (rows[2].rfind ("1,001.wrl,", 0), 0u) << rows[2];
   EXPECT_TRUE (isSkipped (rows[2])) << rows[2];
   EXPECT_EQ (field (rows[3], 2), "ok");
@@ -254,9 +259,9 @@ TEST_F (MlwTrackTest, CorruptFrameIsSkippedAndListedAndTheOthersAreFitted)
   const std::string stderr_text = test::readAll (output.string () + ".stderr");
   EXPECT_NE (stderr_text.find ("001.wrl: frame skipped"), std::string::npos) << stderr_text;
   const std::string summary = test::readAll ((output / "summary.yaml").string ());
-  EXPECT_NE (summary.find ("fitted: 2"), std::string::npos) << summary;
+  EXPECT_NE (summary.find ("fitted: 3"), std::string::npos) << summary;
   EXPECT_NE (summary.find ("- {frame: 1, status: \"skipped: "), std::string::npos) << summary;
-  // Frames 0 and 2 still give one triple for the jitter (scaled by their spacing), of the fit and of the truth.
+  // Frames 0, 2 and 3 still give one triple for the jitter (scaled by their spacing), of the fit and of the truth.
   EXPECT_GT (yamlNumber (summary, "jitter_mm"), 0.0) << summary;
   EXPECT_LT (yamlNumber (summary, "jitter_mm"), 50.0) << summary;
   EXPECT_GT (yamlNumber (summary, "      jitter_mm"), 0.0) << summary;
@@ -341,6 +346,7 @@ TEST_F (MlwTrackTest, SequenceWithoutAFittedFrameExitsWithThree)
   fs::create_directories (copy);
   std::ofstream (copy / "000.wrl") << "#VRML V2.0 utf8\nShape {";
   std::ofstream (copy / "001.wrl") << "";
+  std::ofstream (copy / "000.txt") << "";  // landmarks are read only for a frame that loads
   const fs::path output = scratch_->path () / "empty_output";
   EXPECT_EQ (track (copy, output), 3);
   const std::vector<std::string> rows = lines (test::readAll ((output / "frames.csv").string ()));

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 using namespace pcl::mlwave;
 
 namespace {
@@ -91,6 +93,31 @@ TEST_F (SequenceTrackerTest, IdentityIsFixedToTheMeanOfTheFirstKFrames)
   TrackingOptions invalid;
   invalid.identity_frames = 0;
   EXPECT_THROW (SequenceTracker (*fitter_, invalid), InvalidInputError);
+}
+
+TEST (SequenceTrackerDegradation, AMedianJumpOrACoverageDropDegradesAFrame)
+{
+  TrackingOptions options;  // factor 2 and 0.3 mm, coverage drop 0.1
+  TrackedFrameQuality reference;
+  reference.median_mm = 0.4;
+  reference.coverage = 0.95;
+  TrackedFrameQuality quality = reference;
+  EXPECT_EQ (SequenceTracker::degradation (quality, reference, options), "");
+  quality.median_mm = 0.79;  // under twice the reference
+  EXPECT_EQ (SequenceTracker::degradation (quality, reference, options), "");
+  quality.median_mm = 0.81;
+  EXPECT_EQ (SequenceTracker::degradation (quality, reference, options), "median distance 0.81 mm after 0.4 mm");
+  reference.median_mm = 0.1;  // twice a tiny reference is not yet a jump: 0.3 mm more is needed too
+  quality.median_mm = 0.35;
+  EXPECT_EQ (SequenceTracker::degradation (quality, reference, options), "");
+  quality.coverage = 0.84;
+  EXPECT_EQ (SequenceTracker::degradation (quality, reference, options), "coverage 0.84 after 0.95");
+  quality.median_mm = std::nan ("");
+  EXPECT_EQ (SequenceTracker::degradation (quality, reference, options), "no vertex has a scan correspondence");
+  EXPECT_EQ (toString (FrameTracking::Reinitialised), "reinitialised");
+
+  options.degraded_coverage_drop = -0.1;
+  EXPECT_THROW (options.validate (), InvalidInputError);
 }
 
 } // namespace
