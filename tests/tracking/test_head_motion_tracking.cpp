@@ -105,13 +105,14 @@ TEST (HeadMotionTracking, EveryFrameFollowsTheHeadWithoutLandmarksAfterFrameZero
   ASSERT_NE (truth, std::string::npos) << summary;
   EXPECT_NE (summary.find ("fitted: 3"), std::string::npos) << summary;
   EXPECT_NE (summary.find ("degraded_frames: 0"), std::string::npos) << summary;
-  // Every frame on its own (a lost pose is centimetres off and leaves a few per cent within 1 mm; the issue's target
-  // is 90 % on every frame, which the fitter does not reach yet: frame 0's static fit itself gets 82 %).
+  // Every frame on its own, against the ground truth: measured 82.4, 81.7, 79.6 % of the vertices within 1 mm and
+  // medians of 0.26, 0.35, 0.42 mm (v1, the pose kept on frames without landmarks: 7-13 % after the head turned).
+  // The issue's target is 90 % on every frame; frame 0's static fit itself reaches 82 % on this unseen expression.
   for (int f = 0; f < kFrames; ++f) {
     const std::size_t row = summary.find ("- {frame: " + std::to_string (f) + ", rms_mm: ", truth);
     ASSERT_NE (row, std::string::npos) << summary;
-    EXPECT_GE (numberAfter (summary, "below_1mm", row), 0.65) << "frame " << f << "\n" << summary;
-    EXPECT_LT (numberAfter (summary, "median_mm", row), 0.7) << "frame " << f << "\n" << summary;
+    EXPECT_GE (numberAfter (summary, "below_1mm", row), 0.75) << "frame " << f << "\n" << summary;
+    EXPECT_LT (numberAfter (summary, "median_mm", row), 0.55) << "frame " << f << "\n" << summary;
     EXPECT_NE (summary.find ("- {frame: " + std::to_string (f) + ", tracking: \"" + (f == 0 ? "first" : "tracked")),
                std::string::npos)
       << "frame " << f << " tracked from the surface\n" << summary;
