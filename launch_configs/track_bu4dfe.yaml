@@ -27,7 +27,10 @@ fit:
   max_normal_angle_deg: 180
   vertex_sampling_levels: 2
   landmark_weight: 1.0            # rho_L during initialisation
-  temporal_weight: 1.0            # rho_T (paper: 1); 0 fits every frame on its own from the previous one
+  # rho_T (paper: 1). 0.2: with the pose from the surface, rho_T = 1 lags a changing expression (25 fps head-motion
+  # sequence: 73 % of the vertices within 1 mm on the worst frame, jitter 0.75x the truth's), 0 jitters (1.69x the
+  # truth's); 0.2 gives 78 % and 1.05x (README, "Head motion on frames without landmarks").
+  temporal_weight: 0.2
   max_solver_iterations: 10
   max_linear_solver_iterations: 20
   initial_trust_region_radius: 0.1

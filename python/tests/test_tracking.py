@@ -8,7 +8,11 @@ import pcl_mlwave as mlw
 from conftest import apply, dense_scan, random_weights, similarity_matrix
 
 CONFIG = {"threads": 1, "vertex_sampling_levels": -1, "max_correspondence_distance": 15.0,
-          "landmark_smoothing_weight": 0.0, "temporal_weight": 1.0}
+          "landmark_smoothing_weight": 0.0, "temporal_weight": 1.0,
+          # The paper's pose handling and constants (track_bu4dfe.yaml refines the pose from the surface, with the
+          # calibrated static settings): the similarity of frames without landmarks is kept, which the bindings'
+          # test checks bit for bit.
+          "similarity_refinement_last_level": -1, "surface_box_half_width": 0.5, "surface_landmark_weight": 1.0}
 
 
 def frames(model, count):
@@ -58,7 +62,7 @@ def test_tracks_frames_from_the_previous_one_with_the_identity_fixed(small_model
 
 
 def test_tracking_options_come_from_the_config_and_the_keyword(small_model):
-    assert mlw.SequenceTracker(small_model).temporal_weight == 1.0  # launch_configs/track_bu4dfe.yaml
+    assert mlw.SequenceTracker(small_model).temporal_weight == 0.2  # launch_configs/track_bu4dfe.yaml
     assert mlw.SequenceTracker(small_model, {"track": {"identity_frames": 3}}).identity_frames == 3
     assert mlw.SequenceTracker(small_model, CONFIG, identity_frames=2).identity_frames == 2
     assert mlw.SequenceTracker(small_model, {"temporal_weight": 0.0}).temporal_weight == 0.0
