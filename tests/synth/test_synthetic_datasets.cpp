@@ -460,6 +460,37 @@ TEST (SyntheticDatasetConfig, KeysOverrideDefaultsAndMistakesAreFileErrorsWithTh
                          "not a valid value", Kind::Line);
 }
 
+TEST (SyntheticDatasetConfig, HeadMotionSequencesHaveBlinksSpeechUnseenExpressionsAndLandmarksOnFrameZero)
+{
+  const SyntheticConfig config =
+    loadSyntheticConfig (launchConfigs () + "/synth/sequences_head_motion.yaml", launchConfigs ());
+  const SequenceOptions& sequences = config.sequences;
+  EXPECT_EQ (config.set, "sequences");
+  EXPECT_EQ (sequences.expressions, (std::vector<std::string> {"MIX", "SPEECH"}));
+  EXPECT_EQ (sequences.head_motion.yaw_deg, 15.0);
+  EXPECT_EQ (sequences.head_motion.pitch_deg, 8.0);
+  EXPECT_EQ (sequences.head_motion.translation, 10.0);
+  EXPECT_EQ (sequences.blinks_per_minute, 15.0);
+  EXPECT_TRUE (sequences.speech);
+  EXPECT_EQ (sequences.landmark_frames, SequenceOptions::LandmarkFrames::First);
+  EXPECT_EQ (sequences.fps, 6.0);
+  // The library defaults leave the BU-4DFE-style sequences as they were.
+  const SequenceOptions defaults;
+  EXPECT_EQ (defaults.blinks_per_minute, 0.0);
+  EXPECT_FALSE (defaults.speech);
+  EXPECT_EQ (defaults.landmark_frames, SequenceOptions::LandmarkFrames::All);
+
+  const std::string head = "format: pcl_mlwave_synth_config\nversion: 1\nset: sequences\n";
+  EXPECT_EQ (parseSyntheticConfig (head + "landmark_frames: none\n", "c.yaml", ".", ".").sequences.landmark_frames,
+             SequenceOptions::LandmarkFrames::None);
+  MLW_EXPECT_FILE_ERROR (parseSyntheticConfig (head + "landmark_frames: some\n", "c.yaml", ".", "."),
+                         "landmark_frames must be all, first or none, not 'some'", FileError::Location::Line);
+  MLW_EXPECT_FILE_ERROR (parseSyntheticConfig (head + "blinks_per_minute: -1\n", "c.yaml", ".", "."),
+                         "'blinks_per_minute' must be a number", FileError::Location::Line);
+  MLW_EXPECT_FILE_ERROR (parseSyntheticConfig (head + "speech: loud\n", "c.yaml", ".", "."), "not a valid value",
+                         FileError::Location::Line);
+}
+
 TEST (SyntheticDatasetNames, BosphorusNamesFollowTheDataSet)
 {
   const Occlusion glasses = Occlusion::Glasses;
