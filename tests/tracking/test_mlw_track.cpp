@@ -268,6 +268,40 @@ TEST_F (MlwTrackTest, CorruptFrameIsSkippedAndListedAndTheOthersAreFitted)
   EXPECT_NE (summary.find ("- {frame: 2, tracking: \"landmarks\", seconds: "), std::string::npos) << summary;
 }
 
+TEST_F (MlwTrackTest, AFrameTheTrackLosesIsFlaggedAndTheNextStartsFromTheLastGoodOne)
+{
+  ensureData ();
+  if (IsSkipped () || HasFatalFailure ())
+    return;
+  const fs::path copy = scratch_->path () / "jump_input";
+  fs::copy (data_, copy, fs::copy_options::recursive);
+  const fs::path frames = copy / "F001" / "Happy";
+  // Frame 2 jumps 30 mm sideways (three times tau) without landmarks: no pose refinement reaches it.
+  Mesh jumped = loadMesh ((frames / "002.wrl").string ());
+  jumped.vertices.row (0).array () += 30.0;
+  saveMesh ((frames / "002.obj").string (), jumped);
+  fs::remove (frames / "002.wrl");
+  fs::remove (copy / "landmarks" / "F001" / "Happy" / "002.bnd");
+  // Frame 3 is frame 1 again, without landmarks: tracked from frame 1, the last good one.
+  fs::copy_file (frames / "001.wrl", frames / "003.wrl");
+
+  const fs::path output = scratch_->path () / "jump_output";
+  ASSERT_EQ (track (copy, output), 0);
+  const std::vector<std::string> rows = lines (test::readAll ((output / "F001" / "Happy" / "frames.csv").string ()));
+  ASSERT_EQ (rows.size (), 5u);
+  EXPECT_EQ (field (rows[3], 2), "ok") << rows[3];  // kept, with its files, but flagged
+  EXPECT_EQ (field (rows[3], 10), "degraded") << rows[3];
+  EXPECT_TRUE (fs::exists (output / "F001" / "Happy" / "002.obj"));
+  EXPECT_EQ (field (rows[4], 10), "tracked") << rows[4];
+  EXPECT_LT (std::stod (field (rows[4], 4)), 3.0) << rows[4];  // frame 3 found the face again
+  const std::string stderr_text = test::readAll (output.string () + ".stderr");
+  EXPECT_NE (stderr_text.find ("002.obj: fit degraded ("), std::string::npos) << stderr_text;
+  EXPECT_NE (stderr_text.find ("still after a refit from the last good frame"), std::string::npos) << stderr_text;
+  const std::string summary = test::readAll ((output / "summary.yaml").string ());
+  EXPECT_NE (summary.find ("degraded_frames: 1"), std::string::npos) << summary;
+  EXPECT_NE (summary.find ("- {frame: 2, tracking: \"degraded\""), std::string::npos) << summary;
+}
+
 TEST_F (MlwTrackTest, ASecondRunOnALockedOutputFolderFailsNamingIt)
 {
   ensureData ();
