@@ -78,7 +78,7 @@ bindTracking (py::module_& m)
   py::class_<PythonTracker> (m, "SequenceTracker",
                              "Tracks a motion sequence frame by frame (paper section 5.3): the first frame is a full\n"
                              "static fit; every later one starts from the previous frame's weights and similarity\n"
-                             "with the identity fixed, and the temporal term (fit.temporal_weight, rho_T) pulls it\n"
+                             "with the identity fixed (the similarity refined from the surface), and the temporal term (fit.temporal_weight, rho_T) pulls it\n"
                              "towards the previous shape.\n\n"
                              "config: None (launch_configs/track_bu4dfe.yaml, mlw_track's default), a launch config\n"
                              "path (as mlw_track --config), or a dict of fit keys (or {'fit': {...}, 'track':\n"
@@ -89,8 +89,14 @@ bindTracking (py::module_& m)
     .def ("track", &PythonTracker::track, py::arg ("frame_points"), py::arg ("landmarks") = py::none (),
           py::arg ("normals") = py::none (), py::arg ("faces") = py::none (),
           "Fits the next frame (points (N, 3) or a Mesh, mm) and advances the state. landmarks {template name: (x, y, z)}\n"
-          "re-solve the similarity; without them (None, later frames only) the previous one is kept. Returns the frame's\n"
-          "FitResult. A frame that raises leaves the state as it was, so the next frame starts from the last good one.")
+          "re-solve the similarity; without them (None, later frames only) it starts from the previous one and is\n"
+          "refined from the surface (fit.similarity_refinement_last_level). Returns the frame's FitResult. A frame that\n"
+          "raises leaves the state as it was, so the next frame starts from the last good one; so does a frame whose fit\n"
+          "stays degraded after a refit from the last good frame (last_tracking 'degraded').")
+    .def_property_readonly ("last_tracking", [] (const PythonTracker& self) { return toString (self.tracker ().lastOutcome ().tracking); },
+                            "How the last frame was tracked: 'first', 'tracked', 'landmarks', 'reinitialised' or 'degraded'.")
+    .def_property_readonly ("last_degradation", [] (const PythonTracker& self) { return self.tracker ().lastOutcome ().reason; },
+                            "Why the last frame's fit was degraded ('' when it was not).")
     .def_property_readonly ("frames_tracked", [] (const PythonTracker& self) { return self.state ().frames_tracked; },
                             "Frames fitted so far (frames that raised do not count).")
     .def_property_readonly ("identity_frames", [] (const PythonTracker& self) { return self.tracker ().getOptions ().identity_frames; })

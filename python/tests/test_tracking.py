@@ -42,14 +42,14 @@ def test_tracks_frames_from_the_previous_one_with_the_identity_fixed(small_model
     assert tracker.frames_tracked == 0
 
     first = tracker.track(sequence[0][1], landmarks=sequence[0][2])
-    assert tracker.frames_tracked == 1
+    assert tracker.frames_tracked == 1 and tracker.last_tracking == "first" and tracker.last_degradation == ""
     np.testing.assert_array_equal(tracker.identity_weights, first.identity_weights)
     np.testing.assert_array_equal(tracker.similarity, first.similarity)
     assert rms(first.vertices, sequence[0][0]) < 0.3
 
     for f in (1, 2):
         result = tracker.track(sequence[f][1])  # no landmarks: the similarity is kept
-        assert tracker.frames_tracked == f + 1
+        assert tracker.frames_tracked == f + 1 and tracker.last_tracking == "tracked"
         np.testing.assert_array_equal(result.identity_weights, first.identity_weights)
         np.testing.assert_array_equal(result.similarity, first.similarity)
         np.testing.assert_array_equal(tracker.expression_weights, result.expression_weights)
