@@ -8,7 +8,11 @@ import pcl_mlwave as mlw
 from conftest import apply, dense_scan, random_weights, similarity_matrix
 
 CONFIG = {"threads": 1, "vertex_sampling_levels": -1, "max_correspondence_distance": 15.0,
-          "landmark_smoothing_weight": 0.0, "temporal_weight": 1.0}
+          "landmark_smoothing_weight": 0.0, "temporal_weight": 1.0,
+          # The paper's pose handling and constants (track_bu4dfe.yaml refines the pose from the surface, with the
+          # calibrated static settings): the similarity of frames without landmarks is kept, which the bindings'
+          # test checks bit for bit.
+          "similarity_refinement_last_level": -1, "surface_box_half_width": 0.5, "surface_landmark_weight": 1.0}
 
 
 def frames(model, count):
@@ -38,14 +42,14 @@ def test_tracks_frames_from_the_previous_one_with_the_identity_fixed(small_model
     assert tracker.frames_tracked == 0
 
     first = tracker.track(sequence[0][1], landmarks=sequence[0][2])
-    assert tracker.frames_tracked == 1
+    assert tracker.frames_tracked == 1 and tracker.last_tracking == "first" and tracker.last_degradation == ""
     np.testing.assert_array_equal(tracker.identity_weights, first.identity_weights)
     np.testing.assert_array_equal(tracker.similarity, first.similarity)
     assert rms(first.vertices, sequence[0][0]) < 0.3
 
     for f in (1, 2):
         result = tracker.track(sequence[f][1])  # no landmarks: the similarity is kept
-        assert tracker.frames_tracked == f + 1
+        assert tracker.frames_tracked == f + 1 and tracker.last_tracking == "tracked"
         np.testing.assert_array_equal(result.identity_weights, first.identity_weights)
         np.testing.assert_array_equal(result.similarity, first.similarity)
         np.testing.assert_array_equal(tracker.expression_weights, result.expression_weights)
@@ -58,7 +62,7 @@ def test_tracks_frames_from_the_previous_one_with_the_identity_fixed(small_model
 
 
 def test_tracking_options_come_from_the_config_and_the_keyword(small_model):
-    assert mlw.SequenceTracker(small_model).temporal_weight == 1.0  # launch_configs/track_bu4dfe.yaml
+    assert mlw.SequenceTracker(small_model).temporal_weight == 0.2  # launch_configs/track_bu4dfe.yaml
     assert mlw.SequenceTracker(small_model, {"track": {"identity_frames": 3}}).identity_frames == 3
     assert mlw.SequenceTracker(small_model, CONFIG, identity_frames=2).identity_frames == 2
     assert mlw.SequenceTracker(small_model, {"temporal_weight": 0.0}).temporal_weight == 0.0

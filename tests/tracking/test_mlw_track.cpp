@@ -7,7 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <csignal>
@@ -163,11 +166,15 @@ TEST_F (MlwTrackTest, TracksEveryFrameWithinAFewMillimetresOfTheGroundTruth)
   const fs::path sequence = reference_ / "F001" / "Happy";
   const std::vector<std::string> rows = lines (test::readAll ((sequence / "frames.csv").string ()));
   ASSERT_EQ (rows.size (), kFrames + 1u);
-  EXPECT_EQ (rows[0], "frame,file,status,rms_mm,median_mm,below_1mm,landmarks,seconds,converged");
+  EXPECT_EQ (rows[0], "frame,file,status,rms_mm,median_mm,below_1mm,landmarks,seconds,converged,coverage,tracking");
   for (int f = 0; f < kFrames; ++f) {
     const std::string row = rows[static_cast<std::size_t> (f + 1)];
     EXPECT_EQ (field (row, 0), std::to_string (f));
     EXPECT_EQ (field (row, 2), "ok") << row;
+    // Frame 0 is the static fit; the later ones are tracked from it (with their own landmarks here).
+    EXPECT_EQ (field (row, 10), f == 0 ? "first" : "landmarks") << row;
+    // Coverage: the template reaches beyond the scanned face (ears, neck) on about a third of its vertices.
+    EXPECT_GT (std::stod (field (row, 9)), 0.5) << row;
     // Median distance of the fitted surface to the scan: the fast schedule leaves 1.5 to 2.5 mm near the apex.
     EXPECT_LT (std::stod (field (row, 4)), 3.0) << row;
     char stem[8];
@@ -234,12 +241,16 @@ TEST_F (MlwTrackTest, CorruptFrameIsSkippedAndListedAndTheOthersAreFitted)
   const fs::path broken = copy / "F001" / "Happy" / "001.wrl";
   const std::string bytes = test::readAll (broken.string ());
   fs::resize_file (broken, bytes.size () / 3);
+  // A fourth frame (frame 2 again), so that frames 0, 2, 3 around the skipped one still measure a jitter.
+  fs::copy_file (copy / "F001" / "Happy" / "002.wrl", copy / "F001" / "Happy" / "003.wrl");
+  fs::copy_file (copy / "ground_truth" / "F001" / "Happy" / "002.obj", copy / "ground_truth" / "F001" / "Happy" / "003.obj");
 
   const fs::path output = scratch_->path () / "corrupt_output";
   ASSERT_EQ (track (copy, output), 0);
   const std::vector<std::string> rows = lines (test::readAll ((output / "F001" / "Happy" / "frames.csv").string ()));
-  ASSERT_EQ (rows.size (), kFrames + 1u);
+  ASSERT_EQ (rows.size (), kFrames + 2u);
   EXPECT_EQ (field (rows[1], 2), "ok");
+  EXPECT_EQ (field (rows[4], 2), "ok");
   EXPECT_EQ (rows[2].rfind ("1,001.wrl,", 0), 0u) << rows[2];
   EXPECT_TRUE (isSkipped (rows[2])) << rows[2];
   EXPECT_EQ (field (rows[3], 2), "ok");
@@ -248,8 +259,119 @@ TEST_F (MlwTrackTest, CorruptFrameIsSkippedAndListedAndTheOthersAreFitted)
   const std::string stderr_text = test::readAll (output.string () + ".stderr");
   EXPECT_NE (stderr_text.find ("001.wrl: frame skipped"), std::string::npos) << stderr_text;
   const std::string summary = test::readAll ((output / "summary.yaml").string ());
-  EXPECT_NE (summary.find ("fitted: 2"), std::string::npos) << summary;
+  EXPECT_NE (summary.find ("fitted: 3"), std::string::npos) << summary;
   EXPECT_NE (summary.find ("- {frame: 1, status: \"skipped: "), std::string::npos) << summary;
+  // Frames 0, 2 and 3 still give one triple for the jitter (scaled by their spacing), of the fit and of the truth.
+  EXPECT_GT (yamlNumber (summary, "jitter_mm"), 0.0) << summary;
+  EXPECT_LT (yamlNumber (summary, "jitter_mm"), 50.0) << summary;
+  EXPECT_GT (yamlNumber (summary, "      jitter_mm"), 0.0) << summary;
+  EXPECT_NE (summary.find ("- {frame: 2, tracking: \"landmarks\", seconds: "), std::string::npos) << summary;
+}
+
+TEST_F (MlwTrackTest, AFrameTheTrackLosesIsFlaggedAndTheNextStartsFromTheLastGoodOne)
+{
+  ensureData ();
+  if (IsSkipped () || HasFatalFailure ())
+    return;
+  const fs::path copy = scratch_->path () / "jump_input";
+  fs::copy (data_, copy, fs::copy_options::recursive);
+  const fs::path frames = copy / "F001" / "Happy";
+  // Frame 2 jumps 30 mm sideways (three times tau) without landmarks: no pose refinement reaches it.
+  Mesh jumped = loadMesh ((frames / "002.wrl").string ());
+  jumped.vertices.row (0).array () += 30.0;
+  saveMesh ((frames / "002.obj").string (), jumped);
+  fs::remove (frames / "002.wrl");
+  fs::remove (copy / "landmarks" / "F001" / "Happy" / "002.bnd");
+  // Frame 3 is frame 1 again, without landmarks: tracked from frame 1, the last good one.
+  fs::copy_file (frames / "001.wrl", frames / "003.wrl");
+
+  const fs::path output = scratch_->path () / "jump_output";
+  ASSERT_EQ (track (copy, output), 0);
+  const std::vector<std::string> rows = lines (test::readAll ((output / "F001" / "Happy" / "frames.csv").string ()));
+  ASSERT_EQ (rows.size (), 5u);
+  EXPECT_EQ (field (rows[3], 2), "ok") << rows[3];  // kept, with its files, but flagged
+  EXPECT_EQ (field (rows[3], 10), "degraded") << rows[3];
+  EXPECT_TRUE (fs::exists (output / "F001" / "Happy" / "002.obj"));
+  EXPECT_EQ (field (rows[4], 10), "tracked") << rows[4];
+  EXPECT_LT (std::stod (field (rows[4], 4)), 3.0) << rows[4];  // frame 3 found the face again
+  const std::string stderr_text = test::readAll (output.string () + ".stderr");
+  EXPECT_NE (stderr_text.find ("002.obj: fit degraded ("), std::string::npos) << stderr_text;
+  EXPECT_NE (stderr_text.find ("still after a refit from the last good frame"), std::string::npos) << stderr_text;
+  const std::string summary = test::readAll ((output / "summary.yaml").string ());
+  EXPECT_NE (summary.find ("degraded_frames: 1"), std::string::npos) << summary;
+  EXPECT_NE (summary.find ("- {frame: 2, tracking: \"degraded\""), std::string::npos) << summary;
+}
+
+TEST_F (MlwTrackTest, ASecondRunOnALockedOutputFolderFailsNamingIt)
+{
+  ensureData ();
+  if (IsSkipped () || HasFatalFailure ())
+    return;
+  const fs::path output = scratch_->path () / "locked";
+  const fs::path folder = output / "F001" / "Happy";
+  fs::create_directories (folder);
+  // This process holds the lock as a running mlw_track would.
+  const int fd = ::open ((folder / ".mlw_track.lock").c_str (), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE (fd, 0);
+  ASSERT_EQ (::flock (fd, LOCK_EX | LOCK_NB), 0);
+  EXPECT_EQ (track (data_, output), 3);
+  const std::string stderr_text = test::readAll (output.string () + ".stderr");
+  EXPECT_NE (stderr_text.find (folder.string () + ": another mlw_track run is writing this output folder"),
+             std::string::npos)
+    << stderr_text;
+  EXPECT_FALSE (fs::exists (folder / "frames.csv"));
+  EXPECT_FALSE (fs::exists (folder / "tracking.yaml"));
+  ::close (fd);
+}
+
+TEST_F (MlwTrackTest, ResumingWithOtherSettingsIsRefusedAndForceRefits)
+{
+  ensureReference ();
+  if (IsSkipped () || HasFatalFailure ())
+    return;
+  const fs::path output = scratch_->path () / "other_settings";
+  fs::copy (reference_, output, fs::copy_options::recursive);
+  const fs::path folder = output / "F001" / "Happy";
+  fs::remove (folder / "002.obj");  // as if cut off after frame 1
+  const std::vector<std::string> all = lines (test::readAll ((folder / "frames.csv").string ()));
+  std::string two_rows = all[0] + "\n" + all[1] + "\n" + all[2] + "\n";
+  std::ofstream (folder / "frames.csv") << two_rows;
+  const std::string record = test::readAll ((folder / "tracking.yaml").string ());
+  EXPECT_NE (record.find ("temporal_weight: 1\n"), std::string::npos) << record;
+
+  EXPECT_EQ (track (data_, output, "--temporal-weight 0"), 3);
+  const std::string stderr_text = test::readAll (output.string () + ".stderr");
+  EXPECT_NE (stderr_text.find ("were fitted with other settings (recorded 'temporal_weight: 1', now 'temporal_weight: 0')"),
+             std::string::npos)
+    << stderr_text;
+  EXPECT_NE (stderr_text.find ("--force"), std::string::npos) << stderr_text;
+  // Nothing of the old record was rewritten.
+  EXPECT_EQ (test::readAll ((folder / "tracking.yaml").string ()), record);
+  EXPECT_EQ (test::readAll ((folder / "frames.csv").string ()), two_rows);
+  EXPECT_FALSE (fs::exists (folder / "002.obj"));
+
+  // --force refits from frame 0 with the new settings (killed after its first frame to keep the test short).
+  EXPECT_EQ (track (data_, output, "--temporal-weight 0 --force --stop-after 1"), 128 + SIGKILL);
+  EXPECT_NE (test::readAll ((folder / "tracking.yaml").string ()).find ("temporal_weight: 0\n"), std::string::npos);
+  const std::vector<std::string> refitted = lines (test::readAll ((folder / "frames.csv").string ()));
+  ASSERT_EQ (refitted.size (), 2u);
+  EXPECT_EQ (field (refitted[1], 0), "0");
+}
+
+TEST_F (MlwTrackTest, SequenceWithoutAnyLandmarksIsAClearErrorBeforeAnyOutput)
+{
+  ensureData ();
+  if (IsSkipped () || HasFatalFailure ())
+    return;
+  const fs::path copy = scratch_->path () / "no_landmarks";
+  fs::copy (data_, copy, fs::copy_options::recursive);
+  fs::remove_all (copy / "landmarks");
+  const fs::path output = scratch_->path () / "no_landmarks_output";
+  EXPECT_EQ (track (copy, output), 3);
+  const std::string stderr_text = test::readAll (output.string () + ".stderr");
+  EXPECT_NE (stderr_text.find ("F001/Happy: no frame has landmarks (looked for 000.bnd/.lm3/.txt"), std::string::npos)
+    << stderr_text;
+  EXPECT_FALSE (fs::exists (output / "F001" / "Happy" / "frames.csv"));
 }
 
 TEST_F (MlwTrackTest, SequenceWithoutAFittedFrameExitsWithThree)
@@ -258,6 +380,7 @@ TEST_F (MlwTrackTest, SequenceWithoutAFittedFrameExitsWithThree)
   fs::create_directories (copy);
   std::ofstream (copy / "000.wrl") << "#VRML V2.0 utf8\nShape {";
   std::ofstream (copy / "001.wrl") << "";
+  std::ofstream (copy / "000.txt") << "";  // landmarks are read only for a frame that loads
   const fs::path output = scratch_->path () / "empty_output";
   EXPECT_EQ (track (copy, output), 3);
   const std::vector<std::string> rows = lines (test::readAll ((output / "frames.csv").string ()));
