@@ -5,6 +5,7 @@
 #include "fit_support.h"
 
 #include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/face_openings.h>
 #include <pcl/mlwave/fitting/fitting_target.h>
 #include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/io/fit_result_io.h>
@@ -374,7 +375,8 @@ saveFrame (const fs::path& out_dir, const FrameFile& frame, const MultilinearWav
   saveSimilarity (base + ".transform.txt", result.similarity);
   if (!landmarks.empty ())
     saveLandmarks (base + ".landmarks.txt", fitter.modelLandmarks (result.fitted_vertices, landmarks));
-  Mesh mesh = fitter.getModel ().getFaceTemplate ().mesh (result.fitted_vertices);
+  // The same clean mesh as mlw_fit's default: eye and mouth openings kept, the other masked vertices filled.
+  Mesh mesh = outputMesh (fitter.getModel ().getFaceTemplate (), result.fitted_vertices, HoleMode::Keep);
   mesh.unit = LengthUnit::Millimetre;
   saveMesh (base + ".obj", mesh);
 }

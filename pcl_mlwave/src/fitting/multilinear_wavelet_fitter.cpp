@@ -63,7 +63,10 @@ struct BlockListHash
 std::vector<BuiltTerm>
 mergeIntoPatches (const MultilinearWaveletModel& model, std::vector<BuiltTerm> terms)
 {
-  std::unordered_map<std::vector<double*>, std::vector<std::size_t>, BlockListHash> groups;
+  // Groups in the order of their first term (not the map's, which follows heap addresses), so that a fit is
+  // reproducible bit for bit from run to run (sharded batch runs and resumed sequences rely on it).
+  std::unordered_map<std::vector<double*>, std::size_t, BlockListHash> group_of;
+  std::vector<std::vector<std::size_t>> groups;
   std::vector<BuiltTerm> merged;
   std::vector<std::unique_ptr<fitting_detail::ProjectedSynthesisCost>> members;
   const auto patchOf = [&] (const std::vector<std::size_t>& indices) {
@@ -81,11 +84,15 @@ mergeIntoPatches (const MultilinearWaveletModel& model, std::vector<BuiltTerm> t
       merged.push_back (std::move (terms[i]));
     else if (terms[i].loss)
       patchOf ({i});
-    else
-      groups[terms[i].blocks].push_back (i);
+    else {
+      const auto [entry, added] = group_of.emplace (terms[i].blocks, groups.size ());
+      if (added)
+        groups.emplace_back ();
+      groups[entry->second].push_back (i);
+    }
   }
-  for (const auto& group : groups)
-    patchOf (group.second);
+  for (const std::vector<std::size_t>& group : groups)
+    patchOf (group);
   return merged;
 }
 
