@@ -32,6 +32,7 @@ fit:
   # truth's); 0.2 gives 78 % and 1.05x (README, "Head motion on frames without landmarks").
   temporal_weight: 0.2
   max_solver_iterations: 10
+  solver_function_tolerance: 1e-3  # a solve stops when an iteration lowers the cost by less (paper: 1e-6)
   max_linear_solver_iterations: 20
   initial_trust_region_radius: 0.1
   threads: 0                      # all cores; a fixed count gives reproducible (resumable) results
