@@ -6,6 +6,7 @@
 
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/face_openings.h>
+#include <pcl/mlwave/fitting/automatic_initialisation.h>
 #include <pcl/mlwave/fitting/fitting_target.h>
 #include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/io/fit_result_io.h>
@@ -417,21 +418,13 @@ trackSequence (const SequenceInput& sequence, const fs::path& out_dir, const Mul
       resuming = false;
     }
   }
-  // Frame 0 has no landmarks, nor any other: fail before anything is written (landmark-free initialisation would
-  // start such a sequence; until it exists, say what is missing).
-  if (!resuming) {
-    bool any_landmarks = false;
-    for (const FrameFile& frame : sequence.frames)
-      any_landmarks = any_landmarks || !findLandmarkFile (frame, sequence.landmark_dirs).empty ();
-    if (!any_landmarks && !sequence.frames.empty ()) {
-      std::string searched;
-      for (const fs::path& folder : sequence.landmark_dirs)
-        searched += folder.string () + ", ";
-      throw InvalidInputError (summary.name + ": no frame has landmarks (looked for " + sequence.frames.front ().stem +
-                               ".bnd/.lm3/.txt in " + searched + "and beside the frames); the first frame needs them "
-                               "to place the face");
-    }
-  }
+  // A sequence without any landmark file (BU-4DFE ships none) starts from the automatic initialisation of its first
+  // frame (fitting/automatic_initialisation.h); a first frame that holds no face is skipped like a bad frame.
+  bool any_landmarks = false;
+  for (const FrameFile& frame : sequence.frames)
+    any_landmarks = any_landmarks || !findLandmarkFile (frame, sequence.landmark_dirs).empty ();
+  if (!any_landmarks && !resuming && !settings.quiet)
+    std::cout << kTool << ": " << summary.name << ": no landmark file; the first frame's pose is found automatically\n";
   writeFileAtomically (settings_path, settings_text);
   if (resuming) {
     rows = loadTrackedFrames (csv_path);
@@ -485,9 +478,20 @@ trackSequence (const SequenceInput& sequence, const fs::path& out_dir, const Mul
           landmarks.convertTo (LengthUnit::Millimetre);
         }
         const FittingTarget target = FittingTarget::fromMesh (scan);
+        std::optional<SimilarityTransform> first_pose;
+        if (tracker.state ().empty () && landmarks.empty ()) {
+          AutomaticInitialisationOptions initialisation;
+          initialisation.threads = fitter.getOptions ().threads;
+          const AutomaticInitialisation found =
+            initialisePoseAutomatically (fitter.getModel (), target, initialisation);  // NoFaceError: the frame fails
+          if (!settings.quiet)
+            std::cout << kTool << ": " << frame.path.string () << ": pose found without landmarks (" << found.method
+                      << ")\n";
+          first_pose = found.similarity;
+        }
         FitResult result;
         try {
-          result = tracker.track (target, landmarks);
+          result = tracker.track (target, landmarks, first_pose);
         }
         catch (const InvalidInputError& error) {
           // Bad landmarks on a later frame: track it from the previous similarity instead.

@@ -358,8 +358,10 @@ TEST_F (MlwTrackTest, ResumingWithOtherSettingsIsRefusedAndForceRefits)
   EXPECT_EQ (field (refitted[1], 0), "0");
 }
 
-TEST_F (MlwTrackTest, SequenceWithoutAnyLandmarksIsAClearErrorBeforeAnyOutput)
+TEST_F (MlwTrackTest, SequenceWithoutAnyLandmarksStartsFromTheAutomaticPoseAndTracksAsWithThem)
 {
+  // BU-4DFE ships no landmark file: the first frame is placed by the automatic initialisation, and the sequence is
+  // then tracked as the landmarked one is, within the same bounds against the ground truth.
   ensureData ();
   if (IsSkipped () || HasFatalFailure ())
     return;
@@ -367,11 +369,19 @@ TEST_F (MlwTrackTest, SequenceWithoutAnyLandmarksIsAClearErrorBeforeAnyOutput)
   fs::copy (data_, copy, fs::copy_options::recursive);
   fs::remove_all (copy / "landmarks");
   const fs::path output = scratch_->path () / "no_landmarks_output";
-  EXPECT_EQ (track (copy, output), 3);
-  const std::string stderr_text = test::readAll (output.string () + ".stderr");
-  EXPECT_NE (stderr_text.find ("F001/Happy: no frame has landmarks (looked for 000.bnd/.lm3/.txt"), std::string::npos)
-    << stderr_text;
-  EXPECT_FALSE (fs::exists (output / "F001" / "Happy" / "frames.csv"));
+  ASSERT_EQ (track (copy, output), 0) << test::readAll (output.string () + ".stderr");
+  const std::vector<std::string> rows = lines (test::readAll ((output / "F001" / "Happy" / "frames.csv").string ()));
+  ASSERT_EQ (rows.size (), kFrames + 1u);
+  for (int f = 0; f < kFrames; ++f) {
+    const std::string row = rows[static_cast<std::size_t> (f + 1)];
+    EXPECT_EQ (field (row, 2), "ok") << row;
+    EXPECT_EQ (field (row, 10), f == 0 ? "first" : "tracked") << row;
+    EXPECT_LT (std::stod (field (row, 4)), 3.0) << row;
+  }
+  const std::string summary = test::readAll ((output / "summary.yaml").string ());
+  EXPECT_GT (yamlNumber (summary, "rms_mm_mean"), 0.0) << summary;
+  EXPECT_LT (yamlNumber (summary, "rms_mm_mean"), 3.0) << summary;
+  EXPECT_LT (yamlNumber (summary, "median_mm_mean"), 2.0) << summary;
 }
 
 TEST_F (MlwTrackTest, SequenceWithoutAFittedFrameExitsWithThree)

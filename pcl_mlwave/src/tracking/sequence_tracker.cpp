@@ -106,14 +106,20 @@ SequenceTracker::previousShape () const
 }
 
 FitResult
-SequenceTracker::track (const FittingTarget& target, const LandmarkSet& landmarks)
+SequenceTracker::track (const FittingTarget& target, const LandmarkSet& landmarks,
+                        const std::optional<SimilarityTransform>& first_pose)
 {
-  if (state_.empty () && landmarks.empty ())
-    throw InvalidInputError ("the first frame of a sequence needs landmarks");
+  if (state_.empty () && landmarks.empty () && !first_pose)
+    throw InvalidInputError ("the first frame of a sequence needs landmarks or a pose");
   const FaceTemplate& face = fitter_.getModel ().getFaceTemplate ();
   TrackedFrameOutcome outcome;
   const bool first = state_.empty ();
-  FitResult result = fitter_.fit (target, landmarks, nextStart (!landmarks.empty ()));
+  FittingStart first_start;
+  if (first && landmarks.empty ()) {
+    first_start.similarity = *first_pose;
+    first_start.run_initialisation = false;
+  }
+  FitResult result = fitter_.fit (target, landmarks, first ? first_start : nextStart (!landmarks.empty ()));
   outcome.tracking = first ? FrameTracking::First : landmarks.empty () ? FrameTracking::Tracked : FrameTracking::Landmarks;
   outcome.quality = TrackedFrameQuality::of (result, face);
   if (!first)

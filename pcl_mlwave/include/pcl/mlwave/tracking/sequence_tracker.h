@@ -8,6 +8,7 @@
 
 #include <limits>
 #include <string>
+#include <optional>
 #include <vector>
 
 namespace pcl {
@@ -112,10 +113,15 @@ public:
     * starts from the previous one and is refined from the surface when the fitter's options say so
     * (similarity_refinement_last_level). A degraded frame (TrackingOptions) is refitted from the last good frame;
     * when it stays degraded it is returned flagged (lastOutcome ()) and the state keeps the last good frame. Throws
-    * what the fitter throws, and InvalidInputError for the first frame without landmarks; the state is then
-    * unchanged. */
+    * what the fitter throws, and InvalidInputError for the first frame without landmarks and without
+    * \a first_pose; the state is then unchanged.
+    *
+    * \a first_pose (model -> scan, used only while no frame is tracked) places the first frame when it has no
+    * landmarks, e.g. from initialisePoseAutomatically (fitting/automatic_initialisation.h): the landmark stage is
+    * skipped and the surface stage starts from that pose. */
   FitResult
-  track (const FittingTarget& target, const LandmarkSet& landmarks);
+  track (const FittingTarget& target, const LandmarkSet& landmarks,
+         const std::optional<SimilarityTransform>& first_pose = std::nullopt);
 
   /** \brief How the last track () went. */
   const TrackedFrameOutcome& lastOutcome () const { return outcome_; }
