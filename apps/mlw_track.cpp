@@ -28,7 +28,8 @@ main (int argc, char** argv)
   app.footer (
     "INPUT is one sequence (frames 000.wrl, 001.wrl, ... directly inside, any mesh format, numeric order) or a "
     "tree of them (F001/Angry/000.wrl ...). Landmarks: ROOT/landmarks/<sequence>/NNN.bnd (as mlw_synth writes), "
-    "the --landmarks tree, or NNN.bnd/.lm3/.txt beside the frame; needed on the first frame only.\n"
+    "the --landmarks tree, or NNN.bnd/.lm3/.txt beside the frame; optional: a sequence without any is started from "
+    "the automatic initialisation of its first frame.\n"
     "Outputs per sequence (OUTPUT/<sequence>/): NNN.obj (fitted mesh, scan frame), NNN.weights.txt.gz, "
     "NNN.transform.txt, NNN.landmarks.txt, frames.csv (frame,file,status,rms_mm,median_mm,below_1mm,landmarks,"
     "seconds,converged,coverage,tracking); OUTPUT/summary.yaml. The pose is refined from the surface on every frame; "

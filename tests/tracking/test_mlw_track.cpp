@@ -37,6 +37,19 @@ track:
   identity_frames: 1
 )";
 
+// The same with the pose refined from the surface on every pass, as the shipped track_bu4dfe.yaml does: frames
+// without landmarks then follow the head.
+const char* kFastSurfacePoseConfig = R"(fit:
+  landmark_passes: 1
+  surface_passes: [1, 1, 1, 1, 1, 1]
+  vertex_sampling_levels: 2
+  temporal_weight: 1
+  similarity_refinement_last_level: 5
+  threads: 1
+track:
+  identity_frames: 1
+)";
+
 const int kFrames = 3;
 
 int
@@ -98,6 +111,7 @@ protected:
   {
     scratch_ = new test::ScratchDir ();
     config_ = scratch_->write ("fast.yaml", kFastConfig);
+    surface_pose_config_ = scratch_->write ("fast_surface_pose.yaml", kFastSurfacePoseConfig);
   }
 
   /** Generates the sequence once per process (ctest runs each test in a process of its own). */
@@ -143,10 +157,10 @@ protected:
   }
 
   static int
-  track (const fs::path& input, const fs::path& output, const std::string& extra = "")
+  track (const fs::path& input, const fs::path& output, const std::string& extra = "", const std::string& config = {})
   {
     const std::string command = std::string (MLW_TRACK_EXECUTABLE) + " --input " + shellQuoted (input) + " --output " +
-                                shellQuoted (output) + " --config " + shellQuoted (config_) + " --quiet " + extra + " 2> " +
+                                shellQuoted (output) + " --config " + shellQuoted (config.empty () ? config_ : config) + " --quiet " + extra + " 2> " +
                                 shellQuoted (output.string () + ".stderr");
     fs::create_directories (output.parent_path ());
     return runCommand (command);
@@ -156,6 +170,7 @@ protected:
   static inline fs::path data_;
   static inline fs::path reference_;
   static inline std::string config_;
+  static inline std::string surface_pose_config_;
 };
 
 TEST_F (MlwTrackTest, TracksEveryFrameWithinAFewMillimetresOfTheGroundTruth)
@@ -358,30 +373,35 @@ TEST_F (MlwTrackTest, ResumingWithOtherSettingsIsRefusedAndForceRefits)
   EXPECT_EQ (field (refitted[1], 0), "0");
 }
 
-TEST_F (MlwTrackTest, SequenceWithoutAnyLandmarksStartsFromTheAutomaticPoseAndTracksAsWithThem)
+TEST_F (MlwTrackTest, SequenceWithoutAnyLandmarksStartsFromTheAutomaticPoseAndFollowsTheSurface)
 {
-  // BU-4DFE ships no landmark file: the first frame is placed by the automatic initialisation, and the sequence is
-  // then tracked as the landmarked one is, within the same bounds against the ground truth.
+  // BU-4DFE ships no landmark file: the first frame is placed by the automatic initialisation, every later frame's
+  // pose is refined from the surface (kFastSurfacePoseConfig, as track_bu4dfe.yaml), and the fit is measured against
+  // the ground truth. With this one-pass schedule a landmarked run of the same frames reaches 56 % of the vertices
+  // within 1 mm of the truth and a 0.99 mm mean median; this one 63 % and 0.75 mm.
   ensureData ();
   if (IsSkipped () || HasFatalFailure ())
     return;
-  const fs::path copy = scratch_->path () / "no_landmarks";
+  const fs::path copy = scratch_->path () / "no_landmarks_input";
   fs::copy (data_, copy, fs::copy_options::recursive);
   fs::remove_all (copy / "landmarks");
   const fs::path output = scratch_->path () / "no_landmarks_output";
-  ASSERT_EQ (track (copy, output), 0) << test::readAll (output.string () + ".stderr");
+  ASSERT_EQ (track (copy, output, "", surface_pose_config_), 0) << test::readAll (output.string () + ".stderr");
   const std::vector<std::string> rows = lines (test::readAll ((output / "F001" / "Happy" / "frames.csv").string ()));
   ASSERT_EQ (rows.size (), kFrames + 1u);
   for (int f = 0; f < kFrames; ++f) {
     const std::string row = rows[static_cast<std::size_t> (f + 1)];
     EXPECT_EQ (field (row, 2), "ok") << row;
+    EXPECT_EQ (field (row, 6), "0") << row;  // no landmark was used
     EXPECT_EQ (field (row, 10), f == 0 ? "first" : "tracked") << row;
-    EXPECT_LT (std::stod (field (row, 4)), 3.0) << row;
+    EXPECT_LT (std::stod (field (row, 4)), 2.0) << row;
   }
   const std::string summary = test::readAll ((output / "summary.yaml").string ());
-  EXPECT_GT (yamlNumber (summary, "rms_mm_mean"), 0.0) << summary;
-  EXPECT_LT (yamlNumber (summary, "rms_mm_mean"), 3.0) << summary;
-  EXPECT_LT (yamlNumber (summary, "median_mm_mean"), 2.0) << summary;
+  EXPECT_GT (yamlNumber (summary, "below_1mm_mean"), 0.55) << summary;
+  EXPECT_LT (yamlNumber (summary, "median_mm_mean"), 1.0) << summary;
+  EXPECT_LT (yamlNumber (summary, "rms_mm_mean"), 2.0) << summary;
+  const std::string stderr_text = test::readAll (output.string () + ".stderr");
+  EXPECT_EQ (stderr_text.find ("error"), std::string::npos) << stderr_text;
 }
 
 TEST_F (MlwTrackTest, SequenceWithoutAFittedFrameExitsWithThree)
