@@ -6,6 +6,7 @@
 #include "python_mesh.h"
 
 #include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/face_openings.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
 #include <pcl/mlwave/fitting/unit_check.h>
 
@@ -195,15 +196,22 @@ bindFitResult (py::module_& m)
                             "The fit's report: passes (a list of dicts), warnings, landmarks_used, timings, converged.")
     .def_property_readonly ("converged", [] (const PythonFitResult& self) { return self.result.report.converged (); })
     .def ("mesh",
-          [] (const PythonFitResult& self, const std::string& frame) {
+          [] (const PythonFitResult& self, const std::string& frame, const std::string& holes) {
             if (frame != "scan" && frame != "model")
               throw InvalidInputError ("FitResult.mesh: frame must be 'scan' or 'model', not '" + frame + "'");
-            Mesh mesh = self.model->getFaceTemplate ().mesh (frame == "model" ? self.result.model_shape : self.result.fitted_vertices);
+            if (holes != "keep" && holes != "fill" && holes != "none")
+              throw InvalidInputError ("FitResult.mesh: holes must be 'keep', 'fill' or 'none', not '" + holes + "'");
+            const FaceTemplate& face = self.model->getFaceTemplate ();
+            const Eigen::Matrix3Xd& geometry = frame == "model" ? self.result.model_shape : self.result.fitted_vertices;
+            Mesh mesh = holes == "none" ? face.mesh (geometry)
+                                        : outputMesh (face, geometry, holes == "fill" ? HoleMode::Fill : HoleMode::Keep);
             mesh.unit = LengthUnit::Millimetre;
             return meshToPython (std::move (mesh));
           },
-          py::arg ("frame") = "scan",
-          "The fitted face as a Mesh with the template's faces and mask, exactly what mlw_fit writes.")
+          py::arg ("frame") = "scan", py::arg ("holes") = "keep",
+          "The fitted face as a Mesh. holes='keep' (default) is exactly what mlw_fit writes: the eye and mouth "
+          "openings left open, every other masked grid vertex filled by a harmonic membrane (mlw_fit --holes); "
+          "'fill' closes the openings too; 'none' gives the raw fitted vertices with the template's faces and mask.")
     .def ("__repr__", [] (const PythonFitResult& self) {
       std::ostringstream out;
       out.precision (4);

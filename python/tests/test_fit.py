@@ -59,11 +59,13 @@ def test_fit_result_is_consistent_with_the_model(small_model, small_fit):
     scan_frame = result.model_vertices @ result.similarity[:3, :3].T + result.similarity[:3, 3]
     np.testing.assert_allclose(scan_frame, result.vertices, atol=1e-9)
     np.testing.assert_array_equal(faces, result.faces)
-    mesh = result.mesh()
+    mesh = result.mesh(holes="none")
     np.testing.assert_array_equal(mesh.vertices, result.vertices)
-    np.testing.assert_array_equal(result.mesh("model").vertices, result.model_vertices)
+    np.testing.assert_array_equal(result.mesh("model", holes="none").vertices, result.model_vertices)
     with pytest.raises(mlw.InvalidInputError, match="frame"):
         result.mesh("world")
+    with pytest.raises(mlw.InvalidInputError, match="holes"):
+        result.mesh(holes="open")
 
 
 def test_python_fit_equals_mlw_fit_on_the_same_files(tmp_path, small_model_path, small_model, posed_face, mlw_fit_tool):

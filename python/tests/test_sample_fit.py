@@ -24,7 +24,10 @@ def test_the_sample_example_fits_exactly_as_mlw_fit(tmp_path, source_dir, mlw_fi
     assert python_mesh.vertices.shape == tool_mesh.vertices.shape == (129 * 193, 3)
     # OBJ numbers are shortest round-trip text, so the files hold the fits' exact doubles
     np.testing.assert_allclose(python_mesh.vertices, tool_mesh.vertices, rtol=0, atol=1e-9)
-    np.testing.assert_array_equal(python_mesh.faces, tool_mesh.faces)
+    # mixed quads and triangles (the openings' borders cut at 45 degrees) come as lists of index arrays
+    assert len(python_mesh.faces) == len(tool_mesh.faces)
+    assert all(np.array_equal(a, b) for a, b in zip(python_mesh.faces, tool_mesh.faces))
+    np.testing.assert_array_equal(python_mesh.mask, tool_mesh.mask)
     python_weights = mlw.load_fit_weights(tmp_path / "python" / "fit.weights.txt")
     tool_weights = mlw.load_fit_weights(tmp_path / "tool" / "fit.weights.txt")
     for a, b in zip(python_weights, tool_weights):
