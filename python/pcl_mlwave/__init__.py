@@ -11,7 +11,8 @@ sequences, with numpy arrays in and out (points are (N, 3) float64, mm):
     mlw.save_mesh("fit.obj", result.mesh())
 
 Errors are MlwError subclasses with the library's messages: FileError (also an OSError) for files,
-InvalidInputError (also a ValueError) for arguments; wrong array dtypes raise TypeError.
+InvalidInputError (also a ValueError) for arguments, NoFaceError (an InvalidInputError) for a fit without
+landmarks that finds no face; wrong array dtypes raise TypeError.
 """
 
 from ._core import (
@@ -19,6 +20,7 @@ from ._core import (
     MlwError,
     FileError,
     InvalidInputError,
+    NoFaceError,
     Model,
     load_model,
     Fitter,
@@ -40,7 +42,7 @@ from ._core import (
 from .mesh import Mesh
 
 __all__ = [
-    "MlwError", "FileError", "InvalidInputError",
+    "MlwError", "FileError", "InvalidInputError", "NoFaceError",
     "Model", "load_model",
     "Fitter", "FitResult", "fit", "SequenceTracker",
     "Mesh", "load_mesh", "save_mesh", "load_landmarks", "save_landmarks",

@@ -94,8 +94,22 @@ public:
     {
       py::gil_scoped_release release;
       const FittingTarget target = FittingTarget::fromMesh (scan);
-      out.result = fitter_->fit (target, data_landmarks);
-      out.fitted_landmarks = fitter_->modelLandmarks (out.result.fitted_vertices, data_landmarks);
+      if (data_landmarks.empty ()) {
+        // No landmarks: as mlw_fit, the mean face's pose is found on the scan (NoFaceError without a face), the
+        // fit runs its surface stage from it, and every template landmark is reported on the fitted face.
+        AutomaticInitialisationOptions initialisation;
+        initialisation.threads = fitter_->getOptions ().threads;
+        out.initialisation = initialisePoseAutomatically (*model_, target, initialisation);
+        FittingStart start;
+        start.similarity = out.initialisation->similarity;
+        start.run_initialisation = false;
+        out.result = fitter_->fit (target, LandmarkSet (), start);
+        out.fitted_landmarks = fitter_->modelLandmarks (out.result.fitted_vertices, out.initialisation->landmarks);
+      }
+      else {
+        out.result = fitter_->fit (target, data_landmarks);
+        out.fitted_landmarks = fitter_->modelLandmarks (out.result.fitted_vertices, data_landmarks);
+      }
     }
     warnAboutFit (out.result, "fit");
     return out;
@@ -195,6 +209,22 @@ bindFitResult (py::module_& m)
     .def_property_readonly ("report", [] (const PythonFitResult& self) { return reportToPython (self.result.report); },
                             "The fit's report: passes (a list of dicts), warnings, landmarks_used, timings, converged.")
     .def_property_readonly ("converged", [] (const PythonFitResult& self) { return self.result.report.converged (); })
+    .def_property_readonly ("initialisation", [] (const PythonFitResult& self) -> py::object {
+      if (!self.initialisation)
+        return py::none ();
+      const AutomaticInitialisation& found = *self.initialisation;
+      py::dict out;
+      out["method"] = found.method;
+      out["coverage"] = found.coverage;
+      out["scan_coverage"] = found.scan_coverage;
+      out["median_distance"] = found.median_distance;
+      out["robust_residual"] = found.robust_residual;
+      out["runner_up_ratio"] = found.runner_up_ratio;
+      out["scale"] = found.similarity.scale;
+      return out;
+    }, "How the pose was found for a fit without landmarks (a dict: method, coverage and scan_coverage (shares within "
+       "3 mm), median_distance and robust_residual (mm, mm^2), runner_up_ratio, scale), as mlw_fit's report 'pose:'; "
+       "None for a fit with landmarks.")
     .def ("mesh",
           [] (const PythonFitResult& self, const std::string& frame, const std::string& holes) {
             if (frame != "scan" && frame != "model")
@@ -238,8 +268,10 @@ bindFitting (py::module_& m)
           py::arg ("landmarks") = py::none (),
           "Fits the model to a scan: points (N, 3) in mm with optional normals (N, 3) and faces (F, k), or a Mesh\n"
           "(converted to mm by its unit); landmarks {template name: (x, y, z)} in the scan frame (names the template\n"
-          "lacks are ignored). Returns a FitResult. Raises InvalidInputError for too few landmarks, landmarks off the\n"
-          "surface, an empty scan or arrays of the wrong shape; TypeError for arrays of the wrong dtype.")
+          "lacks are ignored). Without landmarks (None or {}) the face and its pose are found on the scan, as mlw_fit\n"
+          "without --landmarks does (FitResult.initialisation says how; NoFaceError when the scan holds no face).\n"
+          "Returns a FitResult. Raises InvalidInputError for too few landmarks, landmarks off the surface, an empty\n"
+          "scan or arrays of the wrong shape; TypeError for arrays of the wrong dtype.")
     .def_property_readonly ("model", &PythonFitter::model)
     .def_property_readonly ("threads", [] (const PythonFitter& self) { return self.fitter ().getOptions ().threads; },
                             "Worker threads of a fit (0: all cores); results depend on the count.");

@@ -1,6 +1,7 @@
 #include "errors.h"
 
 #include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/fitting/automatic_initialisation.h>
 
 namespace mlw_python {
 
@@ -13,6 +14,7 @@ namespace {
 PyObject* mlw_error = nullptr;
 PyObject* file_error = nullptr;
 PyObject* invalid_input_error = nullptr;
+PyObject* no_face_error = nullptr;
 
 PyObject*
 newException (py::module_& module, const char* name, const char* doc, py::tuple bases)
@@ -52,6 +54,10 @@ bindErrors (py::module_& module)
   invalid_input_error = newException (module, "InvalidInputError",
                                       "Arguments that cannot be honoured: wrong sizes, too few landmarks, bad options.",
                                       py::make_tuple (py::handle (mlw_error), py::handle (PyExc_ValueError)));
+  no_face_error = newException (module, "NoFaceError",
+                                "A fit without landmarks found no face on the scan, or no pose it could trust (mlw_fit "
+                                "exits 5 for the same); the message says which check failed.",
+                                py::make_tuple (py::handle (invalid_input_error)));
   py::register_exception_translator ([] (std::exception_ptr pointer) {
     try {
       if (pointer)
@@ -59,6 +65,9 @@ bindErrors (py::module_& module)
     }
     catch (const FileError& error) {
       raiseFileError (error);
+    }
+    catch (const pcl::mlwave::NoFaceError& error) {
+      PyErr_SetString (no_face_error, error.what ());
     }
     catch (const pcl::mlwave::InvalidInputError& error) {
       PyErr_SetString (invalid_input_error, error.what ());

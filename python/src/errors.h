@@ -3,6 +3,7 @@
 //   MlwError (RuntimeError)           <- pcl::mlwave::MlwException
 //   FileError (MlwError, OSError)     <- pcl::mlwave::FileError; attributes file, message, line, byte_offset
 //   InvalidInputError (MlwError, ValueError) <- pcl::mlwave::InvalidInputError
+//   NoFaceError (InvalidInputError)   <- pcl::mlwave::NoFaceError (a fit without landmarks found no face)
 
 #include <pybind11/pybind11.h>
 

@@ -2,6 +2,7 @@
 // A fit's outcome as Python sees it: the library's FitResult with what is needed to present it (the template's faces,
 // the fitted landmarks), exposed as read-only numpy views that keep the result alive.
 
+#include <pcl/mlwave/fitting/automatic_initialisation.h>
 #include <pcl/mlwave/fitting/fit_result.h>
 #include <pcl/mlwave/fitting/fitting_target.h>
 #include <pcl/mlwave/landmark_set.h>
@@ -11,6 +12,7 @@
 #include <pybind11/pybind11.h>
 
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace mlw_python {
@@ -21,6 +23,8 @@ struct PythonFitResult
   pcl::mlwave::FitResult result;
   /** The template landmarks on the fitted face (scan frame), in the order and names of the data landmarks. */
   pcl::mlwave::LandmarkSet fitted_landmarks;
+  /** How the pose was found when the fit had no landmarks (mlw_fit's report "pose:"); empty otherwise. */
+  std::optional<pcl::mlwave::AutomaticInitialisation> initialisation;
 };
 
 /** The scan of fit (points, normals, faces) or fit (mesh): in mm, validated; \a name prefixes error messages. */

@@ -112,8 +112,7 @@ def test_fits_run_in_parallel_threads_with_the_same_result(small_model, posed_fa
 
 def test_fit_raises_the_library_errors(small_model, posed_face, tmp_path):
     truth, points, landmarks, _ = posed_face
-    with pytest.raises(mlw.InvalidInputError, match="landmark"):
-        mlw.fit(small_model, points, config=SMALL_MODEL_CONFIG)  # no landmarks
+    # (without landmarks the pose is searched for: test_sample_fit.py fits the sample so and refuses a plane)
     two = dict(list(landmarks.items())[:2])
     with pytest.raises(mlw.InvalidInputError, match="landmark"):
         mlw.fit(small_model, points, landmarks=two, config=SMALL_MODEL_CONFIG)

@@ -8,6 +8,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 
 import pcl_mlwave as mlw
 
@@ -35,3 +36,41 @@ def test_the_sample_example_fits_exactly_as_mlw_fit(tmp_path, source_dir, mlw_fi
     # and it is a fit: the median fitted vertex lies within 2 mm of its nearest scan point (1.3 mm measured)
     median = float(re.search(r"over (\d+) vertices: median ([0-9.]+) mm", run.stdout).group(2))
     assert median < 2.0, run.stdout
+
+
+def test_the_sample_fits_without_landmarks_exactly_as_mlw_fit(tmp_path, source_dir, mlw_fit_tool):
+    # The README's second main job: no landmarks, the face and its pose found on the scan
+    sample = os.path.join(source_dir, "data", "sample", "bs000_E_HAPPY_0")
+    subprocess.run([mlw_fit_tool, "--scan", sample + ".bnt.gz", "--output", str(tmp_path / "tool" / "fit.obj"),
+                    "--threads", "1", "--quiet"], check=True)
+    model = mlw.load_model()
+    scan = mlw.load_mesh(sample + ".bnt.gz")
+    result = mlw.fit(model, scan, config={"threads": 1})
+
+    tool_mesh = mlw.load_mesh(tmp_path / "tool" / "fit.obj")
+    np.testing.assert_allclose(result.mesh().vertices, tool_mesh.vertices, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(result.similarity, mlw.load_similarity(tmp_path / "tool" / "fit.transform.txt"),
+                               rtol=0, atol=1e-9)
+    found = result.initialisation
+    assert found is not None and found["method"].startswith("automatic"), found
+    assert found["coverage"] > 0.5 and abs(found["scale"] - 1.0) < 0.05, found
+    assert result.report["landmarks_used"] == 0
+    # every template landmark is reported on the fitted face, and lies near the tool's detected ones
+    tool_landmarks = mlw.load_landmarks(tmp_path / "tool" / "fit.landmarks.txt", mapping="none")
+    assert set(result.landmarks) == set(tool_landmarks) and len(result.landmarks) >= 20
+    for name, position in result.landmarks.items():
+        np.testing.assert_allclose(position, tool_landmarks[name], rtol=0, atol=1e-6)
+    # and it is a fit: the median fitted vertex within 1 mm of the scan
+    used = result.has_correspondence
+    assert np.median(result.distances[used]) < 1.0
+
+
+def test_a_scan_without_a_face_raises_no_face_error():
+    model = mlw.load_model()
+    x, y = np.meshgrid(np.linspace(-100.0, 100.0, 120), np.linspace(-100.0, 100.0, 120))
+    plane = np.column_stack([x.ravel(), y.ravel(), np.zeros(x.size)])
+    with pytest.raises(mlw.NoFaceError) as raised:
+        mlw.fit(model, plane, config={"threads": 1})
+    assert isinstance(raised.value, mlw.InvalidInputError)
+    with pytest.raises(mlw.InvalidInputError, match="landmarks"):
+        mlw.fit(model, plane, landmarks={"nose_tip": (0.0, 0.0, 0.0)}, config={"threads": 1})
