@@ -160,7 +160,8 @@ main (int argc, char** argv)
                 << " (" << settings.layout << ") planned in " << batch << "/manifest.csv\n";
       if (without_landmarks > 0)
         std::cerr << kTool << ": warning: " << without_landmarks
-                  << " scan(s) without a landmark file: they will fail (listed with empty landmarks in the manifest)\n";
+                  << " scan(s) without a landmark file: fitted without landmarks, the face found on the scan (listed with "
+                     "empty landmarks in the manifest)\n";
       std::cout << kTool << ": submit with: sbatch --array=0-" << (items.size () < 64 ? items.size () - 1 : 63)
                 << "%16 scripts/slurm/mlw_batch.sbatch " << batch << " " << (items.size () < 64 ? items.size () : 64)
                 << "\n";

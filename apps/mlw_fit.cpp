@@ -7,6 +7,7 @@
 #include "output_set.h"
 
 #include <pcl/mlwave/fitting/automatic_initialisation.h>
+#include <pcl/mlwave/fitting/landmark_free_fit.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
 #include <pcl/mlwave/io/fit_result_io.h>
 #include <pcl/mlwave/io/mesh_io.h>
@@ -82,13 +83,13 @@ main (int argc, char** argv)
     // Without landmarks: the pose of the mean face found on the scan, then a surface-only fit from it.
     const bool automatic = scan_flags.landmarks.empty ();
     std::optional<AutomaticInitialisation> found;
-    FittingStart start;
     LandmarkSet data_landmarks = input.landmarks;
+    FitResult result;
     if (automatic) {
-      AutomaticInitialisationOptions initialisation;
-      initialisation.threads = options.threads;
       try {
-        found = initialisePoseAutomatically (*model, target, initialisation);
+        LandmarkFreeFit fit = fitWithoutLandmarks (fitter, target);
+        result = std::move (fit.result);
+        found = std::move (fit.initialisation);
       }
       catch (const NoFaceError& error) {
         std::cerr << "mlw_fit: error: " << scan_flags.scan << ": " << error.what () << "\n";
@@ -98,11 +99,10 @@ main (int argc, char** argv)
         std::cout << "mlw_fit: pose found without landmarks (" << found->method << "): " << std::fixed
                   << std::setprecision (1) << 100.0 * found->coverage << " % of the mean face within 3 mm, scale "
                   << std::setprecision (3) << found->similarity.scale << "\n";
-      start.similarity = found->similarity;
-      start.run_initialisation = false;
       data_landmarks = found->landmarks;  // every template landmark: the fitted face's are written
     }
-    const FitResult result = fitter.fit (target, automatic ? LandmarkSet () : input.landmarks, start);
+    else
+      result = fitter.fit (target, input.landmarks);
     for (const std::string& warning : result.report.warnings)
       std::cerr << "mlw_fit: warning: " << warning << "\n";
 

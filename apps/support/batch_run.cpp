@@ -5,6 +5,7 @@
 
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/fitting/fitting_target.h>
+#include <pcl/mlwave/fitting/landmark_free_fit.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
 #include <pcl/mlwave/io/csv.h>
 #include <pcl/mlwave/io/file_bytes.h>
@@ -26,6 +27,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -230,9 +232,6 @@ runFitItem (const BatchContext& context, const BatchItem& item, const fs::path& 
             const std::function<void ()>& before_record, const std::function<void (const std::string&)>& log)
 {
   const MultilinearWaveletModel& model = *context.model;
-  if (item.landmarks.empty ())
-    throw InvalidInputError (item.input + ": no landmark file (a .bnd, .lm3 or .txt of the same name beside it, or a "
-                                          "landmarks column in the manifest)");
   ScanFlags flags;
   flags.scan = item.input;
   flags.landmarks = item.landmarks;
@@ -242,12 +241,24 @@ runFitItem (const BatchContext& context, const BatchItem& item, const fs::path& 
   for (const std::string& warning : input.warnings)
     log ("warning: " + item.id + ": " + warning);
   const FittingTarget target = FittingTarget::fromMesh (input.scan);
-  const FitResult result = context.fitter->fit (target, input.landmarks);
+  // An item without a landmark file is fitted as mlw_fit without --landmarks: the face found on the scan (a scan
+  // without one fails the item with NoFaceError's reason), every template landmark reported on the fit.
+  std::optional<AutomaticInitialisation> found;
+  LandmarkSet reported = input.landmarks;
+  FitResult result;
+  if (item.landmarks.empty ()) {
+    LandmarkFreeFit fit = fitWithoutLandmarks (*context.fitter, target);
+    result = std::move (fit.result);
+    found = std::move (fit.initialisation);
+    reported = found->landmarks;
+  }
+  else
+    result = context.fitter->fit (target, input.landmarks);
   for (const std::string& warning : result.report.warnings)
     log ("warning: " + item.id + ": " + warning);
-  const FitQuality quality = saveFitOutputs ((dir / "fit.obj").string (), *context.fitter, result, input.landmarks, false,
+  const FitQuality quality = saveFitOutputs ((dir / "fit.obj").string (), *context.fitter, result, reported, false,
                                             flags, context.settings.model_path, context.settings.config_path,
-                                            context.fit_options, input.scan);
+                                            context.fit_options, input.scan, {}, poseReportYaml (found ? &*found : nullptr));
   for (const std::string& warning : quality.warnings)
     log ("warning: " + item.id + ": " + warning);
   // The one distance definition of every tool: exact, to the scan surface, every unmasked fitted vertex.

@@ -123,7 +123,7 @@ loadTrackConfig (TrackSettings& settings);
   * Holds an exclusive lock (flock) on out_dir/.mlw_track.lock while it runs: a second run on the same folder fails
   * at once with InvalidInputError naming the folder. Resuming where tracking.yaml records other settings than
   * \a settings throws InvalidInputError (nothing written) unless settings.force, which refits every frame. A sequence
-  * whose frames have no landmark file at all throws InvalidInputError before anything is written. */
+  * whose frames have no landmark file at all starts from the automatic initialisation of its first frame. */
 SequenceSummary
 trackSequence (const SequenceInput& sequence, const std::filesystem::path& out_dir,
                const pcl::mlwave::MultilinearWaveletFitter& fitter, const TrackSettings& settings);

@@ -7,6 +7,7 @@
 
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/face_openings.h>
+#include <pcl/mlwave/fitting/landmark_free_fit.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
 #include <pcl/mlwave/fitting/unit_check.h>
 
@@ -97,13 +98,9 @@ public:
       if (data_landmarks.empty ()) {
         // No landmarks: as mlw_fit, the mean face's pose is found on the scan (NoFaceError without a face), the
         // fit runs its surface stage from it, and every template landmark is reported on the fitted face.
-        AutomaticInitialisationOptions initialisation;
-        initialisation.threads = fitter_->getOptions ().threads;
-        out.initialisation = initialisePoseAutomatically (*model_, target, initialisation);
-        FittingStart start;
-        start.similarity = out.initialisation->similarity;
-        start.run_initialisation = false;
-        out.result = fitter_->fit (target, LandmarkSet (), start);
+        LandmarkFreeFit fit = fitWithoutLandmarks (*fitter_, target);
+        out.result = std::move (fit.result);
+        out.initialisation = std::move (fit.initialisation);
         out.fitted_landmarks = fitter_->modelLandmarks (out.result.fitted_vertices, out.initialisation->landmarks);
       }
       else {

@@ -255,7 +255,9 @@ TEST_F (MlwBatchTest, FailuresAreRecordedWithTheirReasonAndRetriedOnlyWhenAsked)
   const std::string summary = readText (batch / "results.yaml");
   EXPECT_NE (summary.find ("ok: 1\nfailed: 2\nmissing: 0"), std::string::npos) << summary;
   EXPECT_NE (summary.find ("F0001_HA04WH_F3D.wrl"), std::string::npos) << "the reason names the file: " << summary;
-  EXPECT_NE (summary.find ("F0001_SU02WH_F3D.wrl: no landmark file"), std::string::npos) << summary;
+  // Without its landmark file the scan is fitted as mlw_fit without --landmarks; the small test model's mean face is
+  // no face the pose search accepts, so the item fails with the search's reason (mlw_fit's exit 5).
+  EXPECT_NE (summary.find ("no face found"), std::string::npos) << summary;
   const auto rows = readCsv (batch / "results.csv");
   ASSERT_EQ (rows.size (), 3u);
   EXPECT_EQ (rows[0].at ("status"), "failed");
