@@ -138,4 +138,50 @@ TEST (AutomaticInitialisation, RefusesScansThatHoldNoFace)
   EXPECT_THROW (bad.validate (), InvalidInputError);
 }
 
+/** The sample scan with a hand-sized occluder over \a landmark: the scan points within \a radius of it across the
+  * viewing direction are hidden, and a palm with a forearm to the side (a slightly curved sheet, 1.5 mm spacing)
+  * stands 20 mm in front of it, as mlw_synth's hands do. */
+Mesh
+occludedSample (const std::string& landmark, double radius)
+{
+  const MultilinearWaveletModel& model = defaultModel ();
+  const SimilarityTransform pose = landmarkPose ();
+  const Eigen::Vector3d centre = pose.apply (model.getFaceTemplate ().landmarkPosition (landmark, model.meanShape ()));
+  const Eigen::Vector3d view = pose.rotation.col (2), across = pose.rotation.col (0), up = pose.rotation.col (1);
+  const Mesh& scan = sampleScan ();
+  std::vector<Eigen::Vector3d> kept;
+  for (Eigen::Index i = 0; i < scan.vertices.cols (); ++i) {
+    const Eigen::Vector3d d = scan.vertices.col (i) - centre;
+    if ((d - d.dot (view) * view).norm () > radius)
+      kept.push_back (scan.vertices.col (i));
+  }
+  for (double u = -radius; u <= radius + 110.0; u += 1.5)
+    for (double v = -radius; v <= radius; v += 1.5) {
+      if (u < radius && u * u + v * v > radius * radius)
+        continue;  // the palm is round, the forearm beyond it straight
+      if (u >= radius && std::abs (v) > 0.7 * radius)
+        continue;
+      const double bulge = -0.004 * (u * u + v * v) / (1.0 + 0.004 * std::abs (u));
+      kept.push_back (centre + (20.0 + bulge) * view + u * across + v * up);
+    }
+  Mesh occluded;
+  occluded.vertices.resize (3, static_cast<Eigen::Index> (kept.size ()));
+  for (std::size_t i = 0; i < kept.size (); ++i)
+    occluded.vertices.col (static_cast<Eigen::Index> (i)) = kept[i];
+  return occluded;
+}
+
+TEST (AutomaticInitialisation, AcceptsTheRightPoseUnderAHandOverTheMouth)
+{
+  // The hand's points cost the robust residual its truncation each (about 22 mm^2 here, over max_residual), but the
+  // uncovered face fits closely: accepted by the close residual, at the pose of the unoccluded scan.
+  const AutomaticInitialisation reference = initialisePoseAutomatically (defaultModel (), FittingTarget::fromMesh (sampleScan ()));
+  const FittingTarget target = FittingTarget::fromMesh (occludedSample ("upper_lip_outer_middle", 40.0));
+  const AutomaticInitialisation found = initialisePoseAutomatically (defaultModel (), target);
+  EXPECT_LT (rotationAngleDeg (found.similarity.rotation, reference.similarity.rotation), 3.0) << found.method;
+  EXPECT_NEAR (found.similarity.scale / reference.similarity.scale, 1.0, 0.02);
+  EXPECT_GT (found.robust_residual, AutomaticInitialisationOptions ().max_residual);
+  EXPECT_LT (found.close_residual, AutomaticInitialisationOptions ().max_close_residual);
+}
+
 } // namespace

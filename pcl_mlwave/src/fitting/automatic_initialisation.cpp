@@ -81,12 +81,13 @@ struct Score
   double coverage = 0.0;       ///< of the mean face by the scan
   double scan_coverage = 0.0;  ///< of the scan sample by the mean face
   double median = 0.0;
+  double close_residual = 0.0;  ///< posed core to the scan only, truncated at close_truncation (mm^2)
 };
 
 /** Truncated mean squared distance and the share within the inlier distance, of \a queries to \a surface. */
 void
 oneWay (const FittingTarget& surface, const Eigen::Matrix3Xd& queries, const AutomaticInitialisationOptions& options,
-        double& residual, double& coverage, double* median)
+        double& residual, double& coverage, double* median, double* close)
 {
   const std::vector<NearestTargetPoint> nearest = surface.nearest (queries, options.threads);
   const double cap = options.residual_truncation * options.residual_truncation;
@@ -101,6 +102,13 @@ oneWay (const FittingTarget& surface, const Eigen::Matrix3Xd& queries, const Aut
   const double count = static_cast<double> (std::max<std::size_t> (1, nearest.size ()));
   residual /= count;
   coverage = static_cast<double> (covered.size ()) / count;
+  if (close) {
+    const double close_cap = options.close_truncation * options.close_truncation;
+    *close = 0.0;
+    for (const NearestTargetPoint& n : nearest)
+      *close += std::min (n.squared_distance, close_cap);
+    *close /= count;
+  }
   if (median && !covered.empty ()) {
     std::nth_element (covered.begin (), covered.begin () + static_cast<std::ptrdiff_t> (covered.size () / 2), covered.end ());
     *median = covered[covered.size () / 2];
@@ -118,7 +126,7 @@ score (const FittingTarget& target, const FittingTarget& mean_face, const Eigen:
 {
   Score result;
   double forward = 0.0, backward = 0.0;
-  oneWay (target, transform.apply (model_points), options, forward, result.coverage, &result.median);
+  oneWay (target, transform.apply (model_points), options, forward, result.coverage, &result.median, &result.close_residual);
   const Eigen::Matrix3Xd back_points = transform.inverse ().apply (scan_sample);
   Eigen::Matrix3Xd near (3, back_points.cols ());
   Eigen::Index kept = 0;
@@ -131,11 +139,46 @@ score (const FittingTarget& target, const FittingTarget& mean_face, const Eigen:
   back.residual_truncation /= transform.scale;
   back.inlier_distance /= transform.scale;
   if (kept > 0)
-    oneWay (mean_face, near, back, backward, result.scan_coverage, nullptr);
+    oneWay (mean_face, near, back, backward, result.scan_coverage, nullptr, nullptr);
   else
     backward = back.residual_truncation * back.residual_truncation;
   result.residual = 0.5 * (forward + backward * transform.scale * transform.scale);
   return result;
+}
+
+/** The squared distance below which the best pairs of a trimmed ICP round lie (Chetverikov's TrICP): of the pairs
+  * within \a gate_squared, sorted, the share xi in [min_fraction, 1] minimising e(xi) / xi^3, e the mean squared
+  * distance of the best xi. An occluder (a hand) is a block of far pairs; trimming them keeps it from pulling the pose.
+  * Infinity when min_fraction is 1 (no trimming). */
+double
+trimmedSquaredDistance (const std::vector<NearestTargetPoint>& nearest, double gate_squared, double min_fraction)
+{
+  if (min_fraction >= 1.0)
+    return std::numeric_limits<double>::infinity ();
+  std::vector<double> distances;
+  distances.reserve (nearest.size ());
+  for (const NearestTargetPoint& n : nearest)
+    if (n.index >= 0 && n.squared_distance <= gate_squared)
+      distances.push_back (n.squared_distance);
+  if (distances.size () < 30)
+    return std::numeric_limits<double>::infinity ();
+  std::sort (distances.begin (), distances.end ());
+  const std::size_t total = distances.size ();
+  const std::size_t first = std::max<std::size_t> (1, static_cast<std::size_t> (std::ceil (min_fraction * total)));
+  double sum = 0.0, best = std::numeric_limits<double>::infinity ();
+  std::size_t best_count = total;
+  for (std::size_t m = 1; m <= total; ++m) {
+    sum += distances[m - 1];
+    if (m < first)
+      continue;
+    const double xi = static_cast<double> (m) / total;
+    const double objective = (sum / m + 1e-6) / (xi * xi * xi);
+    if (objective < best) {
+      best = objective;
+      best_count = m;
+    }
+  }
+  return distances[best_count - 1];
 }
 
 /** Robust ICP: \a rounds of nearest neighbours within a gate shrinking geometrically from \a first_gate to
@@ -155,10 +198,11 @@ robustIcp (const FittingTarget& target, const Eigen::Matrix3Xd& model_points, Si
     problem.targets.resize (3, model_points.cols ());
     if (has_normals)
       problem.normals.resize (3, model_points.cols ());
+    const double keep_below = trimmedSquaredDistance (nearest, gate * gate, options.trim_min_fraction);
     Eigen::Index pairs = 0;
     for (Eigen::Index i = 0; i < model_points.cols (); ++i) {
       const NearestTargetPoint& n = nearest[static_cast<std::size_t> (i)];
-      if (n.index < 0 || n.squared_distance > gate * gate)
+      if (n.index < 0 || n.squared_distance > gate * gate || n.squared_distance > keep_below)
         continue;
       problem.model_points.col (pairs) = model_points.col (i);
       problem.targets.col (pairs) = target.points ().col (n.index);
@@ -226,10 +270,12 @@ AutomaticInitialisationOptions::validate () const
   require (min_coverage >= 0.0 && min_coverage <= 1.0, "min_coverage", "in [0, 1]");
   require (min_scan_coverage >= 0.0 && min_scan_coverage <= 1.0, "min_scan_coverage", "in [0, 1]");
   require (min_scale > 0.0 && min_scale <= 1.0 && max_scale >= 1.0, "min_scale / max_scale", "0 < min <= 1 <= max");
-  require (max_residual > 0.0, "max_residual", "> 0");
+  require (max_residual > 0.0 && max_close_residual > 0.0, "max_residual and max_close_residual", "> 0");
   require (ambiguity_ratio >= 1.0, "ambiguity_ratio", ">= 1");
   require (ambiguity_rotation_deg > 0.0, "ambiguity_rotation_deg", "> 0");
   require (scale_prior_sigma >= 0.0, "scale_prior_sigma", ">= 0");
+  require (trim_min_fraction > 0.0 && trim_min_fraction <= 1.0, "trim_min_fraction", "in (0, 1]");
+  require (close_truncation > 0.0, "close_truncation", "> 0");
 }
 
 double
@@ -333,12 +379,28 @@ initialisePoseAutomatically (const MultilinearWaveletModel& model, const Fitting
           candidates.push_back (std::move (candidate));
         }
     }
-  const auto byResidual = [] (const Candidate& a, const Candidate& b) { return a.score.residual < b.score.residual; };
+  const bool by_close = options.rank_by_close_residual;
+  const auto ranking = [by_close] (const Score& s) { return by_close ? s.close_residual : s.residual; };
+  const auto byResidual = [&] (const Candidate& a, const Candidate& b) { return ranking (a.score) < ranking (b.score); };
   std::sort (candidates.begin (), candidates.end (), byResidual);
 
   // Refinement of the best distinct starts: more points, tighter gates, the scale free under its prior.
   std::vector<Candidate> refined;
   std::vector<Eigen::Matrix3d> chosen;
+  std::vector<Candidate> given;
+  for (std::size_t g = 0; g < options.additional_starts.size (); ++g) {
+    Candidate candidate;
+    candidate.transform = options.additional_starts[g];
+    candidate.start = "given " + std::to_string (g);
+    given.push_back (std::move (candidate));
+  }
+  for (const Candidate& candidate : given) {
+    Candidate result = candidate;
+    result.transform = robustIcp (target, fine, candidate.transform, options.fine_rounds, 20.0, 4.0,
+                                  options.fine_rounds / 5, options);
+    result.score = score (target, mean_face, fine, core_centre, core_radius, scan_fine, result.transform, options);
+    refined.push_back (std::move (result));
+  }
   for (const Candidate& candidate : candidates) {
     if (static_cast<int> (chosen.size ()) >= options.refined_hypotheses)
       break;
@@ -365,10 +427,11 @@ initialisePoseAutomatically (const MultilinearWaveletModel& model, const Fitting
   outcome.robust_residual = best.score.residual;
   for (const Candidate& candidate : refined) {
     outcome.hypotheses.push_back ({candidate.transform, candidate.score.residual, candidate.score.coverage,
-                                   candidate.score.scan_coverage, candidate.score.median, candidate.start});
+                                   candidate.score.scan_coverage, candidate.score.median, candidate.start,
+                                   candidate.score.close_residual});
     if (outcome.runner_up_ratio == 0.0 &&
         rotationAngleDeg (candidate.transform.rotation, best.transform.rotation) > options.ambiguity_rotation_deg)
-      outcome.runner_up_ratio = best.score.residual / std::max (candidate.score.residual, 1e-12);
+      outcome.runner_up_ratio = ranking (best.score) / std::max (ranking (candidate.score), 1e-12);
   }
   outcome.method = "automatic: " + std::to_string (candidates.size ()) + " starts, " + std::to_string (refined.size ()) +
                    " refined, best from " + best.start;
@@ -380,10 +443,15 @@ initialisePoseAutomatically (const MultilinearWaveletModel& model, const Fitting
   if (outcome.coverage < options.min_coverage || outcome.scan_coverage < options.min_scan_coverage)
     throw NoFaceError ("no face found: " + found + " (a face: at least " + formatNumber (100.0 * options.min_coverage, 0) +
                        " % and " + formatNumber (100.0 * options.min_scan_coverage, 0) + " %)");
-  if (outcome.robust_residual > options.max_residual)
+  // An occluder (glasses, a hand) costs the robust residual up to residual_truncation^2 for each of its points, the
+  // close residual only close_truncation^2: a pose that still fits its uncovered part closely is accepted.
+  outcome.close_residual = best.score.close_residual;
+  if (outcome.robust_residual > options.max_residual && outcome.close_residual > options.max_close_residual)
     throw NoFaceError ("no face found: the best pose fits with a robust residual of " +
-                       formatNumber (outcome.robust_residual, 1) + " mm^2 (a face: at most " +
-                       formatNumber (options.max_residual, 1) + "); " + found);
+                       formatNumber (outcome.robust_residual, 1) + " mm^2 and a close residual of " +
+                       formatNumber (outcome.close_residual, 2) + " mm^2 (a face: at most " +
+                       formatNumber (options.max_residual, 1) + " or " + formatNumber (options.max_close_residual, 1) +
+                       "); " + found);
   if (outcome.similarity.scale < options.min_scale || outcome.similarity.scale > options.max_scale)
     throw NoFaceError ("no face found: " + found + " (a face in mm has a scale in [" + formatNumber (options.min_scale, 2) +
                        ", " + formatNumber (options.max_scale, 2) + "]; wrong --unit?)");

@@ -49,8 +49,17 @@ struct AutomaticInitialisationOptions
   /** Hypotheses kept from the coarse search for refinement (distinct by more than distinct_rotation_deg). */
   int refined_hypotheses = 8;
   double distinct_rotation_deg = 15.0;
+  /** Trimmed ICP: each round keeps only the best share of its correspondences, between this and 1, chosen as in
+    * Chetverikov's TrICP (1: every pair within the gate). An occluder's pairs are the worst and are left out. */
+  double trim_min_fraction = 1.0;
   /** Robust residual: each model point's distance to the scan truncated at this (mm), squared, averaged. */
   double residual_truncation = 10.0;
+  /** The close residual: the posed core's squared distances to the scan truncated at this (mm), averaged, one way
+    * only. A face under a hand fits its uncovered part closely, and the hand costs each of its points no more than
+    * this; a wrong pose fits nowhere closely. */
+  double close_truncation = 3.0;
+  /** Hypotheses ranked (and the ambiguity measured) by the close residual instead of the robust one. */
+  bool rank_by_close_residual = false;
   /** A model point within this of the scan (mm) counts as covered. */
   double inlier_distance = 3.0;
   /** Acceptance: covered share of the mean-face core at the best pose, and share of the scan near it. Faces of the
@@ -60,6 +69,11 @@ struct AutomaticInitialisationOptions
   /** Acceptance: the best robust residual (mm^2). Faces of the validation set: 5 to 14; a half sphere 35, a head-sized
     * half ellipsoid 25, and a hand over the mouth or an eye (where the pose found is wrong) 25 to 26. */
   double max_residual = 18.0;
+  /** Acceptance, for a best pose over max_residual: its close residual (mm^2, truncation close_truncation) at most
+    * this. Faces of the validation and seen occluded sets at the right pose: 2.4 to 4.9 (glasses 3.4 to 3.8, under a
+    * hand 4.9 to 5.3); a hand over an eye or the mouth at the wrong pose found: 5.2 to 6.5; a half sphere 6.1, a
+    * plane or random points 7.7 to 7.8. */
+  double max_close_residual = 4.0;
   /** Acceptance: the similarity scale (scan in mm) must lie in this range; faces differ by far less. */
   double min_scale = 0.75;
   double max_scale = 1.35;
@@ -69,6 +83,8 @@ struct AutomaticInitialisationOptions
   double ambiguity_rotation_deg = 30.0;
   /** sigma of ln s in the refinement's scale prior (0: scale fixed at 1). */
   double scale_prior_sigma = 0.1;
+  /** Start poses (model -> scan, mm) refined beside the searched ones, e.g. a previous frame's pose. */
+  std::vector<SimilarityTransform> additional_starts;
   /** Worker threads for the nearest-neighbour searches (0: all cores). */
   unsigned threads = 0;
 
@@ -85,6 +101,7 @@ struct PoseHypothesis
   double scan_coverage = 0.0;     ///< share of scan points within inlier_distance of the posed mean face
   double median_distance = 0.0;   ///< over the covered points (mm)
   std::string start;              ///< where its search started, e.g. "axis +0 roll 90"
+  double close_residual = 0.0;    ///< posed core to the scan, truncated at close_truncation (mm^2)
 };
 
 /** \brief What the automatic initialisation found: the pose of the mean face on the scan, the model's landmarks placed
@@ -99,6 +116,7 @@ struct AutomaticInitialisation
   double scan_coverage = 0.0;           ///< share of the scan within inlier_distance of the posed mean face
   double median_distance = 0.0;         ///< of the covered points (mm)
   double robust_residual = 0.0;         ///< of the best hypothesis (mm^2)
+  double close_residual = 0.0;          ///< of the best hypothesis (mm^2, truncated at close_truncation)
   /** Residual of the best hypothesis over that of the best one that disagrees (more than ambiguity_rotation_deg
     * apart); 0 when every hypothesis agreed. Near 1: the pose is ambiguous. */
   double runner_up_ratio = 0.0;
