@@ -140,8 +140,9 @@ estimateScanUnit (const MultilinearWaveletModel& model, const Eigen::Matrix3Xd& 
   * residual wins. The scan must be in mm (convert with estimateScanUnit first).
   *
   * Throws NoFaceError, naming the reason, when the best pose covers less than min_coverage of the face core (or
-  * min_scan_coverage of the scan), fits worse than max_residual, has a scale outside [min_scale, max_scale], or a
-  * disagreeing hypothesis fits almost as well (ambiguity_ratio): never a silent bad pose.
+  * min_scan_coverage of the scan), fits worse than max_residual and, by the close residual, than max_close_residual
+  * (an occluded face passes by the latter), has a scale outside [min_scale, max_scale], or a disagreeing hypothesis
+  * fits almost as well (ambiguity_ratio): never a silent bad pose.
   */
 AutomaticInitialisation
 initialisePoseAutomatically (const MultilinearWaveletModel& model, const FittingTarget& target,
