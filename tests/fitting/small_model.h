@@ -4,7 +4,7 @@
 // on synthetic shapes whose identity and expression parts interact, as tests/model does.
 
 #include <pcl/mlwave/fitting/fitting_target.h>
-#include <pcl/mlwave/fitting/similarity_estimation.h>
+#include <pcl/mlwave/similarity_transform.h>
 #include <pcl/mlwave/multilinear_wavelet_trainer.h>
 #include <pcl/mlwave/subdivision_hierarchy_factory.h>
 

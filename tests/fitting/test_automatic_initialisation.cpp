@@ -2,6 +2,7 @@
 // found without landmarks agrees with the landmarks' pose, in a turned frame and in cm too, and scans that hold no
 // face are refused with NoFaceError.
 #include <pcl/mlwave/fitting/automatic_initialisation.h>
+#include <pcl/mlwave/fitting/similarity_estimation.h>
 #include <pcl/mlwave/io/mesh_io.h>
 #include <pcl/mlwave/io/model_io.h>
 #include <pcl/mlwave/landmark_mapping.h>

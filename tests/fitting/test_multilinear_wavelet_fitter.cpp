@@ -2,6 +2,7 @@
 
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
+#include <pcl/mlwave/fitting/similarity_estimation.h>
 #include <pcl/mlwave/io/model_io.h>
 #include <pcl/mlwave/launch_config.h>
 

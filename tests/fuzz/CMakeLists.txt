@@ -22,7 +22,7 @@ set(core_sources
   "${MLW_ROOT}/pcl_mlwave/src/model/multilinear_model.cpp"
   "${MLW_ROOT}/pcl_mlwave/src/model/global_multilinear_model.cpp"
   # The fit output files hold a similarity (std + Eigen).
-  "${MLW_ROOT}/pcl_mlwave/src/fitting/similarity_estimation.cpp")
+  "${MLW_ROOT}/pcl_mlwave/src/similarity_transform.cpp")
 
 set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 add_library(mlw_fuzz_io STATIC ${io_sources} ${core_sources})

@@ -1,5 +1,6 @@
 // MultilinearWaveletRegistration without setTargetLandmarks and without a guess: the face and its pose are found on
 // the target (the shipped sample, turned), and a target without a face throws NoFaceError.
+#include <pcl/mlwave/fitting/similarity_estimation.h>
 #include <pcl/mlwave/io/mesh_io.h>
 #include <pcl/mlwave/io/model_io.h>
 #include <pcl/mlwave/landmark_mapping.h>

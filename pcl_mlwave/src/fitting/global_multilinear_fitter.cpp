@@ -7,6 +7,7 @@
 
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/fitting/global_multilinear_fitter.h>
+#include <pcl/mlwave/fitting/similarity_estimation.h>
 
 #include <ceres/ceres.h>
 

@@ -12,6 +12,7 @@
 
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
+#include <pcl/mlwave/fitting/similarity_estimation.h>
 #include <pcl/mlwave/fitting/synthesised_point.h>
 
 #include <ceres/ceres.h>

@@ -2,7 +2,7 @@
 
 #include "projected_synthesis_cost.h"
 
-#include <pcl/mlwave/fitting/similarity_estimation.h>
+#include <pcl/mlwave/similarity_transform.h>
 
 namespace pcl {
 namespace mlwave {

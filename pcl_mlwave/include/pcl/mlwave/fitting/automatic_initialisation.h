@@ -2,7 +2,7 @@
 
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/fitting/fitting_target.h>
-#include <pcl/mlwave/fitting/similarity_estimation.h>
+#include <pcl/mlwave/similarity_transform.h>
 #include <pcl/mlwave/landmark_set.h>
 #include <pcl/mlwave/multilinear_wavelet_model.h>
 #include <pcl/mlwave/units.h>

@@ -1,6 +1,6 @@
 #pragma once
 
-#include <pcl/mlwave/fitting/similarity_estimation.h>
+#include <pcl/mlwave/similarity_transform.h>
 
 #include <Eigen/Core>
 
