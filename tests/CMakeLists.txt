@@ -27,8 +27,10 @@ foreach(module ${MLW_TEST_MODULES})
     add_executable(${target} ${source})
     target_link_libraries(${target} PRIVATE pcl_mlwave Ceres::ceres GTest::gtest GTest::gtest_main Threads::Threads)
     target_include_directories(${target} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-    if(module STREQUAL "fitting" OR module STREQUAL "common")
-      # The Ceres cost functions (src/fitting) and the thread pool (src/parallel_for.h) are internal.
+    if(module MATCHES "^(fitting|common|wavelet|model)$")
+      # Internals the tests check directly: the Ceres cost functions and the vertex-coefficient map (src/fitting),
+      # the thread pool (src/parallel_for.h), OpenSubdiv's reference refinement (src/hierarchy) and model quality's
+      # solvers (src/model).
       target_include_directories(${target} PRIVATE "${PROJECT_SOURCE_DIR}/pcl_mlwave/src")
     endif()
     if(module STREQUAL "apps")

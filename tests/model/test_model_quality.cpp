@@ -2,6 +2,7 @@
 // the whole evaluation on exact low-rank and one-shape databases.
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/model_quality.h>
+#include "model/model_quality_solvers.h"
 
 #include "model/model_test_support.h"
 

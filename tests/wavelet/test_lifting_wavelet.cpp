@@ -1,6 +1,6 @@
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/lifting_wavelet.h>
-#include <pcl/mlwave/opensubdiv_refinement.h>
+#include "hierarchy/opensubdiv_refinement.h"
 
 #include "test_support.h"
 #include "wavelet_cases.h"

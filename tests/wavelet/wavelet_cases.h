@@ -1,7 +1,7 @@
 #pragma once
 // Hierarchies and smooth finest-level surfaces shared by the wavelet tests.
 
-#include <pcl/mlwave/opensubdiv_refinement.h>
+#include "hierarchy/opensubdiv_refinement.h"
 #include <pcl/mlwave/subdivision_hierarchy_factory.h>
 
 #include "subdivision_meshes.h"

@@ -8,12 +8,12 @@
 #include "landmark_residual.h"
 #include "point_to_plane_residual.h"
 #include "projected_synthesis_patch.h"
+#include "synthesised_point.h"
 #include "temporal_residual.h"
 
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
 #include <pcl/mlwave/fitting/similarity_estimation.h>
-#include <pcl/mlwave/fitting/synthesised_point.h>
 
 #include <ceres/ceres.h>
 
@@ -136,7 +136,7 @@ MultilinearWaveletFitter::MultilinearWaveletFitter (MultilinearWaveletModel::Con
 {
   if (!model_)
     throw InvalidInputError ("multilinear wavelet fitter: no model");
-  map_ = VertexCoefficientMap (*model_);
+  map_ = std::make_unique<const VertexCoefficientMap> (*model_);
 }
 
 MultilinearWaveletFitter::~MultilinearWaveletFitter () = default;
@@ -170,8 +170,8 @@ MultilinearWaveletFitter::smoothingTerms () const
           continue;
         touched.clear ();
         for (const GridWeight& gw : stencil) {
-          const IndexSpan coefficients = map_.coefficients (gw.vertex);
-          const double* weights = map_.weights (gw.vertex);
+          const IndexSpan coefficients = map_->coefficients (gw.vertex);
+          const double* weights = map_->weights (gw.vertex);
           for (std::size_t k = 0; k < coefficients.size (); ++k) {
             const auto c = static_cast<std::size_t> (coefficients[k]);
             if (!seen[c]) {
@@ -349,7 +349,7 @@ private:
     const LandmarkSet& data = checked.data;
     for (const Landmark& landmark : data) {
       const GridLandmark* grid = face_.findLandmark (landmark.name);
-      landmarks_.push_back ({landmark.name, fitter_.map_.contributions (grid->weights), landmark.position});
+      landmarks_.push_back ({landmark.name, fitter_.map_->contributions (grid->weights), landmark.position});
     }
     if (start_.similarity)
       similarity_ = *start_.similarity;
@@ -428,8 +428,8 @@ private:
   std::vector<CoefficientContribution>
   splitVertex (int g, const FreeRange& range, Eigen::Vector3d& fixed) const
   {
-    const IndexSpan coefficients = fitter_.map_.coefficients (g);
-    const double* weights = fitter_.map_.weights (g);
+    const IndexSpan coefficients = fitter_.map_->coefficients (g);
+    const double* weights = fitter_.map_->weights (g);
     std::vector<CoefficientContribution> free;
     fixed.setZero ();
     for (std::size_t k = 0; k < coefficients.size (); ++k) {

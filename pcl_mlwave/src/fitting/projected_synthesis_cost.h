@@ -1,6 +1,6 @@
 #pragma once
 
-#include <pcl/mlwave/fitting/synthesised_point.h>
+#include "synthesised_point.h"
 
 #include <ceres/cost_function.h>
 

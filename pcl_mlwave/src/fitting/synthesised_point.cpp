@@ -1,6 +1,6 @@
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/face_template.h>
-#include <pcl/mlwave/fitting/synthesised_point.h>
+#include "synthesised_point.h"
 #include <pcl/mlwave/multilinear_wavelet_model.h>
 
 #include <map>

@@ -1,5 +1,5 @@
 #include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/fitting/vertex_coefficient_map.h>
+#include "vertex_coefficient_map.h"
 #include <pcl/mlwave/multilinear_wavelet_model.h>
 
 #include <algorithm>

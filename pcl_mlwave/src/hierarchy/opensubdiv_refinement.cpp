@@ -1,5 +1,5 @@
 #include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/opensubdiv_refinement.h>
+#include "opensubdiv_refinement.h"
 
 #include "hierarchy/opensubdiv_topology.h"
 

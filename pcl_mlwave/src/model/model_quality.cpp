@@ -1,5 +1,6 @@
 #include "../parallel_for.h"
 #include "../stopwatch.h"
+#include "model_quality_solvers.h"
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/io/global_multilinear_model_io.h>
 #include <pcl/mlwave/io/local_wavelet_pca_io.h>

@@ -3,7 +3,6 @@
 #include <pcl/mlwave/fitting/fit_result.h>
 #include <pcl/mlwave/fitting/fitting_options.h>
 #include <pcl/mlwave/fitting/fitting_target.h>
-#include <pcl/mlwave/fitting/vertex_coefficient_map.h>
 #include <pcl/mlwave/landmark_set.h>
 #include <pcl/mlwave/multilinear_wavelet_model.h>
 
@@ -16,6 +15,8 @@
 
 namespace pcl {
 namespace mlwave {
+
+class VertexCoefficientMap;
 
 /** \brief Where a fit starts and what it may change; the defaults are a fresh static fit.
   *
@@ -83,7 +84,8 @@ private:
 
   MultilinearWaveletModel::ConstPtr model_;
   FittingOptions options_;
-  VertexCoefficientMap map_;
+  /** The synthesis basis transposed (grid vertex -> coefficients); internal (src/fitting). */
+  std::unique_ptr<const VertexCoefficientMap> map_;
   mutable std::once_flag smoothing_once_;
   mutable std::unique_ptr<Precomputed> smoothing_;
 };

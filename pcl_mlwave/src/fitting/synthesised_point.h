@@ -1,6 +1,6 @@
 #pragma once
 
-#include <pcl/mlwave/fitting/vertex_coefficient_map.h>
+#include "vertex_coefficient_map.h"
 
 #include <Eigen/Core>
 
