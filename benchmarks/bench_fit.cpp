@@ -7,6 +7,7 @@
 #include <pcl/mlwave/io/model_io.h>
 #include <pcl/mlwave/landmark_mapping.h>
 #include <pcl/mlwave/launch_config.h>
+#include <pcl/mlwave/statistics.h>
 
 #include <benchmark/benchmark.h>
 
@@ -58,8 +59,7 @@ fitSample (benchmark::State& state, const char* config, FittingSolver solver)
     for (Eigen::Index g = 0; g < result.vertex_distances.size (); ++g)
       if (result.vertex_has_correspondence[static_cast<std::size_t> (g)])
         d.push_back (result.vertex_distances[g]);
-    std::nth_element (d.begin (), d.begin () + static_cast<long> (d.size () / 2), d.end ());
-    median = d[d.size () / 2];
+    median = pcl::mlwave::median (std::move (d));
     state.counters["nn_s"] = result.report.correspondence_seconds;
     state.counters["solve_s"] = result.report.solve_seconds;
   }

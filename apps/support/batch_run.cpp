@@ -11,6 +11,7 @@
 #include <pcl/mlwave/io/mesh_io.h>
 #include <pcl/mlwave/io/model_io.h>
 #include <pcl/mlwave/launch_config.h>
+#include <pcl/mlwave/statistics.h>
 #include <pcl/mlwave/triangle_mesh_search.h>
 
 #include <fcntl.h>
@@ -102,8 +103,7 @@ statistics (std::vector<double> distances)
   DistanceStatistics s;
   if (distances.empty ())
     return s;
-  std::sort (distances.begin (), distances.end ());
-  s.median = distances[distances.size () / 2];
+  s.median = median (distances);
   double sum = 0.0, squared = 0.0;
   int below = 0;
   for (double d : distances) {
@@ -600,7 +600,7 @@ collectBatch (const fs::path& batch, const fs::path& out, const std::function<vo
         for (double x : v)
           sum += x;
         yaml << ", mean: " << formatNumber (sum / static_cast<double> (v.size ())) << ", median: "
-             << formatNumber (v[v.size () / 2]) << ", min: " << formatNumber (v.front ()) << ", max: "
+             << formatNumber (median (v)) << ", min: " << formatNumber (v.front ()) << ", max: "
              << formatNumber (v.back ());
       }
       yaml << "}\n";

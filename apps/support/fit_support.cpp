@@ -11,6 +11,7 @@
 #include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/io/mesh_io.h>
 #include <pcl/mlwave/landmark_mapping.h>
+#include <pcl/mlwave/statistics.h>
 
 #include <algorithm>
 #include <cmath>
@@ -200,8 +201,7 @@ summariseDistances (const FitResult& result)
   summary.count = static_cast<int> (used.size ());
   if (used.empty ())
     return summary;
-  std::sort (used.begin (), used.end ());
-  summary.median = used[used.size () / 2];
+  summary.median = median (used);
   double sum = 0.0;
   int below = 0;
   for (double d : used) {

@@ -14,6 +14,7 @@
 #include <pcl/mlwave/io/sequence_io.h>
 #include <pcl/mlwave/launch_config.h>
 #include <pcl/mlwave/progress_bar.h>
+#include <pcl/mlwave/statistics.h>
 #include <pcl/mlwave/tracking/sequence_tracker.h>
 #include <pcl/mlwave/triangle_mesh_search.h>
 
@@ -135,15 +136,6 @@ loadTrackedFrames (const std::string& path)
   if (csv.columns != framesCsvColumns ())
     throw FileError::atLine (path, 1, "not an mlw_track frames.csv header");
   return std::move (csv.frames);
-}
-
-double
-median (std::vector<double> values)
-{
-  if (values.empty ())
-    return std::nan ("");
-  std::sort (values.begin (), values.end ());
-  return values[values.size () / 2];
 }
 
 /** Ground-truth error, jitter and identity drift of a sequence's fitted frames, from the files on disk (so that

@@ -4,6 +4,7 @@
 #include <pcl/mlwave/io/mesh_io.h>
 #include <pcl/mlwave/landmark_mapping.h>
 #include <pcl/mlwave/multilinear_wavelet_model.h>
+#include <pcl/mlwave/statistics.h>
 #include <pcl/mlwave/triangle_mesh_search.h>
 
 #include <nanoflann.hpp>
@@ -51,16 +52,6 @@ nearestVertexDistances (const Eigen::Matrix3Xd& points, const Mesh& cloud)
     distances[i] = std::sqrt (squared);
   }
   return distances;
-}
-
-double
-percentile (std::vector<double> values, double fraction)
-{
-  if (values.empty ())
-    return std::nan ("");
-  const std::size_t k = std::min (values.size () - 1, static_cast<std::size_t> (fraction * (values.size () - 1) + 0.5));
-  std::nth_element (values.begin (), values.begin () + static_cast<std::ptrdiff_t> (k), values.end ());
-  return values[k];
 }
 
 std::string
@@ -115,7 +106,7 @@ summariseDistances (const Eigen::VectorXd& distances, const std::vector<int>& dr
   if (values.empty ())
     return "no vertices";
   char text[96];
-  std::snprintf (text, sizeof (text), "median %.2f mm, 95th percentile %.2f mm", percentile (values, 0.5),
+  std::snprintf (text, sizeof (text), "median %.2f mm, 95th percentile %.2f mm", median (values),
                  percentile (values, 0.95));
   return text;
 }
@@ -146,7 +137,7 @@ regionSummary (const Eigen::VectorXd& distances, const std::vector<int>& vertice
     const double beyond =
       std::count_if (values.begin (), values.end (), [tau_mm] (double d) { return d > tau_mm; }) / double (values.size ());
     std::snprintf (text, sizeof (text), "%s (%zu vertices): median %.2f mm, 95th percentile %.2f mm, %.1f %% beyond %g mm",
-                   name, values.size (), percentile (values, 0.5), percentile (values, 0.95), 100.0 * beyond, tau_mm);
+                   name, values.size (), median (values), percentile (values, 0.95), 100.0 * beyond, tau_mm);
     return std::string (text);
   };
   std::vector<std::string> lines {line ("face", vertices)};

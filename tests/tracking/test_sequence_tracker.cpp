@@ -95,6 +95,23 @@ TEST_F (SequenceTrackerTest, IdentityIsFixedToTheMeanOfTheFirstKFrames)
   EXPECT_THROW (SequenceTracker (*fitter_, invalid), InvalidInputError);
 }
 
+TEST_F (SequenceTrackerTest, FrameQualityIsTheTrueMedianOverCorrespondedVertices)
+{
+  const FaceTemplate& face = model_->getFaceTemplate ();
+  FitResult result;
+  const Eigen::Index n = static_cast<Eigen::Index> (face.mask ().size ());
+  result.vertex_distances = Eigen::VectorXd::Constant (n, 100.0);
+  result.vertex_has_correspondence.assign (static_cast<std::size_t> (n), 0);
+  const double used[] = {0.4, 0.1, 0.3, 0.2};  // an even count: (0.2 + 0.3) / 2, where the upper median said 0.3
+  for (Eigen::Index g = 0; g < 4; ++g) {
+    result.vertex_distances[g] = used[g];
+    result.vertex_has_correspondence[static_cast<std::size_t> (g)] = 1;
+  }
+  const TrackedFrameQuality quality = TrackedFrameQuality::of (result, face);
+  EXPECT_EQ (quality.median_mm, 0.5 * (0.2 + 0.3));
+  EXPECT_DOUBLE_EQ (quality.coverage, 4.0 / static_cast<double> (face.numUnmasked ()));
+}
+
 TEST (SequenceTrackerDegradation, AMedianJumpOrACoverageDropDegradesAFrame)
 {
   TrackingOptions options;  // factor 2 and 0.3 mm, coverage drop 0.1

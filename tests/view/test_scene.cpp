@@ -156,8 +156,8 @@ TEST (ViewScene, RegionSummaryAndHistogramCountOnlyVerticesWithData)
   const std::vector<int> all {0, 1, 2, 3, 4};
   const std::vector<std::string> lines = view::regionSummary (distances, all, {1, 2}, 10.0);
   ASSERT_EQ (lines.size (), 2u);
-  EXPECT_EQ (lines[0], "face (4 vertices): median 2.00 mm, 95th percentile 12.00 mm, 25.0 % beyond 10 mm");
-  EXPECT_EQ (lines[1], "detail region (2 vertices): median 2.00 mm, 95th percentile 2.00 mm, 0.0 % beyond 10 mm");
+  EXPECT_EQ (lines[0], "face (4 vertices): median 1.50 mm, 95th percentile 10.50 mm, 25.0 % beyond 10 mm");
+  EXPECT_EQ (lines[1], "detail region (2 vertices): median 1.50 mm, 95th percentile 1.95 mm, 0.0 % beyond 10 mm");
   EXPECT_EQ (view::regionSummary (distances, all, {}, 1.5).size (), 1u);
   EXPECT_EQ (view::regionSummary (distances, all, {}, 1.5)[0].substr (0, 16), "face (4 vertices");
   // Five bins over [0, 5): 0.5, 1.0 and 2.0 in their bins, 12 in the last (beyond), NaN nowhere.

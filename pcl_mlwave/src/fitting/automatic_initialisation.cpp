@@ -1,5 +1,6 @@
 #include <pcl/mlwave/fitting/automatic_initialisation.h>
 #include <pcl/mlwave/fitting/similarity_refinement.h>
+#include <pcl/mlwave/statistics.h>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
@@ -101,10 +102,8 @@ oneWay (const FittingTarget& surface, const Eigen::Matrix3Xd& queries, const Aut
   const double count = static_cast<double> (std::max<std::size_t> (1, nearest.size ()));
   residual /= count;
   coverage = static_cast<double> (covered.size ()) / count;
-  if (median && !covered.empty ()) {
-    std::nth_element (covered.begin (), covered.begin () + static_cast<std::ptrdiff_t> (covered.size () / 2), covered.end ());
-    *median = covered[covered.size () / 2];
-  }
+  if (median && !covered.empty ())
+    *median = pcl::mlwave::median (std::move (covered));
 }
 
 /** Both ways: the posed core of the mean face to the scan, and the scan points near the posed core (within the core

@@ -1,5 +1,6 @@
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/fitting/fit_evaluation.h>
+#include <pcl/mlwave/statistics.h>
 
 #include <algorithm>
 #include <cmath>
@@ -61,9 +62,7 @@ summariseErrors (std::vector<double> values)
     summary.median = summary.mean = summary.below_1mm = std::numeric_limits<double>::quiet_NaN ();
     return summary;
   }
-  std::sort (values.begin (), values.end ());
-  const std::size_t half = values.size () / 2;
-  summary.median = values.size () % 2 ? values[half] : 0.5 * (values[half - 1] + values[half]);
+  summary.median = median (values);
   double sum = 0.0;
   int below = 0;
   for (double v : values) {

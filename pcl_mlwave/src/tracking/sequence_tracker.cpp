@@ -3,6 +3,7 @@
 #include <pcl/mlwave/exceptions.h>
 #include <pcl/mlwave/face_template.h>
 #include <pcl/mlwave/fitting/fitting_target.h>
+#include <pcl/mlwave/statistics.h>
 
 #include <algorithm>
 #include <cmath>
@@ -47,10 +48,8 @@ TrackedFrameQuality::of (const FitResult& result, const FaceTemplate& face)
   TrackedFrameQuality quality;
   const double unmasked = static_cast<double> (face.numUnmasked ());
   quality.coverage = unmasked > 0 ? static_cast<double> (used.size ()) / unmasked : 0.0;
-  if (!used.empty ()) {
-    std::nth_element (used.begin (), used.begin () + static_cast<std::ptrdiff_t> (used.size () / 2), used.end ());
-    quality.median_mm = used[used.size () / 2];
-  }
+  if (!used.empty ())
+    quality.median_mm = median (std::move (used));
   return quality;
 }
 
