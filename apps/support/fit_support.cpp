@@ -11,7 +11,6 @@
 #include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/io/mesh_io.h>
 #include <pcl/mlwave/landmark_mapping.h>
-#include <pcl/mlwave/statistics.h>
 
 #include <algorithm>
 #include <cmath>
@@ -188,29 +187,6 @@ saveVertexDistances (const std::string& path, const FitResult& result, const Fit
     out << ',' << int (result.vertex_has_correspondence[static_cast<std::size_t> (g)]) << '\n';
   }
   writeFileAtomically (path, out.str ());
-}
-
-DistanceSummary
-summariseDistances (const FitResult& result)
-{
-  std::vector<double> used;
-  for (Eigen::Index g = 0; g < result.vertex_distances.size (); ++g)
-    if (result.vertex_has_correspondence[static_cast<std::size_t> (g)])
-      used.push_back (result.vertex_distances[g]);
-  DistanceSummary summary;
-  summary.count = static_cast<int> (used.size ());
-  if (used.empty ())
-    return summary;
-  summary.median = median (used);
-  double sum = 0.0;
-  int below = 0;
-  for (double d : used) {
-    sum += d;
-    below += d < 1.0 ? 1 : 0;
-  }
-  summary.mean = sum / static_cast<double> (used.size ());
-  summary.below_1mm = static_cast<double> (below) / static_cast<double> (used.size ());
-  return summary;
 }
 
 void

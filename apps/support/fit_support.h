@@ -156,18 +156,6 @@ saveFitOutputs (const std::string& output, const pcl::mlwave::MultilinearWavelet
                 const FittedMeshOptions& mesh_options, const std::function<void (const std::string&)>& moved = {},
                 const std::string& pose_yaml = {});
 
-/** Median and fraction under 1 mm of the distances of vertices with a correspondence. */
-struct DistanceSummary
-{
-  double median = 0.0;
-  double mean = 0.0;
-  double below_1mm = 0.0;  ///< fraction in [0, 1]
-  int count = 0;
-};
-
-DistanceSummary
-summariseDistances (const pcl::mlwave::FitResult& result);
-
 /** One line: time, similarity, landmark RMS and the FitQuality distances (exact, every fitted vertex). */
 void
 printFitSummary (std::ostream& out, const std::string& output, const pcl::mlwave::FitResult& result,

@@ -15,6 +15,7 @@
 #include <pcl/mlwave/launch_config.h>
 #include <pcl/mlwave/progress_bar.h>
 #include <pcl/mlwave/statistics.h>
+#include <pcl/mlwave/tracking/sequence_metrics.h>
 #include <pcl/mlwave/tracking/sequence_tracker.h>
 #include <pcl/mlwave/triangle_mesh_search.h>
 
@@ -184,85 +185,20 @@ measureSequence (SequenceSummary& summary, const MultilinearWaveletModel& model,
     if (fs::is_regular_file (gt)) {
       const Mesh truth = loadMesh (gt.string ());
       truths.back () = truth.vertices;
-      const TriangleMeshSearch search (truth);
-      const Eigen::VectorXd distances = search.distances (fitted.back ());
-      measure.gt_rms = std::sqrt (distances.squaredNorm () / static_cast<double> (distances.size ()));
-      measure.gt_median = median (std::vector<double> (distances.data (), distances.data () + distances.size ()));
-      measure.gt_below_1mm = (distances.array () < 1.0).cast<double> ().mean ();
+      measure = groundTruthMeasure (row.frame, TriangleMeshSearch (truth).distances (fitted.back ()));
     }
     summary.measures.push_back (measure);
   }
-  if (summary.has_ground_truth) {
-    double rms = 0.0, med = 0.0;
-    int count = 0;
-    for (const FrameMeasure& measure : summary.measures)
-      if (std::isfinite (measure.gt_rms)) {
-        rms += measure.gt_rms;
-        med += measure.gt_median;
-        ++count;
-      }
-    if (count > 0) {
-      summary.gt_rms_mean = rms / count;
-      summary.gt_median_mean = med / count;
-    }
-    double below = 0.0, worst = 2.0;
-    int measured = 0;
-    for (const FrameMeasure& measure : summary.measures)
-      if (std::isfinite (measure.gt_below_1mm)) {
-        below += measure.gt_below_1mm;
-        worst = std::min (worst, measure.gt_below_1mm);
-        ++measured;
-      }
-    if (measured > 0) {
-      summary.gt_below_1mm_mean = below / measured;
-      summary.gt_below_1mm_min = worst;
-    }
-  }
-  // Second differences over successive fitted frames, per frame interval squared: frames a, b, c at spacings
-  // h1 = b - a, h2 = c - b give 2 ((x_c - x_b) / h2 - (x_b - x_a) / h1) / (h1 + h2), which is x_c - 2 x_b + x_a
-  // for neighbours, so that one skipped frame leaves a measure instead of none.
-  const auto second_difference = [&] (const std::vector<Eigen::Matrix3Xd>& shapes, std::size_t k) {
-    const double h1 = numbers[k] - numbers[k - 1], h2 = numbers[k + 1] - numbers[k];
-    return (2.0 * ((shapes[k + 1] - shapes[k]) / h2 - (shapes[k] - shapes[k - 1]) / h1) / (h1 + h2))
-      .colwise ()
-      .norm ()
-      .mean ();
-  };
-  double acceleration = 0.0;
-  int triples = 0;
-  for (std::size_t k = 1; k + 1 < fitted.size (); ++k) {
-    acceleration += second_difference (fitted, k);
-    ++triples;
-  }
-  if (triples > 0)
-    summary.jitter_mm = acceleration / triples;
+  if (summary.has_ground_truth)
+    summariseGroundTruth (summary);
+  summary.jitter_mm = sequenceJitter (numbers, fitted);
   // The ground truth's own acceleration (head motion and expression) on the same frames, where its meshes share one
   // vertex order.
-  double true_acceleration = 0.0;
-  int true_triples = 0;
-  for (std::size_t k = 1; k + 1 < truths.size (); ++k)
-    if (truths[k].cols () > 0 && truths[k - 1].cols () == truths[k].cols () && truths[k + 1].cols () == truths[k].cols ()) {
-      true_acceleration += second_difference (truths, k);
-      ++true_triples;
-    }
-  if (true_triples > 0)
-    summary.ground_truth_jitter_mm = true_acceleration / true_triples;
-  if (!identity_shapes.empty ()) {
-    Eigen::Matrix3Xd mean = Eigen::Matrix3Xd::Zero (3, identity_shapes.front ().cols ());
-    for (const Eigen::Matrix3Xd& shape : identity_shapes)
-      mean += shape;
-    mean /= static_cast<double> (identity_shapes.size ());
-    double squared = 0.0, largest = 0.0;
-    for (const Eigen::Matrix3Xd& shape : identity_shapes) {
-      const double rms = std::sqrt ((shape - mean).colwise ().squaredNorm ().mean ());
-      squared += rms * rms;
-      largest = std::max (largest, rms);
-    }
-    summary.identity_drift_rms_mm = std::sqrt (squared / static_cast<double> (identity_shapes.size ()));
-    summary.identity_drift_max_mm = largest;
-  }
+  summary.ground_truth_jitter_mm = sequenceJitter (numbers, truths);
+  const IdentityDrift drift = identityDrift (identity_shapes);
+  summary.identity_drift_rms_mm = drift.rms_mm;
+  summary.identity_drift_max_mm = drift.max_mm;
 }
-
 
 } // namespace
 
@@ -481,19 +417,12 @@ trackSequence (const SequenceInput& sequence, const fs::path& out_dir, const Mul
                       << ")\n";
           first_pose = found.similarity;
         }
-        FitResult result;
-        try {
-          result = tracker.track (target, landmarks, first_pose);
-        }
-        catch (const InvalidInputError& error) {
-          // Bad landmarks on a later frame: track it from the previous similarity instead.
-          if (tracker.state ().empty () || landmarks.empty ())
-            throw;
-          std::cerr << kTool << ": warning: " << frame.path.string () << ": landmarks not used (" << error.what ()
+        // Bad landmarks on a later frame: tracked from the previous similarity instead.
+        std::string landmarks_dropped;
+        const FitResult result = tracker.trackWithLandmarkFallback (target, landmarks, landmarks_dropped, first_pose);
+        if (!landmarks_dropped.empty ())
+          std::cerr << kTool << ": warning: " << frame.path.string () << ": landmarks not used (" << landmarks_dropped
                     << ")\n";
-          landmarks = LandmarkSet ();
-          result = tracker.track (target, landmarks);
-        }
         for (const std::string& warning : result.report.warnings)
           std::cerr << kTool << ": warning: " << frame.path.string () << ": " << warning << "\n";
         const TrackedFrameOutcome& outcome = tracker.lastOutcome ();
@@ -506,15 +435,10 @@ trackSequence (const SequenceInput& sequence, const fs::path& out_dir, const Mul
         row.tracking = toString (outcome.tracking);
         row.coverage = outcome.quality.coverage;
         saveFrame (out_dir, frame, fitter, result, landmarks);
-        const mlw_app::DistanceSummary distances = mlw_app::summariseDistances (result);
-        double squared = 0.0;
-        for (Eigen::Index g = 0; g < result.vertex_distances.size (); ++g)
-          if (result.vertex_has_correspondence[static_cast<std::size_t> (g)])
-            squared += result.vertex_distances[g] * result.vertex_distances[g];
-        const double rms = distances.count > 0 ? std::sqrt (squared / distances.count) : std::nan ("");
+        const TrackedFrameDistances distances = trackedFrameDistances (result);
         row.status = "ok";
-        row.rms_mm = rms;
-        row.median_mm = distances.median;
+        row.rms_mm = distances.rms_mm;
+        row.median_mm = distances.median_mm;
         row.below_1mm = distances.below_1mm;
         row.landmarks = result.report.landmarks_used;
         row.seconds = result.report.total_seconds;
@@ -541,24 +465,7 @@ trackSequence (const SequenceInput& sequence, const fs::path& out_dir, const Mul
     summary.wall_seconds_per_frame =
       std::chrono::duration<double> (std::chrono::steady_clock::now () - wall_start).count () / summary.frames_this_run;
 
-  double fit_seconds = 0.0, median_sum = 0.0;
-  for (const TrackedFrame& row : rows) {
-    summary.timings.push_back ({row.frame, row.ok () ? row.tracking : std::string (), row.seconds});
-    summary.reinitialised += row.tracking == toString (FrameTracking::Reinitialised) ? 1 : 0;
-    summary.degraded += row.tracking == toString (FrameTracking::Degraded) ? 1 : 0;
-  }
-  for (const TrackedFrame& row : rows)
-    if (row.ok ()) {
-      ++summary.fitted;
-      fit_seconds += row.seconds;
-      median_sum += row.median_mm;
-    }
-    else
-      summary.skipped.emplace_back (row.frame, row.status);
-  if (summary.fitted > 0) {
-    summary.fit_seconds_mean = fit_seconds / summary.fitted;
-    summary.median_mm_mean = median_sum / summary.fitted;
-  }
+  summariseFrameRows (rows, summary);
   fs::path gt_dir;
   if (!sequence.ground_truth_dir.empty () && fs::is_directory (sequence.ground_truth_dir))
     gt_dir = sequence.ground_truth_dir;

@@ -3,6 +3,7 @@
 // tracked frame by frame (SequenceTracker) into one output folder, resumably, and summarised.
 
 #include <pcl/mlwave/fitting/fitting_options.h>
+#include <pcl/mlwave/tracking/sequence_metrics.h>
 #include <pcl/mlwave/tracking/sequence_tracker.h>
 
 #include <cmath>
@@ -52,49 +53,14 @@ framesIn (const std::filesystem::path& folder);
 std::vector<SequenceInput>
 findSequences (const std::filesystem::path& root, const std::vector<std::filesystem::path>& excluded);
 
-/** What the tool knows of one frame for its summary. */
-struct FrameMeasure
-{
-  int frame = 0;
-  double gt_rms = std::nan ("");
-  double gt_median = std::nan ("");
-  double gt_below_1mm = std::nan ("");  ///< fraction of unmasked fitted vertices within 1 mm of the true surface
-};
-
-/** One frame of the summary's per-frame list. */
-struct FrameTiming
-{
-  int frame = 0;
-  std::string tracking;                 ///< frames.csv's tracking column ("" for a skipped frame)
-  double seconds = std::nan ("");       ///< the fit's own time (with a refit)
-};
-
-/** The summary of one sequence. */
-struct SequenceSummary
+/** The summary of one sequence: the library's metrics (tracking/sequence_metrics.h) and what this run did. */
+struct SequenceSummary : pcl::mlwave::SequenceMetrics
 {
   std::string name;
   int frames = 0;
-  int fitted = 0;
-  std::vector<std::pair<int, std::string>> skipped;  ///< frame, status
-  double fit_seconds_mean = 0.0;                    ///< the fits' own time, over fitted frames (all runs)
   double wall_seconds_per_frame = std::nan ("");    ///< this run: load + fit + write
   int frames_this_run = 0;
   bool has_ground_truth = false;
-  std::vector<FrameMeasure> measures;
-  double gt_rms_mean = std::nan ("");
-  double gt_median_mean = std::nan ("");
-  double gt_below_1mm_min = std::nan ("");  ///< the worst frame's fraction within 1 mm of the ground truth
-  double gt_below_1mm_mean = std::nan ("");
-  std::vector<FrameTiming> timings;        ///< every recorded frame, in order
-  int reinitialised = 0;                    ///< frames refitted from the last good one
-  int degraded = 0;                         ///< frames still degraded after the refit (kept, flagged)
-  /** Mean |x_{t+1} - 2 x_t + x_{t-1}| over unmasked vertices and triples of successive fitted frames (per frame
-    * interval squared: a triple around a skipped frame is scaled by its spacing). */
-  double jitter_mm = std::nan ("");
-  double ground_truth_jitter_mm = std::nan (""); ///< the same of the ground-truth meshes (the true motion's share)
-  double identity_drift_rms_mm = std::nan (""); ///< RMS over fitted frames of the identity shape's distance to their mean
-  double identity_drift_max_mm = std::nan ("");
-  double median_mm_mean = std::nan ("");       ///< mean over fitted frames of the median distance to the scan
 };
 
 struct TrackSettings

@@ -155,6 +155,23 @@ SequenceTracker::track (const FittingTarget& target, const LandmarkSet& landmark
   return result;
 }
 
+FitResult
+SequenceTracker::trackWithLandmarkFallback (const FittingTarget& target, LandmarkSet& landmarks, std::string& dropped,
+                                            const std::optional<SimilarityTransform>& first_pose)
+{
+  dropped.clear ();
+  try {
+    return track (target, landmarks, first_pose);
+  }
+  catch (const InvalidInputError& error) {
+    if (state_.empty () || landmarks.empty ())
+      throw;
+    dropped = error.what ();
+  }
+  landmarks = LandmarkSet ();
+  return track (target, landmarks);
+}
+
 void
 SequenceTracker::advance (TrackingState& state, const Eigen::MatrixXd& identity, const Eigen::MatrixXd& expression,
                           const SimilarityTransform& similarity, const TrackingOptions& options)

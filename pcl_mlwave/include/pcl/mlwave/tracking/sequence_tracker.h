@@ -123,6 +123,15 @@ public:
   track (const FittingTarget& target, const LandmarkSet& landmarks,
          const std::optional<SimilarityTransform>& first_pose = std::nullopt);
 
+  /** \brief The retry policy of a tracked frame's landmarks: track (), and when a later frame's landmarks are rejected
+    * (InvalidInputError: too few template landmarks, one far from the scan) once more without them, from the
+    * previous similarity, so that one bad landmark file does not cost the frame. Then \a landmarks is cleared and
+    * \a dropped says why (it is empty when the landmarks were used). The first frame, and a frame without
+    * landmarks, throw as track () does. */
+  FitResult
+  trackWithLandmarkFallback (const FittingTarget& target, LandmarkSet& landmarks, std::string& dropped,
+                             const std::optional<SimilarityTransform>& first_pose = std::nullopt);
+
   /** \brief How the last track () went. */
   const TrackedFrameOutcome& lastOutcome () const { return outcome_; }
 

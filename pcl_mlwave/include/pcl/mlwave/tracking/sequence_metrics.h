@@ -1,0 +1,108 @@
+#pragma once
+// What a tracked sequence is measured by: each frame's distances to its scan (frames.csv's rms_mm, median_mm,
+// below_1mm) and to its ground truth, and the sequence's counts, means, jitter and identity drift, from the rows of
+// frames.csv and the fitted shapes. mlw_track and mlw_batch write these; the tests bound them.
+
+#include <pcl/mlwave/fitting/fit_result.h>
+#include <pcl/mlwave/io/sequence_io.h>
+
+#include <Eigen/Core>
+
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace pcl {
+namespace mlwave {
+
+/** \brief One fit's distances to its scan over the vertices with a correspondence (nearest points). */
+struct TrackedFrameDistances
+{
+  int count = 0;                                             ///< vertices with a correspondence
+  double rms_mm = std::numeric_limits<double>::quiet_NaN ();  ///< NaN without any
+  double median_mm = 0.0;                                    ///< 0 without any, as frames.csv has always had
+  double mean_mm = 0.0;
+  double below_1mm = 0.0;                                    ///< fraction in [0, 1]
+};
+
+/** \brief The distances frames.csv records for \a result (its final correspondences). */
+TrackedFrameDistances
+trackedFrameDistances (const FitResult& result);
+
+/** \brief One fitted frame against its ground-truth mesh (NaN where the frame has none). */
+struct FrameMeasure
+{
+  int frame = 0;
+  double gt_rms = std::numeric_limits<double>::quiet_NaN ();
+  double gt_median = std::numeric_limits<double>::quiet_NaN ();
+  double gt_below_1mm = std::numeric_limits<double>::quiet_NaN ();  ///< fraction of the vertices within 1 mm
+};
+
+/** \brief The measure of \a frame from \a distances: the fitted (unmasked) vertices' distances to the true surface. */
+FrameMeasure
+groundTruthMeasure (int frame, const Eigen::VectorXd& distances);
+
+/** \brief One recorded frame of the summary's per-frame list. */
+struct FrameTiming
+{
+  int frame = 0;
+  std::string tracking;                                       ///< frames.csv's tracking column ("" for a skipped frame)
+  double seconds = std::numeric_limits<double>::quiet_NaN ();  ///< the fit's own time (with a refit)
+};
+
+/** \brief The measures of one tracked sequence. */
+struct SequenceMetrics
+{
+  int fitted = 0;
+  std::vector<std::pair<int, std::string>> skipped;  ///< frame, status
+  double fit_seconds_mean = 0.0;                    ///< the fits' own time, over fitted frames
+  std::vector<FrameTiming> timings;                 ///< every recorded frame, in order
+  int reinitialised = 0;                            ///< frames refitted from the last good one
+  int degraded = 0;                                 ///< frames still degraded after the refit (kept, flagged)
+  double median_mm_mean = std::numeric_limits<double>::quiet_NaN ();  ///< mean over fitted frames of median_mm
+
+  std::vector<FrameMeasure> measures;  ///< per fitted frame, where a ground truth folder is given
+  double gt_rms_mean = std::numeric_limits<double>::quiet_NaN ();
+  double gt_median_mean = std::numeric_limits<double>::quiet_NaN ();
+  double gt_below_1mm_min = std::numeric_limits<double>::quiet_NaN ();  ///< the worst frame's fraction within 1 mm
+  double gt_below_1mm_mean = std::numeric_limits<double>::quiet_NaN ();
+
+  /** sequenceJitter of the fitted shapes, and of the ground-truth meshes on the same frames (the true motion's share). */
+  double jitter_mm = std::numeric_limits<double>::quiet_NaN ();
+  double ground_truth_jitter_mm = std::numeric_limits<double>::quiet_NaN ();
+  /** identityDrift of the fitted frames' identity shapes. */
+  double identity_drift_rms_mm = std::numeric_limits<double>::quiet_NaN ();
+  double identity_drift_max_mm = std::numeric_limits<double>::quiet_NaN ();
+};
+
+/** \brief Sets the counts, timings and means of \a metrics from frames.csv's \a rows. */
+void
+summariseFrameRows (const std::vector<TrackedFrame>& rows, SequenceMetrics& metrics);
+
+/** \brief Sets the ground-truth means and the worst frame of \a metrics from its measures. */
+void
+summariseGroundTruth (SequenceMetrics& metrics);
+
+/** \brief Mean |x_{t+1} - 2 x_t + x_{t-1}| over vertices and triples of successive entries of \a shapes (3 x vertices,
+  * frame numbers \a frames, increasing), per frame interval squared: frames a, b, c at spacings h1 = b - a, h2 = c - b
+  * give 2 ((x_c - x_b) / h2 - (x_b - x_a) / h1) / (h1 + h2), which is x_c - 2 x_b + x_a for neighbours, so that one
+  * skipped frame leaves a measure instead of none. Triples whose shapes are empty or differ in size are left out
+  * (ground truth without one vertex order); NaN when none is left. */
+double
+sequenceJitter (const std::vector<int>& frames, const std::vector<Eigen::Matrix3Xd>& shapes);
+
+/** \brief How far the identity moves over a sequence: per frame the RMS vertex distance of its identity shape to the
+  * mean of all, then their RMS and maximum. */
+struct IdentityDrift
+{
+  double rms_mm = std::numeric_limits<double>::quiet_NaN ();
+  double max_mm = std::numeric_limits<double>::quiet_NaN ();
+};
+
+/** \brief The drift of \a identity_shapes (3 x vertices each; NaN for none). */
+IdentityDrift
+identityDrift (const std::vector<Eigen::Matrix3Xd>& identity_shapes);
+
+} // namespace mlwave
+} // namespace pcl

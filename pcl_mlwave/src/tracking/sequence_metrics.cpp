@@ -1,0 +1,142 @@
+#include <pcl/mlwave/tracking/sequence_metrics.h>
+#include <pcl/mlwave/tracking/sequence_tracker.h>
+#include <pcl/mlwave/statistics.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace pcl {
+namespace mlwave {
+
+TrackedFrameDistances
+trackedFrameDistances (const FitResult& result)
+{
+  std::vector<double> used;
+  double squared = 0.0;
+  for (Eigen::Index g = 0; g < result.vertex_distances.size (); ++g)
+    if (result.vertex_has_correspondence[static_cast<std::size_t> (g)]) {
+      used.push_back (result.vertex_distances[g]);
+      squared += result.vertex_distances[g] * result.vertex_distances[g];
+    }
+  TrackedFrameDistances distances;
+  distances.count = static_cast<int> (used.size ());
+  if (used.empty ())
+    return distances;
+  distances.rms_mm = std::sqrt (squared / distances.count);
+  double sum = 0.0;
+  int below = 0;
+  for (double d : used) {
+    sum += d;
+    below += d < 1.0 ? 1 : 0;
+  }
+  distances.mean_mm = sum / static_cast<double> (used.size ());
+  distances.below_1mm = static_cast<double> (below) / static_cast<double> (used.size ());
+  distances.median_mm = median (std::move (used));
+  return distances;
+}
+
+FrameMeasure
+groundTruthMeasure (int frame, const Eigen::VectorXd& distances)
+{
+  FrameMeasure measure;
+  measure.frame = frame;
+  measure.gt_rms = std::sqrt (distances.squaredNorm () / static_cast<double> (distances.size ()));
+  measure.gt_median = median (std::vector<double> (distances.data (), distances.data () + distances.size ()));
+  measure.gt_below_1mm = (distances.array () < 1.0).cast<double> ().mean ();
+  return measure;
+}
+
+void
+summariseFrameRows (const std::vector<TrackedFrame>& rows, SequenceMetrics& metrics)
+{
+  for (const TrackedFrame& row : rows) {
+    metrics.timings.push_back ({row.frame, row.ok () ? row.tracking : std::string (), row.seconds});
+    metrics.reinitialised += row.tracking == toString (FrameTracking::Reinitialised) ? 1 : 0;
+    metrics.degraded += row.tracking == toString (FrameTracking::Degraded) ? 1 : 0;
+  }
+  double fit_seconds = 0.0, median_sum = 0.0;
+  for (const TrackedFrame& row : rows)
+    if (row.ok ()) {
+      ++metrics.fitted;
+      fit_seconds += row.seconds;
+      median_sum += row.median_mm;
+    }
+    else
+      metrics.skipped.emplace_back (row.frame, row.status);
+  if (metrics.fitted > 0) {
+    metrics.fit_seconds_mean = fit_seconds / metrics.fitted;
+    metrics.median_mm_mean = median_sum / metrics.fitted;
+  }
+}
+
+void
+summariseGroundTruth (SequenceMetrics& metrics)
+{
+  double rms = 0.0, med = 0.0;
+  int count = 0;
+  for (const FrameMeasure& measure : metrics.measures)
+    if (std::isfinite (measure.gt_rms)) {
+      rms += measure.gt_rms;
+      med += measure.gt_median;
+      ++count;
+    }
+  if (count > 0) {
+    metrics.gt_rms_mean = rms / count;
+    metrics.gt_median_mean = med / count;
+  }
+  double below = 0.0, worst = 2.0;
+  int measured = 0;
+  for (const FrameMeasure& measure : metrics.measures)
+    if (std::isfinite (measure.gt_below_1mm)) {
+      below += measure.gt_below_1mm;
+      worst = std::min (worst, measure.gt_below_1mm);
+      ++measured;
+    }
+  if (measured > 0) {
+    metrics.gt_below_1mm_mean = below / measured;
+    metrics.gt_below_1mm_min = worst;
+  }
+}
+
+double
+sequenceJitter (const std::vector<int>& frames, const std::vector<Eigen::Matrix3Xd>& shapes)
+{
+  double acceleration = 0.0;
+  int triples = 0;
+  for (std::size_t k = 1; k + 1 < shapes.size () && k + 1 < frames.size (); ++k) {
+    const Eigen::Index n = shapes[k].cols ();
+    if (n == 0 || shapes[k - 1].cols () != n || shapes[k + 1].cols () != n)
+      continue;
+    const double h1 = frames[k] - frames[k - 1], h2 = frames[k + 1] - frames[k];
+    acceleration += (2.0 * ((shapes[k + 1] - shapes[k]) / h2 - (shapes[k] - shapes[k - 1]) / h1) / (h1 + h2))
+                      .colwise ()
+                      .norm ()
+                      .mean ();
+    ++triples;
+  }
+  return triples > 0 ? acceleration / triples : std::numeric_limits<double>::quiet_NaN ();
+}
+
+IdentityDrift
+identityDrift (const std::vector<Eigen::Matrix3Xd>& identity_shapes)
+{
+  IdentityDrift drift;
+  if (identity_shapes.empty ())
+    return drift;
+  Eigen::Matrix3Xd mean = Eigen::Matrix3Xd::Zero (3, identity_shapes.front ().cols ());
+  for (const Eigen::Matrix3Xd& shape : identity_shapes)
+    mean += shape;
+  mean /= static_cast<double> (identity_shapes.size ());
+  double squared = 0.0, largest = 0.0;
+  for (const Eigen::Matrix3Xd& shape : identity_shapes) {
+    const double rms = std::sqrt ((shape - mean).colwise ().squaredNorm ().mean ());
+    squared += rms * rms;
+    largest = std::max (largest, rms);
+  }
+  drift.rms_mm = std::sqrt (squared / static_cast<double> (identity_shapes.size ()));
+  drift.max_mm = largest;
+  return drift;
+}
+
+} // namespace mlwave
+} // namespace pcl
