@@ -2,12 +2,12 @@
 // of the paper (global multilinear, local wavelet PCA) on one synthetic ICT database and writes their
 // compactness, generalization and specificity as Markdown, CSV and PNG charts. `mlw_eval fit` fits the MLW model
 // (one run per launch config) and both baselines to synthetic test scans and tabulates their accuracy.
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/ict_face_template.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/template/ict_face_template.h>
 #include <pcl/mlwave/io/file_bytes.h>
-#include <pcl/mlwave/model_quality.h>
-#include <pcl/mlwave/progress_bar.h>
-#include <pcl/mlwave/subdivision_hierarchy_factory.h>
+#include <pcl/mlwave/model/model_quality.h>
+#include <pcl/mlwave/common/progress_bar.h>
+#include <pcl/mlwave/hierarchy/subdivision_hierarchy_factory.h>
 #include <pcl/mlwave/synth/expression_recipes.h>
 #include <pcl/mlwave/synth/face_generator.h>
 #include <pcl/mlwave/synth/ict_face_kit.h>

@@ -11,7 +11,7 @@
 #include <pcl/mlwave/io/fit_result_io.h>
 #include <pcl/mlwave/io/mesh_io.h>
 #include <pcl/mlwave/io/model_io.h>
-#include <pcl/mlwave/launch_config.h>
+#include <pcl/mlwave/common/launch_config.h>
 
 #include <csignal>
 #include <filesystem>

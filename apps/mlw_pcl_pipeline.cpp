@@ -7,9 +7,9 @@
 
 #include <pcl/mlwave/io/mesh_io.h>
 #include <pcl/mlwave/io/model_io.h>
-#include <pcl/mlwave/launch_config.h>
-#include <pcl/mlwave/multilinear_wavelet_registration.h>
-#include <pcl/mlwave/pcl_conversions.h>
+#include <pcl/mlwave/common/launch_config.h>
+#include <pcl/mlwave/registration/multilinear_wavelet_registration.h>
+#include <pcl/mlwave/pcl/pcl_conversions.h>
 
 #include <pcl/features/normal_3d.h>
 #include <pcl/filters/passthrough.h>

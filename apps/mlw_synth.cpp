@@ -7,8 +7,8 @@
 // The generation itself is pcl/mlwave/synth/synthetic_datasets.h; this file parses flags and the launch config.
 #include "app_support.h"
 
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/progress_bar.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/common/progress_bar.h>
 #include <pcl/mlwave/synth/synthetic_dataset_config.h>
 #include <pcl/mlwave/synth/synthetic_datasets.h>
 

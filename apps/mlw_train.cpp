@@ -5,13 +5,13 @@
 //             [--database DIR | --manifest FILE] [--impute]  registered meshes on the ICT topology
 #include "app_support.h"
 
-#include <pcl/mlwave/ict_face_template.h>
+#include <pcl/mlwave/template/ict_face_template.h>
 #include <pcl/mlwave/io/model_io.h>
-#include <pcl/mlwave/launch_config.h>
-#include <pcl/mlwave/multilinear_wavelet_trainer.h>
-#include <pcl/mlwave/progress_bar.h>
-#include <pcl/mlwave/registered_database.h>
-#include <pcl/mlwave/subdivision_hierarchy_factory.h>
+#include <pcl/mlwave/common/launch_config.h>
+#include <pcl/mlwave/model/multilinear_wavelet_trainer.h>
+#include <pcl/mlwave/common/progress_bar.h>
+#include <pcl/mlwave/model/registered_database.h>
+#include <pcl/mlwave/hierarchy/subdivision_hierarchy_factory.h>
 #include <pcl/mlwave/synth/face_generator.h>
 #include <pcl/mlwave/synth/training_database.h>
 

@@ -1,5 +1,5 @@
 // Building the ICT face template and resampling shapes onto the grid (needs ICT-FaceKit).
-#include <pcl/mlwave/ict_face_template.h>
+#include <pcl/mlwave/template/ict_face_template.h>
 
 #include <benchmark/benchmark.h>
 

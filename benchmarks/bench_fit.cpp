@@ -5,9 +5,9 @@
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
 #include <pcl/mlwave/io/mesh_io.h>
 #include <pcl/mlwave/io/model_io.h>
-#include <pcl/mlwave/landmark_mapping.h>
-#include <pcl/mlwave/launch_config.h>
-#include <pcl/mlwave/statistics.h>
+#include <pcl/mlwave/template/landmark_mapping.h>
+#include <pcl/mlwave/common/launch_config.h>
+#include <pcl/mlwave/common/statistics.h>
 
 #include <benchmark/benchmark.h>
 

@@ -1,8 +1,8 @@
 // Training cost of the multilinear wavelet model at the paper's size: 99 identities x 25 expressions of
 // 24,897-vertex grid shapes (2,475 shapes). The shapes are synthetic here (HOSVD cost does not depend on
 // the values); mesh parsing and resampling are reported by mlw_train itself, separately.
-#include <pcl/mlwave/multilinear_wavelet_trainer.h>
-#include <pcl/mlwave/subdivision_hierarchy_factory.h>
+#include <pcl/mlwave/model/multilinear_wavelet_trainer.h>
+#include <pcl/mlwave/hierarchy/subdivision_hierarchy_factory.h>
 
 #include <benchmark/benchmark.h>
 

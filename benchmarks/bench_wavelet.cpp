@@ -3,9 +3,9 @@
 // synthesis-basis construction. "per_vertex" is time per finest vertex (per shape of 3 columns).
 //   ninja -C build bench_wavelet && build/benchmarks/bench_wavelet
 
-#include <pcl/mlwave/lifting_wavelet.h>
-#include <pcl/mlwave/subdivision_hierarchy_factory.h>
-#include <pcl/mlwave/synthesis_basis.h>
+#include <pcl/mlwave/wavelet/lifting_wavelet.h>
+#include <pcl/mlwave/hierarchy/subdivision_hierarchy_factory.h>
+#include <pcl/mlwave/wavelet/synthesis_basis.h>
 
 #include <benchmark/benchmark.h>
 

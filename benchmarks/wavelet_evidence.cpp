@@ -10,12 +10,12 @@
 // smooth warps in x, y), and a face-like height field with random variations.
 //   ninja -C build wavelet_evidence && build/benchmarks/wavelet_evidence [shapes] [seed]
 
-#include <pcl/mlwave/ict_face_template.h>
-#include <pcl/mlwave/multilinear_wavelet_model.h>
+#include <pcl/mlwave/template/ict_face_template.h>
+#include <pcl/mlwave/model/multilinear_wavelet_model.h>
 #include <pcl/mlwave/synth/face_generator.h>
 #include <pcl/mlwave/synth/training_database.h>
-#include <pcl/mlwave/lifting_wavelet.h>
-#include <pcl/mlwave/subdivision_hierarchy_factory.h>
+#include <pcl/mlwave/wavelet/lifting_wavelet.h>
+#include <pcl/mlwave/hierarchy/subdivision_hierarchy_factory.h>
 
 #include <chrono>
 #include <cmath>

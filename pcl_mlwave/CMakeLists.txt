@@ -1,4 +1,4 @@
-# The pcl_mlwave library: one shared library, public headers under include/pcl/mlwave.
+# The pcl_mlwave library: one shared library, public headers under include/pcl/mlwave/<module>.
 # Sources are globbed per module so that adding a unit needs no edit here.
 file(GLOB_RECURSE MLW_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
 file(GLOB_RECURSE MLW_HEADERS CONFIGURE_DEPENDS

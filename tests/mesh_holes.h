@@ -3,8 +3,8 @@
 // pieces, those joined to the grid's border dropped (beyond the face outline); and the Euler characteristic
 // V - E + F of the used part (1 for a disc, 1 - h for a disc with h holes).
 
-#include <pcl/mlwave/grid_size.h>
-#include <pcl/mlwave/mesh.h>
+#include <pcl/mlwave/template/grid_size.h>
+#include <pcl/mlwave/common/mesh.h>
 
 #include <algorithm>
 #include <cstdint>

@@ -2,7 +2,7 @@
 // Quad base meshes for the hierarchy and wavelet tests: irregular disc, open box, closed cube,
 // torus. Each comes with plausible positions (rows = vertices, columns x, y, z).
 
-#include <pcl/mlwave/polygon_list.h>
+#include <pcl/mlwave/common/polygon_list.h>
 
 #include <Eigen/Core>
 

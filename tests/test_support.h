@@ -1,7 +1,7 @@
 #pragma once
 // Shared helpers for the GoogleTest suite: scratch directories and error assertions.
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 
 #include <gtest/gtest.h>
 

@@ -4,7 +4,7 @@
 #include "common_flags.h"
 #include "data_directory.h"
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 
 #include <cstdlib>
 #include <filesystem>

@@ -1,7 +1,7 @@
 #include "batch_manifest.h"
 #include "sequence_tracking.h"
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/io/csv.h>
 #include <pcl/mlwave/io/file_bytes.h>
 

@@ -3,16 +3,16 @@
 #include "fit_support.h"
 #include "sequence_tracking.h"
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/fitting/fitting_target.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
 #include <pcl/mlwave/io/csv.h>
 #include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/io/mesh_io.h>
 #include <pcl/mlwave/io/model_io.h>
-#include <pcl/mlwave/launch_config.h>
-#include <pcl/mlwave/statistics.h>
-#include <pcl/mlwave/triangle_mesh_search.h>
+#include <pcl/mlwave/common/launch_config.h>
+#include <pcl/mlwave/common/statistics.h>
+#include <pcl/mlwave/geometry/triangle_mesh_search.h>
 
 #include <fcntl.h>
 #include <sys/file.h>

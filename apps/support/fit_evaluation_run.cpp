@@ -2,21 +2,21 @@
 #include "app_support.h"
 #include "fit_support.h"
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/fitting/fit_evaluation.h>
 #include <pcl/mlwave/fitting/global_multilinear_fitter.h>
 #include <pcl/mlwave/fitting/local_pca_adapter.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
-#include <pcl/mlwave/ict_face_template.h>
+#include <pcl/mlwave/template/ict_face_template.h>
 #include <pcl/mlwave/io/csv.h>
 #include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/io/global_multilinear_model_io.h>
 #include <pcl/mlwave/io/local_wavelet_pca_io.h>
 #include <pcl/mlwave/io/mesh_io.h>
 #include <pcl/mlwave/io/model_io.h>
-#include <pcl/mlwave/launch_config.h>
-#include <pcl/mlwave/multilinear_wavelet_trainer.h>
-#include <pcl/mlwave/occlusion.h>
+#include <pcl/mlwave/common/launch_config.h>
+#include <pcl/mlwave/model/multilinear_wavelet_trainer.h>
+#include <pcl/mlwave/template/occlusion.h>
 #include <pcl/mlwave/synth/expression_recipes.h>
 #include <pcl/mlwave/synth/face_generator.h>
 #include <pcl/mlwave/synth/ict_face_kit.h>

@@ -2,15 +2,15 @@
 #include "app_support.h"
 #include "output_set.h"
 
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/multilinear_wavelet_model.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/model/multilinear_wavelet_model.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
 #include <pcl/mlwave/fitting/automatic_initialisation.h>
 #include <pcl/mlwave/fitting/unit_check.h>
 #include <pcl/mlwave/io/fit_result_io.h>
 #include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/io/mesh_io.h>
-#include <pcl/mlwave/landmark_mapping.h>
+#include <pcl/mlwave/template/landmark_mapping.h>
 
 #include <algorithm>
 #include <cmath>

@@ -7,8 +7,8 @@
 #include <pcl/mlwave/fitting/fit_quality.h>
 #include <pcl/mlwave/fitting/fit_result.h>
 #include <pcl/mlwave/fitting/fitting_options.h>
-#include <pcl/mlwave/landmark_set.h>
-#include <pcl/mlwave/mesh.h>
+#include <pcl/mlwave/common/landmark_set.h>
+#include <pcl/mlwave/common/mesh.h>
 
 #include <CLI/CLI.hpp>
 

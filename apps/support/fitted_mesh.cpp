@@ -2,7 +2,7 @@
 
 #include "../view/palette.h"
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/io/mesh_io.h>
 #include <pcl/mlwave/io/ply_io.h>
 

@@ -2,7 +2,7 @@
 // The fitted mesh as the tools write it: the face surface with the eye and mouth openings kept or filled
 // (face_openings.h), and in PLY the per-vertex mask, confidence and distance to the scan, optionally coloured.
 
-#include <pcl/mlwave/face_openings.h>
+#include <pcl/mlwave/template/face_openings.h>
 #include <pcl/mlwave/fitting/fit_quality.h>
 #include <pcl/mlwave/fitting/fit_result.h>
 

@@ -2,7 +2,7 @@
 #include "app_support.h"
 #include "fit_support.h"
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/fitting/automatic_initialisation.h>
 #include <pcl/mlwave/fitting/fit_evaluation.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
@@ -10,10 +10,10 @@
 #include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/io/mesh_io.h>
 #include <pcl/mlwave/io/model_io.h>
-#include <pcl/mlwave/landmark_mapping.h>
-#include <pcl/mlwave/launch_config.h>
-#include <pcl/mlwave/occlusion.h>
-#include <pcl/mlwave/triangle_mesh_search.h>
+#include <pcl/mlwave/template/landmark_mapping.h>
+#include <pcl/mlwave/common/launch_config.h>
+#include <pcl/mlwave/template/occlusion.h>
+#include <pcl/mlwave/geometry/triangle_mesh_search.h>
 
 #include <Eigen/LU>
 

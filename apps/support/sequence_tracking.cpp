@@ -4,20 +4,20 @@
 #include "app_support.h"
 #include "fit_support.h"
 
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/face_openings.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/template/face_openings.h>
 #include <pcl/mlwave/fitting/automatic_initialisation.h>
 #include <pcl/mlwave/fitting/fitting_target.h>
 #include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/io/fit_result_io.h>
 #include <pcl/mlwave/io/mesh_io.h>
 #include <pcl/mlwave/io/sequence_io.h>
-#include <pcl/mlwave/launch_config.h>
-#include <pcl/mlwave/progress_bar.h>
-#include <pcl/mlwave/statistics.h>
+#include <pcl/mlwave/common/launch_config.h>
+#include <pcl/mlwave/common/progress_bar.h>
+#include <pcl/mlwave/common/statistics.h>
 #include <pcl/mlwave/tracking/sequence_metrics.h>
 #include <pcl/mlwave/tracking/sequence_tracker.h>
-#include <pcl/mlwave/triangle_mesh_search.h>
+#include <pcl/mlwave/geometry/triangle_mesh_search.h>
 
 #include <fcntl.h>
 #include <sys/file.h>

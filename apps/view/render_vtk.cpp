@@ -2,7 +2,7 @@
 // PNG encoding and decoding, and the interactive window.
 #include "render.h"
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/io/file_bytes.h>
 
 #include <algorithm>

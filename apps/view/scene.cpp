@@ -1,11 +1,11 @@
 #include "scene.h"
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/io/mesh_io.h>
-#include <pcl/mlwave/landmark_mapping.h>
-#include <pcl/mlwave/multilinear_wavelet_model.h>
-#include <pcl/mlwave/statistics.h>
-#include <pcl/mlwave/triangle_mesh_search.h>
+#include <pcl/mlwave/template/landmark_mapping.h>
+#include <pcl/mlwave/model/multilinear_wavelet_model.h>
+#include <pcl/mlwave/common/statistics.h>
+#include <pcl/mlwave/geometry/triangle_mesh_search.h>
 
 #include <nanoflann.hpp>
 

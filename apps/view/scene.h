@@ -4,8 +4,8 @@
 
 #include "palette.h"
 
-#include <pcl/mlwave/landmark_set.h>
-#include <pcl/mlwave/mesh.h>
+#include <pcl/mlwave/common/landmark_set.h>
+#include <pcl/mlwave/common/mesh.h>
 
 #include <Eigen/Core>
 

@@ -1,8 +1,8 @@
 #include "shape_explorer.h"
 
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/face_openings.h>
-#include <pcl/mlwave/multilinear_wavelet_model.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/template/face_openings.h>
+#include <pcl/mlwave/model/multilinear_wavelet_model.h>
 
 #include <algorithm>
 #include <cmath>

@@ -2,7 +2,7 @@
 
 #include "scene_source.h"
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 
 #include <algorithm>
 #include <cmath>

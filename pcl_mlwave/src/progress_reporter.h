@@ -1,7 +1,7 @@
 #pragma once
-// Internal: a run's side of ProgressCallback (pcl/mlwave/progress.h), safe to advance from worker threads.
+// Internal: a run's side of ProgressCallback (pcl/mlwave/common/progress.h), safe to advance from worker threads.
 
-#include <pcl/mlwave/progress.h>
+#include <pcl/mlwave/common/progress.h>
 
 #include <mutex>
 #include <string>

@@ -4,12 +4,12 @@
 #include "numpy_arrays.h"
 #include "python_mesh.h"
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/io/fit_result_io.h>
 #include <pcl/mlwave/io/mesh_io.h>
-#include <pcl/mlwave/landmark_mapping.h>
-#include <pcl/mlwave/units.h>
+#include <pcl/mlwave/template/landmark_mapping.h>
+#include <pcl/mlwave/common/units.h>
 
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>

@@ -4,10 +4,10 @@
 #include "numpy_arrays.h"
 #include "python_mesh.h"
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/io/model_io.h>
-#include <pcl/mlwave/multilinear_wavelet_model.h>
-#include <pcl/mlwave/wavelet_basis.h>
+#include <pcl/mlwave/model/multilinear_wavelet_model.h>
+#include <pcl/mlwave/wavelet/wavelet_basis.h>
 
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>

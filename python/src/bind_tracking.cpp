@@ -4,7 +4,7 @@
 #include "fit_result.h"
 #include "numpy_arrays.h"
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
 #include <pcl/mlwave/tracking/sequence_tracker.h>
 

@@ -1,6 +1,6 @@
 #include "errors.h"
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 
 namespace mlw_python {
 

@@ -1,8 +1,8 @@
 #include "fit_config.h"
 #include "data_files.h"
 
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/launch_config.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/common/launch_config.h>
 
 namespace mlw_python {
 

@@ -4,9 +4,9 @@
 
 #include <pcl/mlwave/fitting/fit_result.h>
 #include <pcl/mlwave/fitting/fitting_target.h>
-#include <pcl/mlwave/landmark_set.h>
-#include <pcl/mlwave/mesh.h>
-#include <pcl/mlwave/multilinear_wavelet_model.h>
+#include <pcl/mlwave/common/landmark_set.h>
+#include <pcl/mlwave/common/mesh.h>
+#include <pcl/mlwave/model/multilinear_wavelet_model.h>
 
 #include <pybind11/pybind11.h>
 

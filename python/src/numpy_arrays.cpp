@@ -1,6 +1,6 @@
 #include "numpy_arrays.h"
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 
 #include <algorithm>
 #include <climits>

@@ -4,8 +4,8 @@
 // views an object that keeps it alive). Inputs are checked with errors that name the argument: a TypeError for a
 // dtype that is not a real number (integers are converted), InvalidInputError (a ValueError) for a wrong shape.
 
-#include <pcl/mlwave/landmark_set.h>
-#include <pcl/mlwave/polygon_list.h>
+#include <pcl/mlwave/common/landmark_set.h>
+#include <pcl/mlwave/common/polygon_list.h>
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>

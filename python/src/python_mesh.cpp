@@ -1,7 +1,7 @@
 #include "python_mesh.h"
 #include "numpy_arrays.h"
 
-#include <pcl/mlwave/units.h>
+#include <pcl/mlwave/common/units.h>
 
 namespace mlw_python {
 

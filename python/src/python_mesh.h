@@ -1,7 +1,7 @@
 #pragma once
 // The library's Mesh as the Python class pcl_mlwave.Mesh (numpy attributes, defined in pcl_mlwave/mesh.py).
 
-#include <pcl/mlwave/mesh.h>
+#include <pcl/mlwave/common/mesh.h>
 
 #include <pybind11/pybind11.h>
 

@@ -2,14 +2,14 @@
 #include "mesh_holes.h"
 #include "test_support.h"
 
-#include <pcl/mlwave/face_openings.h>
+#include <pcl/mlwave/template/face_openings.h>
 #include <pcl/mlwave/io/model_io.h>
-#include <pcl/mlwave/multilinear_wavelet_model.h>
+#include <pcl/mlwave/model/multilinear_wavelet_model.h>
 
 #include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/io/fit_result_io.h>
 #include <pcl/mlwave/io/mesh_io.h>
-#include <pcl/mlwave/triangle_mesh_search.h>
+#include <pcl/mlwave/geometry/triangle_mesh_search.h>
 
 #include <gtest/gtest.h>
 

@@ -4,7 +4,7 @@
 
 #include <pcl/mlwave/io/fit_result_io.h>
 #include <pcl/mlwave/io/mesh_io.h>
-#include <pcl/mlwave/landmark_mapping.h>
+#include <pcl/mlwave/template/landmark_mapping.h>
 
 #include <Eigen/Geometry>
 

@@ -1,4 +1,4 @@
-#include <pcl/mlwave/launch_config.h>
+#include <pcl/mlwave/common/launch_config.h>
 
 #include "test_support.h"
 

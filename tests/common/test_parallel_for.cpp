@@ -2,7 +2,7 @@
 // in a worker reaching the caller instead of std::terminate.
 #include "parallel_for.h"
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // The one median and percentile (statistics.h) that fit evaluation, the fit and tracking distances, mlw_batch and
 // the viewer share: the middle of an even count is the mean of the two middle values, not the upper one.
-#include <pcl/mlwave/statistics.h>
+#include <pcl/mlwave/common/statistics.h>
 
 #include <gtest/gtest.h>
 

@@ -6,7 +6,7 @@
 #include "fitting/small_model.h"
 
 #include <pcl/mlwave/fitting/fitting_target.h>
-#include <pcl/mlwave/similarity_transform.h>
+#include <pcl/mlwave/common/similarity_transform.h>
 
 #include <Eigen/Geometry>
 

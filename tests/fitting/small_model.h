@@ -4,9 +4,9 @@
 // on synthetic shapes whose identity and expression parts interact, as tests/model does.
 
 #include <pcl/mlwave/fitting/fitting_target.h>
-#include <pcl/mlwave/similarity_transform.h>
-#include <pcl/mlwave/multilinear_wavelet_trainer.h>
-#include <pcl/mlwave/subdivision_hierarchy_factory.h>
+#include <pcl/mlwave/common/similarity_transform.h>
+#include <pcl/mlwave/model/multilinear_wavelet_trainer.h>
+#include <pcl/mlwave/hierarchy/subdivision_hierarchy_factory.h>
 
 #include <Eigen/Geometry>
 

@@ -5,7 +5,7 @@
 #include <pcl/mlwave/fitting/similarity_estimation.h>
 #include <pcl/mlwave/io/mesh_io.h>
 #include <pcl/mlwave/io/model_io.h>
-#include <pcl/mlwave/landmark_mapping.h>
+#include <pcl/mlwave/template/landmark_mapping.h>
 
 #include <Eigen/Geometry>
 

@@ -1,6 +1,6 @@
 #include "fitting/small_model.h"
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/fitting/fit_quality.h>
 
 #include <gtest/gtest.h>

@@ -6,7 +6,7 @@
 #include "fitting/projected_synthesis_patch.h"
 #include "fitting/temporal_residual.h"
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 
 #include <ceres/ceres.h>
 #include <ceres/gradient_checker.h>

@@ -1,4 +1,4 @@
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/fitting/fitting_target.h>
 #include <pcl/mlwave/fitting/unit_check.h>
 

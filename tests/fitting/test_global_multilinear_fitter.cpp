@@ -1,6 +1,6 @@
 #include "fitting/baseline_support.h"
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/fitting/global_multilinear_fitter.h>
 
 #include <gtest/gtest.h>

@@ -1,10 +1,10 @@
 #include "fitting/small_model.h"
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
 #include <pcl/mlwave/fitting/similarity_estimation.h>
 #include <pcl/mlwave/io/model_io.h>
-#include <pcl/mlwave/launch_config.h>
+#include <pcl/mlwave/common/launch_config.h>
 
 #include <Eigen/Geometry>
 

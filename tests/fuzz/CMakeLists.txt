@@ -11,10 +11,10 @@ find_package(ZLIB REQUIRED)
 get_filename_component(MLW_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../.." ABSOLUTE)
 file(GLOB io_sources CONFIGURE_DEPENDS "${MLW_ROOT}/pcl_mlwave/src/io/*.cpp")
 set(core_sources
-  "${MLW_ROOT}/pcl_mlwave/src/exceptions.cpp"
-  "${MLW_ROOT}/pcl_mlwave/src/units.cpp"
-  "${MLW_ROOT}/pcl_mlwave/src/mesh.cpp"
-  "${MLW_ROOT}/pcl_mlwave/src/landmark_set.cpp"
+  "${MLW_ROOT}/pcl_mlwave/src/common/exceptions.cpp"
+  "${MLW_ROOT}/pcl_mlwave/src/common/units.cpp"
+  "${MLW_ROOT}/pcl_mlwave/src/common/mesh.cpp"
+  "${MLW_ROOT}/pcl_mlwave/src/common/landmark_set.cpp"
   # The face template reader builds a FaceTemplate: its unit and the grid helpers are std + Eigen too.
   "${MLW_ROOT}/pcl_mlwave/src/template/face_template.cpp"
   "${MLW_ROOT}/pcl_mlwave/src/template/grid_size.cpp"
@@ -22,7 +22,7 @@ set(core_sources
   "${MLW_ROOT}/pcl_mlwave/src/model/multilinear_model.cpp"
   "${MLW_ROOT}/pcl_mlwave/src/model/global_multilinear_model.cpp"
   # The fit output files hold a similarity (std + Eigen).
-  "${MLW_ROOT}/pcl_mlwave/src/similarity_transform.cpp")
+  "${MLW_ROOT}/pcl_mlwave/src/common/similarity_transform.cpp")
 
 set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 add_library(mlw_fuzz_io STATIC ${io_sources} ${core_sources})

@@ -1,5 +1,5 @@
 // libFuzzer target for parseBnd: parse or FileError; a parsed set must write and read back equal.
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/io/bnd_io.h>
 
 #include <cstdint>

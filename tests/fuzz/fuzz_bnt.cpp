@@ -1,6 +1,6 @@
 // libFuzzer target for parseBnt: any input either parses or throws FileError; the format is
 // lossless, so formatBnt must give back exactly the input bytes, and the mesh must be valid.
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/io/bnt_io.h>
 
 #include <cstdint>

@@ -1,7 +1,7 @@
 // libFuzzer target: the face template reader must reject bad input with FileError only, and what it
 // accepts must format back to the very same bytes (the format is canonical). Each input is also tried
 // with its header size and checksum repaired, so that mutations reach the payload checks behind the CRC.
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/io/face_template_io.h>
 
 #include "envelope_fuzzing.h"

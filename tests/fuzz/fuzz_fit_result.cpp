@@ -1,6 +1,6 @@
 // libFuzzer target for the fit output files: parseFitWeights and parseSimilarity (the input is tried as
 // both), parse or FileError; whatever parses must write and read back exactly equal.
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/io/fit_result_io.h>
 
 #include <cstdint>

@@ -1,6 +1,6 @@
 // libFuzzer target for frames.csv (pcl/mlwave/io/sequence_io.h): parse or FileError; whatever parses must write,
 // and the written text must read back to the same text (the writer's form is canonical).
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/io/sequence_io.h>
 
 #include <cstdint>

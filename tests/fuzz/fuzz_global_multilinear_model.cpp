@@ -1,7 +1,7 @@
 // libFuzzer target: the global multilinear model reader must reject bad input with FileError only, and what
 // it accepts must format back to the very same bytes (float32 values round-trip exactly). Each input is also
 // tried with its payload size and checksum repaired, so that mutations reach the checks behind the CRC.
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/io/global_multilinear_model_io.h>
 
 #include "envelope_fuzzing.h"

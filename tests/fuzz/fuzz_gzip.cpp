@@ -1,7 +1,7 @@
 // libFuzzer target for gunzipIfCompressed, which every loadXxx runs on untrusted files: any input
 // either decompresses within the limit or throws FileError (truncated, corrupt, trailing data,
 // gzip bombs). Compressing the input and decompressing it again must give the input back.
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/io/file_bytes.h>
 
 #include <cstdint>

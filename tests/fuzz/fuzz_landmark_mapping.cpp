@@ -1,7 +1,7 @@
 // libFuzzer target: the landmark mapping reader (yaml-cpp underneath) must reject bad input with
 // FileError only; a table it accepts has unique, non-empty names on both sides.
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/landmark_mapping.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/template/landmark_mapping.h>
 
 #include <cstdint>
 #include <cstdlib>

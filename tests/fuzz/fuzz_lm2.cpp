@@ -1,5 +1,5 @@
 // libFuzzer target for parseLm2 (read only): parse or FileError, and a parsed result is consistent.
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/io/lm2_io.h>
 
 #include <cstdint>

@@ -2,7 +2,7 @@
 // must reject bad input with FileError only, and what it accepts must format back to the very same bytes.
 // Each input is also tried with its payload size and checksum repaired, so that mutations reach the checks
 // behind the CRC.
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/io/local_wavelet_pca_io.h>
 
 #include "envelope_fuzzing.h"

@@ -1,6 +1,6 @@
 // libFuzzer target: the OBJ reader must reject bad input with FileError only, and what it accepts
 // must survive a write/read round trip unchanged.
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/io/obj_io.h>
 
 #include <cstdint>

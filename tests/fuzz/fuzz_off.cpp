@@ -1,6 +1,6 @@
 // libFuzzer target for parseOff: every input either parses or throws FileError. A parsed mesh
 // must survive formatOff and parse back exactly.
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/io/off_io.h>
 
 #include <cstdint>

@@ -1,7 +1,7 @@
 // libFuzzer target: the PCD header validator, which guards PCL's reader, must only throw FileError
 // and must never accept a header whose data would not fit in the input: binary data must be there
 // in full, compressed data must fit its size field and decompress to exactly POINTS records.
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/io/pcd_header.h>
 
 #include <cstdint>

@@ -1,6 +1,6 @@
 // libFuzzer target for parsePly: every input either parses or throws FileError. A parsed mesh
 // must survive formatPly in both encodings and parse back exactly (PLY round-trips losslessly).
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/io/ply_io.h>
 
 #include <cstdint>

@@ -1,7 +1,7 @@
 // libFuzzer target for parseStl: every input either parses or throws FileError. A parsed mesh
 // must be valid, made of triangles over distinct positions; and when the input was binary,
 // writing its triangles back as binary STL must parse to the same mesh (merging is stable).
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/io/stl_io.h>
 
 #include <cstdint>

@@ -1,6 +1,6 @@
 // libFuzzer target for parseWrl: any input either parses or throws FileError, and a parsed mesh
 // written with formatWrl must read back equal.
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/io/wrl_io.h>
 
 #include <cstdint>

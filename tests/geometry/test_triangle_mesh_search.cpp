@@ -1,5 +1,5 @@
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/triangle_mesh_search.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/geometry/triangle_mesh_search.h>
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/subdivision_hierarchy_factory.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/hierarchy/subdivision_hierarchy_factory.h>
 
 #include "subdivision_meshes.h"
 #include "test_support.h"

@@ -54,7 +54,7 @@ for file in ./usr/bin/mlw_fit ./usr/bin/mlw_info ./usr/share/pcl_mlwave/models/d
 done
 if grep -q "/usr/include/" <<<"$contents"; then fail "$runtime holds headers; they belong to $dev"; fi
 dev_contents="$(dpkg-deb -c "$dev")"
-for file in ./usr/include/pcl/mlwave/mesh.h pcl_mlwave/pcl_mlwaveConfig.cmake; do
+for file in ./usr/include/pcl/mlwave/common/mesh.h pcl_mlwave/pcl_mlwaveConfig.cmake; do
   grep -qF "$file" <<<"$dev_contents" || fail "$dev holds no $file"
 done
 

@@ -1,6 +1,6 @@
 #include "test_support.h"
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/io/fit_result_io.h>
 
 #include <Eigen/Geometry>

@@ -1,8 +1,8 @@
 #pragma once
 // Small domains and synthetic databases for the model tests, and byte helpers for the model file tests.
 
-#include <pcl/mlwave/face_template.h>
-#include <pcl/mlwave/subdivision_hierarchy_factory.h>
+#include <pcl/mlwave/template/face_template.h>
+#include <pcl/mlwave/hierarchy/subdivision_hierarchy_factory.h>
 
 #include <Eigen/Core>
 

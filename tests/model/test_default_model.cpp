@@ -1,11 +1,11 @@
 // The shipped default model (models/default.mlw.gz), made by
 //   build/apps/mlw_train --config launch_configs/train_default.yaml --output models/default.mlw.gz
-#include <pcl/mlwave/ict_face_template.h>
+#include <pcl/mlwave/template/ict_face_template.h>
 #include <pcl/mlwave/io/mesh_io.h>
 #include <pcl/mlwave/io/model_io.h>
-#include <pcl/mlwave/landmark_mapping.h>
-#include <pcl/mlwave/triangle_mesh_search.h>
-#include <pcl/mlwave/launch_config.h>
+#include <pcl/mlwave/template/landmark_mapping.h>
+#include <pcl/mlwave/geometry/triangle_mesh_search.h>
+#include <pcl/mlwave/common/launch_config.h>
 #include <pcl/mlwave/synth/face_generator.h>
 #include <pcl/mlwave/synth/training_database.h>
 

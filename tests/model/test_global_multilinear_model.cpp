@@ -1,7 +1,7 @@
 // The global multilinear baseline: the streaming HOSVD against MultilinearModel::train, exactness at full
 // rank, automatic truncation, Jacobians and the weight statistics of the box prior.
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/global_multilinear_model.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/model/global_multilinear_model.h>
 
 #include "model/model_test_support.h"
 

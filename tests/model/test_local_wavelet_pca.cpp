@@ -1,6 +1,6 @@
 // The localized wavelet PCA baseline: per expression and coefficient a 3-component PCA over the identities.
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/local_wavelet_pca.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/model/local_wavelet_pca.h>
 
 #include "model/model_test_support.h"
 

@@ -1,7 +1,7 @@
 #include <pcl/mlwave/io/face_template_io.h>
 #include <pcl/mlwave/io/model_io.h>
-#include <pcl/mlwave/multilinear_wavelet_trainer.h>
-#include <pcl/mlwave/subdivision_hierarchy_factory.h>
+#include <pcl/mlwave/model/multilinear_wavelet_trainer.h>
+#include <pcl/mlwave/hierarchy/subdivision_hierarchy_factory.h>
 
 #include "test_support.h"
 

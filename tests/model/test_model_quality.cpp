@@ -1,7 +1,7 @@
 // Model quality metrics on data with known answers: distances, compactness, the bilinear solvers, and
 // the whole evaluation on exact low-rank and one-shape databases.
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/model_quality.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/model/model_quality.h>
 #include "model/model_quality_solvers.h"
 
 #include "model/model_test_support.h"

@@ -1,5 +1,5 @@
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/multilinear_model.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/model/multilinear_model.h>
 
 #include <Eigen/SVD>
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/multilinear_wavelet_trainer.h>
-#include <pcl/mlwave/subdivision_hierarchy_factory.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/model/multilinear_wavelet_trainer.h>
+#include <pcl/mlwave/hierarchy/subdivision_hierarchy_factory.h>
 
 #include "fitting/small_model.h"
 

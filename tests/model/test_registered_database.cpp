@@ -1,5 +1,5 @@
 #include <pcl/mlwave/io/wrl_io.h>
-#include <pcl/mlwave/registered_database.h>
+#include <pcl/mlwave/model/registered_database.h>
 
 #include "test_support.h"
 

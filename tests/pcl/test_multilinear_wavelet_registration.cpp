@@ -1,7 +1,7 @@
 #include "fitting/small_model.h"
 
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/multilinear_wavelet_registration.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/registration/multilinear_wavelet_registration.h>
 
 #include <pcl/point_types.h>
 

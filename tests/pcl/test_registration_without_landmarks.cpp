@@ -3,8 +3,8 @@
 #include <pcl/mlwave/fitting/similarity_estimation.h>
 #include <pcl/mlwave/io/mesh_io.h>
 #include <pcl/mlwave/io/model_io.h>
-#include <pcl/mlwave/landmark_mapping.h>
-#include <pcl/mlwave/multilinear_wavelet_registration.h>
+#include <pcl/mlwave/template/landmark_mapping.h>
+#include <pcl/mlwave/registration/multilinear_wavelet_registration.h>
 
 #include <pcl/point_types.h>
 

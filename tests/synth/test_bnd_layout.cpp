@@ -1,5 +1,5 @@
-#include <pcl/mlwave/ict_face_template.h>
-#include <pcl/mlwave/landmark_mapping.h>
+#include <pcl/mlwave/template/ict_face_template.h>
+#include <pcl/mlwave/template/landmark_mapping.h>
 #include <pcl/mlwave/synth/bnd_layout.h>
 
 #include "test_support.h"

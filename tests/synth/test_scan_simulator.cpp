@@ -1,6 +1,6 @@
 #include <pcl/mlwave/synth/ict_face_kit.h>
 #include <pcl/mlwave/synth/scan_simulator.h>
-#include <pcl/mlwave/triangle_mesh_search.h>
+#include <pcl/mlwave/geometry/triangle_mesh_search.h>
 
 #include "test_support.h"
 

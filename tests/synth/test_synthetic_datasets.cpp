@@ -1,14 +1,14 @@
-#include <pcl/mlwave/ict_face_template.h>
+#include <pcl/mlwave/template/ict_face_template.h>
 #include <pcl/mlwave/io/bnd_io.h>
 #include <pcl/mlwave/io/bnt_io.h>
 #include <pcl/mlwave/io/lm3_io.h>
 #include <pcl/mlwave/io/obj_io.h>
 #include <pcl/mlwave/io/wrl_io.h>
-#include <pcl/mlwave/landmark_mapping.h>
+#include <pcl/mlwave/template/landmark_mapping.h>
 #include <pcl/mlwave/synth/synthetic_dataset_config.h>
 #include <pcl/mlwave/synth/synthetic_datasets.h>
 #include <pcl/mlwave/synth/training_database.h>
-#include <pcl/mlwave/triangle_mesh_search.h>
+#include <pcl/mlwave/geometry/triangle_mesh_search.h>
 
 #include "test_support.h"
 

@@ -2,10 +2,10 @@
 // filled: no hole but the openings, filled vertices flagged, the fill a harmonic membrane.
 #include "mesh_holes.h"
 
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/face_openings.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/template/face_openings.h>
 #include <pcl/mlwave/io/model_io.h>
-#include <pcl/mlwave/multilinear_wavelet_model.h>
+#include <pcl/mlwave/model/multilinear_wavelet_model.h>
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // FaceTemplate on a tiny synthetic grid.
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/face_template.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/template/face_template.h>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>

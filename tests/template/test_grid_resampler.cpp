@@ -1,7 +1,7 @@
 // The resampling operator on synthetic registered patches (no data set needed).
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/grid_resampler.h>
-#include <pcl/mlwave/triangle_mesh_search.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/template/grid_resampler.h>
+#include <pcl/mlwave/geometry/triangle_mesh_search.h>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>

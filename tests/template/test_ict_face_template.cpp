@@ -1,5 +1,5 @@
 // The face template built from ICT-FaceKit: resampling accuracy, landmarks, masks, the file. Skips without ICT.
-#include <pcl/mlwave/ict_face_template.h>
+#include <pcl/mlwave/template/ict_face_template.h>
 #include <pcl/mlwave/io/face_template_io.h>
 
 #include "test_support.h"

@@ -1,6 +1,6 @@
 // Landmark mapping tables: the YAML reader, applying a table, the shipped tables, handedness.
-#include <pcl/mlwave/ict_face_template.h>
-#include <pcl/mlwave/landmark_mapping.h>
+#include <pcl/mlwave/template/ict_face_template.h>
+#include <pcl/mlwave/template/landmark_mapping.h>
 
 #include "test_support.h"
 

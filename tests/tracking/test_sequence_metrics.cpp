@@ -2,7 +2,7 @@
 // answers, and the landmark retry policy of SequenceTracker on the small fitting-test model.
 #include "fitting/small_model.h"
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/fitting/fitting_target.h>
 #include <pcl/mlwave/tracking/sequence_metrics.h>
 #include <pcl/mlwave/tracking/sequence_tracker.h>

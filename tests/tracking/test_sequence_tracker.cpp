@@ -2,7 +2,7 @@
 // and identity averaging over K frames. Fitting whole frames is tested end to end in test_mlw_track.
 #include "fitting/small_model.h"
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/fitting/fitting_target.h>
 #include <pcl/mlwave/tracking/sequence_tracker.h>
 

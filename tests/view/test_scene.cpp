@@ -4,12 +4,12 @@
 #include "view_state.h"
 #include "view_test_support.h"
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/io/mesh_io.h>
-#include <pcl/mlwave/face_openings.h>
+#include <pcl/mlwave/template/face_openings.h>
 #include <pcl/mlwave/io/model_io.h>
-#include <pcl/mlwave/landmark_mapping.h>
-#include <pcl/mlwave/multilinear_wavelet_model.h>
+#include <pcl/mlwave/template/landmark_mapping.h>
+#include <pcl/mlwave/model/multilinear_wavelet_model.h>
 
 #include <test_support.h>
 

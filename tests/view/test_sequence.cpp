@@ -2,7 +2,7 @@
 #include "sequence.h"
 #include "view_test_support.h"
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/io/mesh_io.h>
 
 #include <test_support.h>

@@ -1,8 +1,8 @@
 // The shape-space explorer on the shipped default model, without a display.
 #include "shape_explorer.h"
 
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/face_openings.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/template/face_openings.h>
 #include <pcl/mlwave/io/model_io.h>
 
 #include <gtest/gtest.h>

@@ -3,7 +3,7 @@
 
 #include "render.h"
 
-#include <pcl/mlwave/mesh.h>
+#include <pcl/mlwave/common/mesh.h>
 
 #include <gtest/gtest.h>
 

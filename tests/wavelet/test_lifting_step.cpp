@@ -1,5 +1,5 @@
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/lifting_step.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/wavelet/lifting_step.h>
 
 #include "subdivision_meshes.h"
 #include "test_support.h"

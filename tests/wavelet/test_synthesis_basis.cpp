@@ -1,5 +1,5 @@
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/synthesis_basis.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/wavelet/synthesis_basis.h>
 
 #include "test_support.h"
 #include "wavelet_cases.h"

@@ -2,7 +2,7 @@
 // Hierarchies and smooth finest-level surfaces shared by the wavelet tests.
 
 #include "hierarchy/opensubdiv_refinement.h"
-#include <pcl/mlwave/subdivision_hierarchy_factory.h>
+#include <pcl/mlwave/hierarchy/subdivision_hierarchy_factory.h>
 
 #include "subdivision_meshes.h"
 

@@ -1,6 +1,6 @@
 #include <pcl/mlwave/fitting/automatic_initialisation.h>
 #include <pcl/mlwave/fitting/similarity_refinement.h>
-#include <pcl/mlwave/statistics.h>
+#include <pcl/mlwave/common/statistics.h>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>

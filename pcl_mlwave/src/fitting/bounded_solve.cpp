@@ -1,7 +1,7 @@
 #include "bounded_solve.h"
 #include "fitting_support.h"
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 
 #include <ceres/solver.h>
 

@@ -1,6 +1,6 @@
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/fitting/fit_evaluation.h>
-#include <pcl/mlwave/statistics.h>
+#include <pcl/mlwave/common/statistics.h>
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 #include "fit_landmarks.h"
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/fitting/similarity_estimation.h>
 
 #include <cmath>

@@ -2,10 +2,10 @@
 // Internal: the landmark checks both fitters run before fitting (template names only, enough of them, on the
 // scan, a mirrored labelling corrected).
 
-#include <pcl/mlwave/face_template.h>
+#include <pcl/mlwave/template/face_template.h>
 #include <pcl/mlwave/fitting/fitting_options.h>
 #include <pcl/mlwave/fitting/fitting_target.h>
-#include <pcl/mlwave/landmark_set.h>
+#include <pcl/mlwave/common/landmark_set.h>
 
 #include <functional>
 #include <string>

@@ -1,8 +1,8 @@
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/fitting/fit_evaluation.h>
 #include <pcl/mlwave/fitting/fit_quality.h>
 #include <pcl/mlwave/fitting/fitting_target.h>
-#include <pcl/mlwave/triangle_mesh_search.h>
+#include <pcl/mlwave/geometry/triangle_mesh_search.h>
 
 #include <cmath>
 #include <limits>

@@ -1,6 +1,6 @@
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/fitting/fitting_options.h>
-#include <pcl/mlwave/launch_config.h>
+#include <pcl/mlwave/common/launch_config.h>
 
 #include <charconv>
 #include <cmath>

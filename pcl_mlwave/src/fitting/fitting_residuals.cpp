@@ -3,8 +3,8 @@
 #include "point_to_plane_residual.h"
 #include "temporal_residual.h"
 
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/multilinear_wavelet_model.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/model/multilinear_wavelet_model.h>
 
 #include <cmath>
 #include <string>

@@ -2,7 +2,7 @@
 // Internal: what the multilinear wavelet fitter and the global multilinear fitter share: the surface term's
 // correspondence search and the box prior's bounds.
 
-#include <pcl/mlwave/face_template.h>
+#include <pcl/mlwave/template/face_template.h>
 #include <pcl/mlwave/fitting/fit_result.h>
 #include <pcl/mlwave/fitting/fitting_options.h>
 #include <pcl/mlwave/fitting/fitting_target.h>

@@ -1,6 +1,6 @@
 #include "../parallel_for.h"
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/fitting/fitting_target.h>
 
 #include <Eigen/Eigenvalues>

@@ -5,7 +5,7 @@
 #include "fit_schedule.h"
 #include "fitting_support.h"
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/fitting/global_multilinear_fitter.h>
 #include <pcl/mlwave/fitting/similarity_estimation.h>
 

@@ -2,7 +2,7 @@
 
 #include "projected_synthesis_cost.h"
 
-#include <pcl/mlwave/similarity_transform.h>
+#include <pcl/mlwave/common/similarity_transform.h>
 
 namespace pcl {
 namespace mlwave {

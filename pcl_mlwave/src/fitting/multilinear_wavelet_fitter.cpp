@@ -11,7 +11,7 @@
 #include "synthesised_point.h"
 #include "temporal_residual.h"
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
 #include <pcl/mlwave/fitting/similarity_estimation.h>
 

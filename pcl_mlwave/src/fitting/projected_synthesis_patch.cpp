@@ -1,7 +1,7 @@
 #include "projected_synthesis_patch.h"
 
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/multilinear_wavelet_model.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/model/multilinear_wavelet_model.h>
 
 namespace pcl {
 namespace mlwave {

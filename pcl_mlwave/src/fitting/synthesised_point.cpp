@@ -1,7 +1,7 @@
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/face_template.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/template/face_template.h>
 #include "synthesised_point.h"
-#include <pcl/mlwave/multilinear_wavelet_model.h>
+#include <pcl/mlwave/model/multilinear_wavelet_model.h>
 
 #include <map>
 #include <string>

@@ -1,6 +1,6 @@
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include "vertex_coefficient_map.h"
-#include <pcl/mlwave/multilinear_wavelet_model.h>
+#include <pcl/mlwave/model/multilinear_wavelet_model.h>
 
 #include <algorithm>
 #include <cmath>

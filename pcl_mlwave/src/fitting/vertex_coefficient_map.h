@@ -1,8 +1,8 @@
 #pragma once
 
-#include <pcl/mlwave/grid_size.h>
-#include <pcl/mlwave/index_span.h>
-#include <pcl/mlwave/synthesis_basis.h>
+#include <pcl/mlwave/template/grid_size.h>
+#include <pcl/mlwave/hierarchy/index_span.h>
+#include <pcl/mlwave/wavelet/synthesis_basis.h>
 
 #include <cstddef>
 #include <vector>

@@ -1,7 +1,7 @@
 // The one translation unit that includes CGAL's AABB tree.
 #include "../parallel_for.h"
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/triangle_mesh_search.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/geometry/triangle_mesh_search.h>
 
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>

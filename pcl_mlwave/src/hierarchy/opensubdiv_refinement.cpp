@@ -1,4 +1,4 @@
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include "opensubdiv_refinement.h"
 
 #include "hierarchy/opensubdiv_topology.h"

@@ -1,6 +1,6 @@
 #pragma once
 
-#include <pcl/mlwave/subdivision_hierarchy.h>
+#include <pcl/mlwave/hierarchy/subdivision_hierarchy.h>
 
 #include <Eigen/Core>
 

@@ -1,7 +1,7 @@
 #pragma once
 // The one place that turns our quads into an OpenSubdiv Far::TopologyRefiner (internal).
 
-#include <pcl/mlwave/polygon_list.h>
+#include <pcl/mlwave/common/polygon_list.h>
 
 #include <opensubdiv/far/topologyRefiner.h>
 

@@ -1,5 +1,5 @@
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/subdivision_hierarchy.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/hierarchy/subdivision_hierarchy.h>
 
 #include <algorithm>
 #include <string>

@@ -1,7 +1,7 @@
 #pragma once
 // Fills SubdivisionLevel's private arrays; only the factory uses it (internal).
 
-#include <pcl/mlwave/subdivision_hierarchy.h>
+#include <pcl/mlwave/hierarchy/subdivision_hierarchy.h>
 
 #include <array>
 #include <cstdint>

@@ -1,7 +1,7 @@
 #pragma once
 // Bounds-checked reading of binary formats, with the byte offset kept for errors.
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 
 #include <cstdint>
 #include <cstring>

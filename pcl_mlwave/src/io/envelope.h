@@ -3,7 +3,7 @@
 // uint32 version, uint32 flags (0), uint64 payload size, the payload, and a CRC-32 of everything before it.
 // All little-endian. Envelopes nest: a model embeds its face template's envelope verbatim.
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 
 #include "io/byte_reader.h"
 

@@ -1,6 +1,6 @@
 // frames.csv (pcl/mlwave/io/sequence_io.h); the frame-name parser, which needs the mesh formats, is in
 // dispatch/frame_files.cpp, so that this file builds with the other readers alone (tests/fuzz).
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/io/csv.h>
 #include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/io/sequence_io.h>

@@ -1,7 +1,7 @@
 #pragma once
 // Pieces shared by the landmark text formats (.lm3, .lm2, .bnd, plain text).
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 
 #include "io/text_scanner.h"
 

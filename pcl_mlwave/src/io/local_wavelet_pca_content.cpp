@@ -1,4 +1,4 @@
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/io/local_wavelet_pca_io.h>
 
 #include "io/envelope.h"

@@ -2,10 +2,10 @@
 // Pieces shared by the model files (envelope.h family): float32 arrays, names, the unit, the metadata
 // table and the embedded face template. Readers check every count against the bytes left first.
 
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/face_template.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/template/face_template.h>
 #include <pcl/mlwave/io/face_template_io.h>
-#include <pcl/mlwave/units.h>
+#include <pcl/mlwave/common/units.h>
 
 #include "io/byte_reader.h"
 

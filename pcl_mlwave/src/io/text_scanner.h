@@ -1,7 +1,7 @@
 #pragma once
 // Line-oriented scanning of text formats, with the 1-based line number kept for errors.
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 
 #include "io/number_parse.h"
 

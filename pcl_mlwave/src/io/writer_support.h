@@ -1,9 +1,9 @@
 #pragma once
 // Pieces shared by the writers: the checks before formatting, and the one way files are saved.
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/io/file_bytes.h>
-#include <pcl/mlwave/mesh.h>
+#include <pcl/mlwave/common/mesh.h>
 
 #include <string>
 #include <string_view>

@@ -1,6 +1,6 @@
 #include "../parallel_for.h"
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/global_multilinear_model.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/model/global_multilinear_model.h>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>

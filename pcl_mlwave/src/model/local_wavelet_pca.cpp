@@ -1,7 +1,7 @@
 #include "../parallel_for.h"
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/local_wavelet_pca.h>
-#include <pcl/mlwave/multilinear_wavelet_model.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/model/local_wavelet_pca.h>
+#include <pcl/mlwave/model/multilinear_wavelet_model.h>
 
 #include <Eigen/Eigenvalues>
 

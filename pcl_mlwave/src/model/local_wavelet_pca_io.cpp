@@ -1,8 +1,8 @@
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/grid_layout.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/hierarchy/grid_layout.h>
 #include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/io/local_wavelet_pca_io.h>
-#include <pcl/mlwave/subdivision_hierarchy_factory.h>
+#include <pcl/mlwave/hierarchy/subdivision_hierarchy_factory.h>
 
 namespace pcl {
 namespace mlwave {

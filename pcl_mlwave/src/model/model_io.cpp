@@ -1,9 +1,9 @@
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/grid_layout.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/hierarchy/grid_layout.h>
 #include <pcl/mlwave/io/face_template_io.h>
 #include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/io/model_io.h>
-#include <pcl/mlwave/subdivision_hierarchy_factory.h>
+#include <pcl/mlwave/hierarchy/subdivision_hierarchy_factory.h>
 
 #include "io/byte_reader.h"
 #include "io/envelope.h"

@@ -1,13 +1,13 @@
 #include "../parallel_for.h"
 #include "../stopwatch.h"
 #include "model_quality_solvers.h"
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/io/global_multilinear_model_io.h>
 #include <pcl/mlwave/io/local_wavelet_pca_io.h>
-#include <pcl/mlwave/local_wavelet_pca.h>
-#include <pcl/mlwave/model_quality.h>
-#include <pcl/mlwave/multilinear_wavelet_trainer.h>
-#include <pcl/mlwave/seeded_random.h>
+#include <pcl/mlwave/model/local_wavelet_pca.h>
+#include <pcl/mlwave/model/model_quality.h>
+#include <pcl/mlwave/model/multilinear_wavelet_trainer.h>
+#include <pcl/mlwave/common/seeded_random.h>
 
 #include <Eigen/Cholesky>
 #include <Eigen/QR>

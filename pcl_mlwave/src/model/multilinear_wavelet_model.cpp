@@ -1,6 +1,6 @@
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/grid_layout.h>
-#include <pcl/mlwave/multilinear_wavelet_model.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/hierarchy/grid_layout.h>
+#include <pcl/mlwave/model/multilinear_wavelet_model.h>
 
 namespace pcl {
 namespace mlwave {

@@ -1,7 +1,7 @@
 #include "../parallel_for.h"
 #include "../progress_reporter.h"
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/multilinear_wavelet_trainer.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/model/multilinear_wavelet_trainer.h>
 
 #include <vector>
 

@@ -1,10 +1,10 @@
 #include "../parallel_for.h"
 #include "../progress_reporter.h"
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/io/csv.h>
 #include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/io/mesh_io.h>
-#include <pcl/mlwave/registered_database.h>
+#include <pcl/mlwave/model/registered_database.h>
 
 #include <algorithm>
 #include <filesystem>

@@ -1,8 +1,8 @@
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/io/pcd_header.h>
 #include <pcl/mlwave/io/pcd_io.h>
-#include <pcl/mlwave/pcl_conversions.h>
+#include <pcl/mlwave/pcl/pcl_conversions.h>
 
 #include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>

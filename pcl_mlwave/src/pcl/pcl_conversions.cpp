@@ -1,5 +1,5 @@
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/pcl_conversions.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/pcl/pcl_conversions.h>
 
 #include <pcl/conversions.h>
 

@@ -1,5 +1,5 @@
 // Explicit instantiations for the common point types (other types: define PCL_NO_PRECOMPILE).
-#include <pcl/mlwave/impl/multilinear_wavelet_registration.hpp>
+#include <pcl/mlwave/registration/impl/multilinear_wavelet_registration.hpp>
 
 #include <pcl/point_types.h>
 

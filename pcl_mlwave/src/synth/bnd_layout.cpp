@@ -1,5 +1,5 @@
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/ict_face_template.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/template/ict_face_template.h>
 #include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/synth/bnd_layout.h>
 

@@ -1,4 +1,4 @@
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/synth/expression_recipes.h>
 

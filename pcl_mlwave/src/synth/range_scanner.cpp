@@ -1,7 +1,7 @@
 #include "../parallel_for.h"
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/synth/range_scanner.h>
-#include <pcl/mlwave/triangle_mesh_search.h>
+#include <pcl/mlwave/geometry/triangle_mesh_search.h>
 
 #include <Eigen/Geometry>
 

@@ -1,8 +1,8 @@
 #include "../parallel_for.h"
 #include "../progress_reporter.h"
 
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/ict_face_template.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/template/ict_face_template.h>
 #include <pcl/mlwave/io/bnd_io.h>
 #include <pcl/mlwave/io/bnt_io.h>
 #include <pcl/mlwave/io/file_bytes.h>

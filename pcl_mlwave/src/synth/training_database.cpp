@@ -1,6 +1,6 @@
 #include "../parallel_for.h"
 #include "../progress_reporter.h"
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/synth/seeded_random.h>
 #include <pcl/mlwave/synth/training_database.h>
 

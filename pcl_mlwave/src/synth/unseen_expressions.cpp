@@ -1,4 +1,4 @@
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/synth/unseen_expressions.h>
 
 #include <algorithm>

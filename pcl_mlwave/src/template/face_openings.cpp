@@ -1,5 +1,5 @@
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/face_openings.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/template/face_openings.h>
 
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>

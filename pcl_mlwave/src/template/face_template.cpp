@@ -1,5 +1,5 @@
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/face_template.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/template/face_template.h>
 
 #include <algorithm>
 #include <cmath>

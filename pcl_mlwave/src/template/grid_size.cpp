@@ -1,5 +1,5 @@
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/grid_size.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/template/grid_size.h>
 
 #include <algorithm>
 #include <cmath>

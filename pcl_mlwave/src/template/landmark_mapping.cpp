@@ -1,7 +1,7 @@
 // Landmark mapping tables; the one unit that includes yaml-cpp.
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/io/file_bytes.h>
-#include <pcl/mlwave/landmark_mapping.h>
+#include <pcl/mlwave/template/landmark_mapping.h>
 
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>

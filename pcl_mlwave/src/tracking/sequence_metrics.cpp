@@ -1,6 +1,6 @@
 #include <pcl/mlwave/tracking/sequence_metrics.h>
 #include <pcl/mlwave/tracking/sequence_tracker.h>
-#include <pcl/mlwave/statistics.h>
+#include <pcl/mlwave/common/statistics.h>
 
 #include <algorithm>
 #include <cmath>

@@ -1,9 +1,9 @@
 #include <pcl/mlwave/tracking/sequence_tracker.h>
 
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/face_template.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/template/face_template.h>
 #include <pcl/mlwave/fitting/fitting_target.h>
-#include <pcl/mlwave/statistics.h>
+#include <pcl/mlwave/common/statistics.h>
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/lifting_wavelet.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/wavelet/lifting_wavelet.h>
 
 #include <Eigen/Cholesky>
 #include <Eigen/SparseCore>

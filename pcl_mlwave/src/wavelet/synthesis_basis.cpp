@@ -1,6 +1,6 @@
 #include "../parallel_for.h"
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/synthesis_basis.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/wavelet/synthesis_basis.h>
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/wavelet_basis.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/wavelet/wavelet_basis.h>
 
 #include <algorithm>
 #include <cctype>

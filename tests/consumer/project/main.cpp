@@ -1,5 +1,5 @@
 // A downstream program: builds a mesh, converts its unit, and prints a summary.
-#include <pcl/mlwave/mesh.h>
+#include <pcl/mlwave/common/mesh.h>
 
 #include <iostream>
 

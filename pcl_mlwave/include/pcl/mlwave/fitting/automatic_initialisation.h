@@ -1,11 +1,11 @@
 #pragma once
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/fitting/fitting_target.h>
-#include <pcl/mlwave/similarity_transform.h>
-#include <pcl/mlwave/landmark_set.h>
-#include <pcl/mlwave/multilinear_wavelet_model.h>
-#include <pcl/mlwave/units.h>
+#include <pcl/mlwave/common/similarity_transform.h>
+#include <pcl/mlwave/common/landmark_set.h>
+#include <pcl/mlwave/model/multilinear_wavelet_model.h>
+#include <pcl/mlwave/common/units.h>
 
 #include <Eigen/Core>
 

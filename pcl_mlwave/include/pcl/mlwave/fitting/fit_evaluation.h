@@ -1,8 +1,8 @@
 #pragma once
 
-#include <pcl/mlwave/face_template.h>
+#include <pcl/mlwave/template/face_template.h>
 #include <pcl/mlwave/fitting/fit_result.h>
-#include <pcl/mlwave/triangle_mesh_search.h>
+#include <pcl/mlwave/geometry/triangle_mesh_search.h>
 
 #include <Eigen/Core>
 

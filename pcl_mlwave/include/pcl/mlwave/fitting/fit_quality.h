@@ -1,8 +1,8 @@
 #pragma once
 
-#include <pcl/mlwave/face_template.h>
+#include <pcl/mlwave/template/face_template.h>
 #include <pcl/mlwave/fitting/fit_result.h>
-#include <pcl/mlwave/mesh.h>
+#include <pcl/mlwave/common/mesh.h>
 
 #include <Eigen/Core>
 

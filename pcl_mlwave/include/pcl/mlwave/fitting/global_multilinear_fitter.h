@@ -3,8 +3,8 @@
 #include <pcl/mlwave/fitting/fit_result.h>
 #include <pcl/mlwave/fitting/fitting_options.h>
 #include <pcl/mlwave/fitting/fitting_target.h>
-#include <pcl/mlwave/global_multilinear_model.h>
-#include <pcl/mlwave/landmark_set.h>
+#include <pcl/mlwave/model/global_multilinear_model.h>
+#include <pcl/mlwave/common/landmark_set.h>
 
 #include <memory>
 

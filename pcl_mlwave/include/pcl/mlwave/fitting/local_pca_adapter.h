@@ -1,7 +1,7 @@
 #pragma once
 
-#include <pcl/mlwave/local_wavelet_pca.h>
-#include <pcl/mlwave/multilinear_wavelet_model.h>
+#include <pcl/mlwave/model/local_wavelet_pca.h>
+#include <pcl/mlwave/model/multilinear_wavelet_model.h>
 
 namespace pcl {
 namespace mlwave {

@@ -1,7 +1,7 @@
 #pragma once
 
-#include <pcl/mlwave/landmark_set.h>
-#include <pcl/mlwave/similarity_transform.h>
+#include <pcl/mlwave/common/landmark_set.h>
+#include <pcl/mlwave/common/similarity_transform.h>
 
 #include <Eigen/Core>
 

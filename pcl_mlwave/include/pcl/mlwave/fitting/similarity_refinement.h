@@ -1,6 +1,6 @@
 #pragma once
 
-#include <pcl/mlwave/similarity_transform.h>
+#include <pcl/mlwave/common/similarity_transform.h>
 
 #include <Eigen/Core>
 

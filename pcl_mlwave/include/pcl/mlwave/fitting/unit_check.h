@@ -1,7 +1,7 @@
 #pragma once
 
-#include <pcl/mlwave/landmark_set.h>
-#include <pcl/mlwave/units.h>
+#include <pcl/mlwave/common/landmark_set.h>
+#include <pcl/mlwave/common/units.h>
 
 #include <optional>
 

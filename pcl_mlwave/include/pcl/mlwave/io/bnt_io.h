@@ -1,6 +1,6 @@
 #pragma once
 
-#include <pcl/mlwave/mesh.h>
+#include <pcl/mlwave/common/mesh.h>
 
 #include <Eigen/Core>
 

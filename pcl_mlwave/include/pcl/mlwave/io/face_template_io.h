@@ -1,6 +1,6 @@
 #pragma once
 
-#include <pcl/mlwave/face_template.h>
+#include <pcl/mlwave/template/face_template.h>
 
 #include <cstddef>
 #include <cstdint>

@@ -1,6 +1,6 @@
 #pragma once
 
-#include <pcl/mlwave/global_multilinear_model.h>
+#include <pcl/mlwave/model/global_multilinear_model.h>
 
 #include <cstdint>
 #include <string>

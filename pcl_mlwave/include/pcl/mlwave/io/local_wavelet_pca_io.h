@@ -1,6 +1,6 @@
 #pragma once
 
-#include <pcl/mlwave/local_wavelet_pca.h>
+#include <pcl/mlwave/model/local_wavelet_pca.h>
 
 #include <cstdint>
 #include <map>

@@ -1,7 +1,7 @@
 #pragma once
 
-#include <pcl/mlwave/landmark_set.h>
-#include <pcl/mlwave/mesh.h>
+#include <pcl/mlwave/common/landmark_set.h>
+#include <pcl/mlwave/common/mesh.h>
 
 #include <string>
 #include <vector>

@@ -1,6 +1,6 @@
 #pragma once
 
-#include <pcl/mlwave/multilinear_wavelet_model.h>
+#include <pcl/mlwave/model/multilinear_wavelet_model.h>
 
 #include <cstdint>
 #include <string>

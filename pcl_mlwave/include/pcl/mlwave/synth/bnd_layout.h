@@ -1,6 +1,6 @@
 #pragma once
 
-#include <pcl/mlwave/landmark_set.h>
+#include <pcl/mlwave/common/landmark_set.h>
 
 #include <Eigen/Core>
 

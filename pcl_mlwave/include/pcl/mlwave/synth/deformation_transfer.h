@@ -1,6 +1,6 @@
 #pragma once
 
-#include <pcl/mlwave/polygon_list.h>
+#include <pcl/mlwave/common/polygon_list.h>
 
 #include <Eigen/Core>
 

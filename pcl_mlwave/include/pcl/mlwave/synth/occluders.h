@@ -1,9 +1,9 @@
 #pragma once
 
-#include <pcl/mlwave/mesh.h>
-#include <pcl/mlwave/occlusion.h>
+#include <pcl/mlwave/common/mesh.h>
+#include <pcl/mlwave/template/occlusion.h>
 #include <pcl/mlwave/synth/seeded_random.h>
-#include <pcl/mlwave/triangle_mesh_search.h>
+#include <pcl/mlwave/geometry/triangle_mesh_search.h>
 
 #include <Eigen/Core>
 

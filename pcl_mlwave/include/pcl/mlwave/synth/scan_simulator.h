@@ -1,8 +1,8 @@
 #pragma once
 
 #include <pcl/mlwave/io/bnt_io.h>
-#include <pcl/mlwave/landmark_set.h>
-#include <pcl/mlwave/mesh.h>
+#include <pcl/mlwave/common/landmark_set.h>
+#include <pcl/mlwave/common/mesh.h>
 #include <pcl/mlwave/synth/occluders.h>
 #include <pcl/mlwave/synth/range_scanner.h>
 #include <pcl/mlwave/synth/seeded_random.h>

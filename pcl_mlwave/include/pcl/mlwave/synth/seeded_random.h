@@ -1,5 +1,5 @@
 #pragma once
 // SeededRandom is shared by the model module (specificity samples) and synth: it lives in
-// pcl/mlwave/seeded_random.h; this header stays for the includes that name it here.
+// pcl/mlwave/common/seeded_random.h; this header stays for the includes that name it here.
 
-#include <pcl/mlwave/seeded_random.h>
+#include <pcl/mlwave/common/seeded_random.h>

@@ -1,8 +1,8 @@
 #pragma once
 
-#include <pcl/mlwave/landmark_mapping.h>
-#include <pcl/mlwave/occlusion.h>
-#include <pcl/mlwave/progress.h>
+#include <pcl/mlwave/template/landmark_mapping.h>
+#include <pcl/mlwave/template/occlusion.h>
+#include <pcl/mlwave/common/progress.h>
 #include <pcl/mlwave/synth/bnd_layout.h>
 #include <pcl/mlwave/synth/expression_recipes.h>
 #include <pcl/mlwave/synth/face_generator.h>

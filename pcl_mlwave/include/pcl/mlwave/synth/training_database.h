@@ -1,10 +1,10 @@
 #pragma once
 
-#include <pcl/mlwave/grid_resampler.h>
-#include <pcl/mlwave/progress.h>
+#include <pcl/mlwave/template/grid_resampler.h>
+#include <pcl/mlwave/common/progress.h>
 #include <pcl/mlwave/synth/expression_recipes.h>
 #include <pcl/mlwave/synth/face_generator.h>
-#include <pcl/mlwave/training_database.h>
+#include <pcl/mlwave/model/training_database.h>
 
 #include <Eigen/Core>
 

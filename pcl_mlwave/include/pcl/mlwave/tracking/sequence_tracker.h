@@ -2,7 +2,7 @@
 
 #include <pcl/mlwave/fitting/fit_result.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
-#include <pcl/mlwave/landmark_set.h>
+#include <pcl/mlwave/common/landmark_set.h>
 
 #include <Eigen/Core>
 
