@@ -3,7 +3,7 @@
 #include "fit_support.h"
 #include "sequence_tracking.h"
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/fitting/fitting_target.h>
 #include <pcl/mlwave/fitting/landmark_free_fit.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
@@ -11,8 +11,9 @@
 #include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/io/mesh_io.h>
 #include <pcl/mlwave/io/model_io.h>
-#include <pcl/mlwave/launch_config.h>
-#include <pcl/mlwave/triangle_mesh_search.h>
+#include <pcl/mlwave/common/launch_config.h>
+#include <pcl/mlwave/common/statistics.h>
+#include <pcl/mlwave/geometry/triangle_mesh_search.h>
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -104,8 +105,7 @@ statistics (std::vector<double> distances)
   DistanceStatistics s;
   if (distances.empty ())
     return s;
-  std::sort (distances.begin (), distances.end ());
-  s.median = distances[distances.size () / 2];
+  s.median = median (distances);
   double sum = 0.0, squared = 0.0;
   int below = 0;
   for (double d : distances) {
@@ -611,7 +611,7 @@ collectBatch (const fs::path& batch, const fs::path& out, const std::function<vo
         for (double x : v)
           sum += x;
         yaml << ", mean: " << formatNumber (sum / static_cast<double> (v.size ())) << ", median: "
-             << formatNumber (v[v.size () / 2]) << ", min: " << formatNumber (v.front ()) << ", max: "
+             << formatNumber (median (v)) << ", min: " << formatNumber (v.front ()) << ", max: "
              << formatNumber (v.back ());
       }
       yaml << "}\n";

@@ -2,15 +2,15 @@
 #include "app_support.h"
 #include "output_set.h"
 
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/multilinear_wavelet_model.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/model/multilinear_wavelet_model.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
 #include <pcl/mlwave/fitting/automatic_initialisation.h>
 #include <pcl/mlwave/fitting/unit_check.h>
 #include <pcl/mlwave/io/fit_result_io.h>
 #include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/io/mesh_io.h>
-#include <pcl/mlwave/landmark_mapping.h>
+#include <pcl/mlwave/template/landmark_mapping.h>
 
 #include <algorithm>
 #include <cmath>
@@ -187,30 +187,6 @@ saveVertexDistances (const std::string& path, const FitResult& result, const Fit
     out << ',' << int (result.vertex_has_correspondence[static_cast<std::size_t> (g)]) << '\n';
   }
   writeFileAtomically (path, out.str ());
-}
-
-DistanceSummary
-summariseDistances (const FitResult& result)
-{
-  std::vector<double> used;
-  for (Eigen::Index g = 0; g < result.vertex_distances.size (); ++g)
-    if (result.vertex_has_correspondence[static_cast<std::size_t> (g)])
-      used.push_back (result.vertex_distances[g]);
-  DistanceSummary summary;
-  summary.count = static_cast<int> (used.size ());
-  if (used.empty ())
-    return summary;
-  std::sort (used.begin (), used.end ());
-  summary.median = used[used.size () / 2];
-  double sum = 0.0;
-  int below = 0;
-  for (double d : used) {
-    sum += d;
-    below += d < 1.0 ? 1 : 0;
-  }
-  summary.mean = sum / static_cast<double> (used.size ());
-  summary.below_1mm = static_cast<double> (below) / static_cast<double> (used.size ());
-  return summary;
 }
 
 void

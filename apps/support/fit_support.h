@@ -7,8 +7,8 @@
 #include <pcl/mlwave/fitting/fit_quality.h>
 #include <pcl/mlwave/fitting/fit_result.h>
 #include <pcl/mlwave/fitting/fitting_options.h>
-#include <pcl/mlwave/landmark_set.h>
-#include <pcl/mlwave/mesh.h>
+#include <pcl/mlwave/common/landmark_set.h>
+#include <pcl/mlwave/common/mesh.h>
 
 #include <CLI/CLI.hpp>
 
@@ -155,18 +155,6 @@ saveFitOutputs (const std::string& output, const pcl::mlwave::MultilinearWavelet
                 const pcl::mlwave::FittingOptions& options, const pcl::mlwave::Mesh& scan_mesh,
                 const FittedMeshOptions& mesh_options, const std::function<void (const std::string&)>& moved = {},
                 const std::string& pose_yaml = {});
-
-/** Median and fraction under 1 mm of the distances of vertices with a correspondence. */
-struct DistanceSummary
-{
-  double median = 0.0;
-  double mean = 0.0;
-  double below_1mm = 0.0;  ///< fraction in [0, 1]
-  int count = 0;
-};
-
-DistanceSummary
-summariseDistances (const pcl::mlwave::FitResult& result);
 
 /** One line: time, similarity, landmark RMS and the FitQuality distances (exact, every fitted vertex). */
 void

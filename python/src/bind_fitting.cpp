@@ -5,8 +5,8 @@
 #include "numpy_arrays.h"
 #include "python_mesh.h"
 
-#include <pcl/mlwave/exceptions.h>
-#include <pcl/mlwave/face_openings.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/template/face_openings.h>
 #include <pcl/mlwave/fitting/landmark_free_fit.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
 #include <pcl/mlwave/fitting/unit_check.h>

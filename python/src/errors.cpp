@@ -1,6 +1,6 @@
 #include "errors.h"
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/fitting/automatic_initialisation.h>
 
 namespace mlw_python {

@@ -1,5 +1,6 @@
 #include <pcl/mlwave/fitting/automatic_initialisation.h>
 #include <pcl/mlwave/fitting/similarity_refinement.h>
+#include <pcl/mlwave/common/statistics.h>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
@@ -109,10 +110,8 @@ oneWay (const FittingTarget& surface, const Eigen::Matrix3Xd& queries, const Aut
       *close += std::min (n.squared_distance, close_cap);
     *close /= count;
   }
-  if (median && !covered.empty ()) {
-    std::nth_element (covered.begin (), covered.begin () + static_cast<std::ptrdiff_t> (covered.size () / 2), covered.end ());
-    *median = covered[covered.size () / 2];
-  }
+  if (median && !covered.empty ())
+    *median = pcl::mlwave::median (std::move (covered));
 }
 
 /** Both ways: the posed core of the mean face to the scan, and the scan points near the posed core (within the core

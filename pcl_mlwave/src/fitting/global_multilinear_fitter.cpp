@@ -5,8 +5,9 @@
 #include "fit_schedule.h"
 #include "fitting_support.h"
 
-#include <pcl/mlwave/exceptions.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/fitting/global_multilinear_fitter.h>
+#include <pcl/mlwave/fitting/similarity_estimation.h>
 
 #include <ceres/ceres.h>
 
