@@ -7,7 +7,7 @@
 #include "output_set.h"
 
 #include <pcl/mlwave/fitting/automatic_initialisation.h>
-#include <pcl/mlwave/fitting/landmark_free_fit.h>
+#include <pcl/mlwave/fitting/scan_fit.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
 #include <pcl/mlwave/io/fit_result_io.h>
 #include <pcl/mlwave/io/mesh_io.h>
@@ -82,27 +82,21 @@ main (int argc, char** argv)
                 << " landmarks; " << toString (options.solver) << " solver, rho_S = " << options.smoothing_weight << "\n";
     // Without landmarks: the pose of the mean face found on the scan, then a surface-only fit from it.
     const bool automatic = scan_flags.landmarks.empty ();
-    std::optional<AutomaticInitialisation> found;
-    LandmarkSet data_landmarks = input.landmarks;
-    FitResult result;
-    if (automatic) {
-      try {
-        LandmarkFreeFit fit = fitWithoutLandmarks (fitter, target);
-        result = std::move (fit.result);
-        found = std::move (fit.initialisation);
-      }
-      catch (const NoFaceError& error) {
-        std::cerr << "mlw_fit: error: " << scan_flags.scan << ": " << error.what () << "\n";
-        return mlw_app::kNoFaceExitCode;
-      }
-      if (!quiet)
-        std::cout << "mlw_fit: pose found without landmarks (" << found->method << "): " << std::fixed
-                  << std::setprecision (1) << 100.0 * found->coverage << " % of the mean face within 3 mm, scale "
-                  << std::setprecision (3) << found->similarity.scale << "\n";
-      data_landmarks = found->landmarks;  // every template landmark: the fitted face's are written
+    ScanFit fit;
+    try {
+      fit = fitScan (fitter, target, automatic ? std::nullopt : std::optional<LandmarkSet> (input.landmarks));
     }
-    else
-      result = fitter.fit (target, input.landmarks);
+    catch (const NoFaceError& error) {
+      std::cerr << "mlw_fit: error: " << scan_flags.scan << ": " << error.what () << "\n";
+      return mlw_app::kNoFaceExitCode;
+    }
+    const std::optional<AutomaticInitialisation>& found = fit.initialisation;
+    if (found && !quiet)
+      std::cout << "mlw_fit: pose found without landmarks (" << found->method << "): " << std::fixed
+                << std::setprecision (1) << 100.0 * found->coverage << " % of the mean face within 3 mm, scale "
+                << std::setprecision (3) << found->similarity.scale << "\n";
+    const FitResult& result = fit.result;
+    const LandmarkSet& data_landmarks = fit.reported_landmarks;  // without landmarks every template landmark
     for (const std::string& warning : result.report.warnings)
       std::cerr << "mlw_fit: warning: " << warning << "\n";
 

@@ -4,8 +4,9 @@
 #include "sequence_tracking.h"
 
 #include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/fitting/fit_evaluation.h>
 #include <pcl/mlwave/fitting/fitting_target.h>
-#include <pcl/mlwave/fitting/landmark_free_fit.h>
+#include <pcl/mlwave/fitting/scan_fit.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
 #include <pcl/mlwave/io/csv.h>
 #include <pcl/mlwave/io/file_bytes.h>
@@ -92,32 +93,6 @@ curveCounts (const std::vector<double>& distances)
         << std::count_if (distances.begin (), distances.end (), [&] (double d) { return d < thresholds[t]; });
   out << "]";
   return out.str ();
-}
-
-struct DistanceStatistics
-{
-  double median = std::nan (""), rms = std::nan (""), mean = std::nan (""), below_1mm = std::nan ("");
-};
-
-DistanceStatistics
-statistics (std::vector<double> distances)
-{
-  DistanceStatistics s;
-  if (distances.empty ())
-    return s;
-  s.median = median (distances);
-  double sum = 0.0, squared = 0.0;
-  int below = 0;
-  for (double d : distances) {
-    sum += d;
-    squared += d * d;
-    below += d < 1.0 ? 1 : 0;
-  }
-  const double n = static_cast<double> (distances.size ());
-  s.mean = sum / n;
-  s.rms = std::sqrt (squared / n);
-  s.below_1mm = below / n;
-  return s;
 }
 
 double
@@ -243,22 +218,14 @@ runFitItem (const BatchContext& context, const BatchItem& item, const fs::path& 
   const FittingTarget target = FittingTarget::fromMesh (input.scan);
   // An item without a landmark file is fitted as mlw_fit without --landmarks: the face found on the scan (a scan
   // without one fails the item with NoFaceError's reason), every template landmark reported on the fit.
-  std::optional<AutomaticInitialisation> found;
-  LandmarkSet reported = input.landmarks;
-  FitResult result;
-  if (item.landmarks.empty ()) {
-    LandmarkFreeFit fit = fitWithoutLandmarks (*context.fitter, target);
-    result = std::move (fit.result);
-    found = std::move (fit.initialisation);
-    reported = found->landmarks;
-  }
-  else
-    result = context.fitter->fit (target, input.landmarks);
+  const ScanFit fit =
+    fitScan (*context.fitter, target, item.landmarks.empty () ? std::nullopt : std::optional<LandmarkSet> (input.landmarks));
+  const FitResult& result = fit.result;
   for (const std::string& warning : result.report.warnings)
     log ("warning: " + item.id + ": " + warning);
-  const FitQuality quality = saveFitOutputs ((dir / "fit.obj").string (), *context.fitter, result, reported, false,
+  const FitQuality quality = saveFitOutputs ((dir / "fit.obj").string (), *context.fitter, result, fit.reported_landmarks, false,
                                             flags, context.settings.model_path, context.settings.config_path,
-                                            context.fit_options, input.scan, {}, poseReportYaml (found ? &*found : nullptr));
+                                            context.fit_options, input.scan, {}, poseReportYaml (fit.initialisation ? &*fit.initialisation : nullptr));
   for (const std::string& warning : quality.warnings)
     log ("warning: " + item.id + ": " + warning);
   // The one distance definition of every tool: exact, to the scan surface, every unmasked fitted vertex.
@@ -266,7 +233,7 @@ runFitItem (const BatchContext& context, const BatchItem& item, const fs::path& 
   for (Eigen::Index g = 0; g < quality.vertex_distances.size (); ++g)
     if (std::isfinite (quality.vertex_distances[g]))
       to_scan.push_back (quality.vertex_distances[g]);
-  const DistanceStatistics scan = statistics (to_scan);
+  const ErrorSummary scan = summariseErrors (to_scan);
   std::vector<double> to_truth;
   if (!item.ground_truth.empty ()) {
     // The fitted surface's unmasked vertices against the true surface (scan frame).
@@ -281,7 +248,7 @@ runFitItem (const BatchContext& context, const BatchItem& item, const fs::path& 
     const Eigen::VectorXd distances = TriangleMeshSearch (loadMesh (item.ground_truth)).distances (queries);
     to_truth.assign (distances.data (), distances.data () + distances.size ());
   }
-  const DistanceStatistics truth = statistics (to_truth);
+  const ErrorSummary truth = summariseErrors (to_truth);
   before_record ();
   return {{"points", std::to_string (target.size ())},
           {"landmarks_used", std::to_string (result.report.landmarks_used)},

@@ -7,7 +7,7 @@
 
 #include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/template/face_openings.h>
-#include <pcl/mlwave/fitting/landmark_free_fit.h>
+#include <pcl/mlwave/fitting/scan_fit.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
 #include <pcl/mlwave/fitting/unit_check.h>
 
@@ -95,18 +95,12 @@ public:
     {
       py::gil_scoped_release release;
       const FittingTarget target = FittingTarget::fromMesh (scan);
-      if (data_landmarks.empty ()) {
-        // No landmarks: as mlw_fit, the mean face's pose is found on the scan (NoFaceError without a face), the
-        // fit runs its surface stage from it, and every template landmark is reported on the fitted face.
-        LandmarkFreeFit fit = fitWithoutLandmarks (*fitter_, target);
-        out.result = std::move (fit.result);
-        out.initialisation = std::move (fit.initialisation);
-        out.fitted_landmarks = fitter_->modelLandmarks (out.result.fitted_vertices, out.initialisation->landmarks);
-      }
-      else {
-        out.result = fitter_->fit (target, data_landmarks);
-        out.fitted_landmarks = fitter_->modelLandmarks (out.result.fitted_vertices, data_landmarks);
-      }
+      // No landmarks: as mlw_fit, the mean face's pose is found on the scan (NoFaceError without a face), the fit
+      // runs its surface stage from it, and every template landmark is reported on the fitted face.
+      ScanFit fit = fitScan (*fitter_, target, data_landmarks.empty () ? std::nullopt : std::optional<LandmarkSet> (data_landmarks));
+      out.result = std::move (fit.result);
+      out.initialisation = std::move (fit.initialisation);
+      out.fitted_landmarks = fitter_->modelLandmarks (out.result.fitted_vertices, fit.reported_landmarks);
     }
     warnAboutFit (out.result, "fit");
     return out;

@@ -59,17 +59,19 @@ summariseErrors (std::vector<double> values)
   ErrorSummary summary;
   summary.count = static_cast<int> (values.size ());
   if (values.empty ()) {
-    summary.median = summary.mean = summary.below_1mm = std::numeric_limits<double>::quiet_NaN ();
+    summary.median = summary.mean = summary.rms = summary.below_1mm = std::numeric_limits<double>::quiet_NaN ();
     return summary;
   }
   summary.median = median (values);
-  double sum = 0.0;
+  double sum = 0.0, squared = 0.0;
   int below = 0;
   for (double v : values) {
     sum += v;
+    squared += v * v;
     below += v < 1.0 ? 1 : 0;
   }
   summary.mean = sum / static_cast<double> (values.size ());
+  summary.rms = std::sqrt (squared / static_cast<double> (values.size ()));
   summary.below_1mm = static_cast<double> (below) / static_cast<double> (values.size ());
   return summary;
 }

@@ -1,6 +1,7 @@
 #include <pcl/mlwave/tracking/sequence_metrics.h>
 #include <pcl/mlwave/tracking/sequence_tracker.h>
 #include <pcl/mlwave/common/statistics.h>
+#include <pcl/mlwave/fitting/fit_evaluation.h>
 
 #include <algorithm>
 #include <cmath>
@@ -12,26 +13,18 @@ TrackedFrameDistances
 trackedFrameDistances (const FitResult& result)
 {
   std::vector<double> used;
-  double squared = 0.0;
   for (Eigen::Index g = 0; g < result.vertex_distances.size (); ++g)
-    if (result.vertex_has_correspondence[static_cast<std::size_t> (g)]) {
+    if (result.vertex_has_correspondence[static_cast<std::size_t> (g)])
       used.push_back (result.vertex_distances[g]);
-      squared += result.vertex_distances[g] * result.vertex_distances[g];
-    }
   TrackedFrameDistances distances;
   distances.count = static_cast<int> (used.size ());
   if (used.empty ())
     return distances;
-  distances.rms_mm = std::sqrt (squared / distances.count);
-  double sum = 0.0;
-  int below = 0;
-  for (double d : used) {
-    sum += d;
-    below += d < 1.0 ? 1 : 0;
-  }
-  distances.mean_mm = sum / static_cast<double> (used.size ());
-  distances.below_1mm = static_cast<double> (below) / static_cast<double> (used.size ());
-  distances.median_mm = median (std::move (used));
+  const ErrorSummary summary = summariseErrors (std::move (used));
+  distances.rms_mm = summary.rms;
+  distances.median_mm = summary.median;
+  distances.mean_mm = summary.mean;
+  distances.below_1mm = summary.below_1mm;
   return distances;
 }
 

@@ -113,12 +113,12 @@ SequenceTracker::track (const FittingTarget& target, const LandmarkSet& landmark
   const FaceTemplate& face = fitter_.getModel ().getFaceTemplate ();
   TrackedFrameOutcome outcome;
   const bool first = state_.empty ();
-  FittingStart first_start;
+  FittingStart start = nextStart (!landmarks.empty ());
   if (first && landmarks.empty ()) {
-    first_start.similarity = *first_pose;
-    first_start.run_initialisation = false;
+    start.similarity = *first_pose;
+    start.run_initialisation = false;
   }
-  FitResult result = fitter_.fit (target, landmarks, first ? first_start : nextStart (!landmarks.empty ()));
+  FitResult result = fitter_.fit (target, landmarks, start);
   outcome.tracking = first ? FrameTracking::First : landmarks.empty () ? FrameTracking::Tracked : FrameTracking::Landmarks;
   outcome.quality = TrackedFrameQuality::of (result, face);
   if (!first)
@@ -126,10 +126,10 @@ SequenceTracker::track (const FittingTarget& target, const LandmarkSet& landmark
   if (!outcome.reason.empty () && options_.reinitialise_degraded) {
     // From the last good frame's pose and identity, the expression reset: a fit that followed a wrong expression or
     // pose into a local minimum starts over; no temporal term pulls it back there.
-    FittingStart start = nextStart (!landmarks.empty ());
-    start.expression_weights = fitter_.getModel ().getCoefficients ().expression_mean;
-    start.previous_shape = Eigen::Matrix3Xd ();
-    FitResult refit = fitter_.fit (target, landmarks, start);
+    FittingStart restart = nextStart (!landmarks.empty ());
+    restart.expression_weights = fitter_.getModel ().getCoefficients ().expression_mean;
+    restart.previous_shape = Eigen::Matrix3Xd ();
+    FitResult refit = fitter_.fit (target, landmarks, restart);
     outcome.refit_seconds = refit.report.total_seconds;
     const TrackedFrameQuality quality = TrackedFrameQuality::of (refit, face);
     if (std::isfinite (quality.median_mm) &&

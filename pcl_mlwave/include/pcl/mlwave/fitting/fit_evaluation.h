@@ -39,12 +39,13 @@ FitErrors
 measureFitErrors (const FaceTemplate& face, const FitResult& fit, const TriangleMeshSearch& ground_truth,
                   const TriangleMeshSearch& scan, const std::vector<std::uint8_t>& region = {});
 
-/** \brief Median, mean and the share under 1 mm of a sample of errors (mm). */
+/** \brief Median, mean, RMS and the share under 1 mm of a sample of errors (mm). */
 struct ErrorSummary
 {
   int count = 0;
   double median = 0.0;   ///< NaN for an empty sample
   double mean = 0.0;     ///< NaN for an empty sample
+  double rms = 0.0;      ///< NaN for an empty sample
   double below_1mm = 0.0;  ///< fraction in [0, 1]; NaN for an empty sample
 };
 
