@@ -58,8 +58,8 @@ main (int argc, char** argv)
                   "when it exists): the summary then has the error in mm");
   app.add_option ("--identity-frames", identity_frames,
                   "fit identity on the first K frames and fix it to their mean (config track.identity_frames; 1: "
-                  "first frame only)")
-    ->check (mlw_app::atLeast (1));
+                  "first frame only, as the paper; 0: free on every frame)")
+    ->check (mlw_app::atLeast (0));
   app.add_option ("--temporal-weight", temporal_weight, "rho_T of the temporal term (config fit.temporal_weight)");
   mlw_app::addThreadsOption (app, threads, "worker threads (0: all cores; results are reproducible for a fixed count)");
   app.add_flag ("--resume,!--no-resume", settings.resume, "continue after the frames in frames.csv (default)");
@@ -113,8 +113,11 @@ main (int argc, char** argv)
     fitter.setOptions (settings.fit);
     if (!settings.quiet)
       std::cout << kTool << ": " << sequences.size () << " sequence(s) under " << input_root.string () << "; rho_T = "
-                << settings.fit.temporal_weight << ", identity from " << settings.track.identity_frames
-                << " frame(s)\n";
+                << settings.fit.temporal_weight << ", identity "
+                << (settings.track.identity_frames == TrackingOptions::kIdentityAlwaysFree
+                      ? std::string ("free on every frame")
+                      : "from " + std::to_string (settings.track.identity_frames) + " frame(s)")
+                << "\n";
 
     fs::create_directories (output_root);
     std::vector<SequenceSummary> summaries;

@@ -1,8 +1,8 @@
 # mlw_track parameters: BU-4DFE-style motion sequences (paper sections 5.3 and 6.4), with the pose tracked from
-# the surface on every frame (issue 14).
+# the surface on every frame and the identity free on every frame (issue 14).
 #   build/apps/mlw_track --input SEQUENCES --output tracked --config launch_configs/track_bu4dfe.yaml
 # The first frame is a full static fit with the calibrated static settings (fit_static.yaml); every later frame
-# starts from the previous one with identity fixed and the temporal term rho_T |X - X_prev|^2 / |X| on, and its
+# starts from the previous one (identity and expression free) with the temporal term rho_T |X - X_prev|^2 / |X| on, and its
 # similarity refined from the dense surface before every surface pass, so the head may turn on frames without
 # landmarks. Unknown keys are errors.
 fit:
@@ -41,7 +41,12 @@ fit:
   correct_mirrored_landmarks: true
 track:
   # K: identity fitted on frames 0..K-1 and then fixed to the mean of their identity weights (the paper's
-  # suggested extension); 1: identity from the first frame only, as in the paper.
-  identity_frames: 1
+  # suggested extension); 1: identity from the first frame only, as in the paper; 0: free on every frame.
+  # 0: the model's 3 expression components per coefficient cannot hold an expression it never saw, and a fixed
+  # identity leaves the fit nothing else (unseen head-motion sequences, % of the corresponded vertices within
+  # 1 mm of the truth, mean / worst frame: 1 -> 83.9 / 61.9 % and 90.8 / 84.6 %; 0 -> 95.7 / 92.6 % and
+  # 95.3 / 93.3 %, at 1.6-2.0 mm RMS of identity drift and about twice the seconds per frame; README, "Head
+  # motion on frames without landmarks").
+  identity_frames: 0
   # Landmark name table; auto: by format (.bnd -> landmarks/bu3dfe_bnd.yaml, .lm3 -> bosphorus.yaml, text: template names).
   landmark_mapping: auto

@@ -7,6 +7,7 @@
 #include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/template/face_openings.h>
 #include <pcl/mlwave/fitting/automatic_initialisation.h>
+#include <pcl/mlwave/fitting/fit_evaluation.h>
 #include <pcl/mlwave/fitting/fitting_target.h>
 #include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/io/fit_result_io.h>
@@ -142,8 +143,9 @@ loadTrackedFrames (const std::string& path)
 /** Ground-truth error, jitter and identity drift of a sequence's fitted frames, from the files on disk (so that
   * a resumed run measures all of them). */
 void
-measureSequence (SequenceSummary& summary, const MultilinearWaveletModel& model, const fs::path& out_dir,
-                 const std::vector<FrameFile>& frames, const std::vector<TrackedFrame>& rows, const fs::path& gt_dir)
+measureSequence (SequenceSummary& summary, const MultilinearWaveletModel& model, const FittingOptions& options,
+                 const fs::path& out_dir, const std::vector<FrameFile>& frames, const std::vector<TrackedFrame>& rows,
+                 const fs::path& gt_dir)
 {
   const FaceTemplate& face = model.getFaceTemplate ();
   std::vector<Eigen::Index> unmasked;
@@ -174,7 +176,8 @@ measureSequence (SequenceSummary& summary, const MultilinearWaveletModel& model,
     const FitWeights weights = loadFitWeights (base + ".weights.txt.gz");
     const SimilarityTransform similarity = loadSimilarity (base + ".transform.txt");
     numbers.push_back (row.frame);
-    fitted.push_back (select (similarity.apply (model.synthesise (weights.identity, weights.expression))));
+    const Eigen::Matrix3Xd shape = similarity.apply (model.synthesise (weights.identity, weights.expression));
+    fitted.push_back (select (shape));
     identity_shapes.push_back (select (model.synthesise (weights.identity, neutral_expression)));
     truths.emplace_back ();
     if (!summary.has_ground_truth)
@@ -185,7 +188,17 @@ measureSequence (SequenceSummary& summary, const MultilinearWaveletModel& model,
     if (fs::is_regular_file (gt)) {
       const Mesh truth = loadMesh (gt.string ());
       truths.back () = truth.vertices;
-      measure = groundTruthMeasure (row.frame, TriangleMeshSearch (truth).distances (fitted.back ()));
+      // The vertices with a correspondence, as mlw_eval fit counts them: the surface term's test on the fitted
+      // shape against the frame's scan.
+      Mesh scan = loadMesh (frame.path.string ());
+      scan.convertTo (LengthUnit::Millimetre);
+      const std::vector<std::uint8_t> paired =
+        surfaceCorrespondenceFlags (face, shape, FittingTarget::fromMesh (scan), options);
+      std::vector<std::uint8_t> paired_unmasked;
+      paired_unmasked.reserve (unmasked.size ());
+      for (Eigen::Index g : unmasked)
+        paired_unmasked.push_back (paired[static_cast<std::size_t> (g)]);
+      measure = groundTruthMeasure (row.frame, TriangleMeshSearch (truth).distances (fitted.back ()), paired_unmasked);
     }
     summary.measures.push_back (measure);
   }
@@ -469,7 +482,7 @@ trackSequence (const SequenceInput& sequence, const fs::path& out_dir, const Mul
   fs::path gt_dir;
   if (!sequence.ground_truth_dir.empty () && fs::is_directory (sequence.ground_truth_dir))
     gt_dir = sequence.ground_truth_dir;
-  measureSequence (summary, fitter.getModel (), out_dir, sequence.frames, rows, gt_dir);
+  measureSequence (summary, fitter.getModel (), fitter.getOptions (), out_dir, sequence.frames, rows, gt_dir);
   return summary;
 }
 
@@ -501,10 +514,14 @@ formatSummary (const std::vector<SequenceSummary>& summaries, const TrackSetting
           << "\n      jitter_ratio: " << formatNumber (s.jitter_mm / s.ground_truth_jitter_mm)
           << "\n      median_mm_mean: " << formatNumber (s.gt_median_mean)
           << "\n      below_1mm_mean: " << formatNumber (s.gt_below_1mm_mean)
-          << "\n      below_1mm_worst: " << formatNumber (s.gt_below_1mm_min) << "\n      per_frame:\n";
+          << "\n      below_1mm_worst: " << formatNumber (s.gt_below_1mm_min)
+          << "\n      below_1mm_all_mean: " << formatNumber (s.gt_below_1mm_all_mean)
+          << "\n      below_1mm_all_worst: " << formatNumber (s.gt_below_1mm_all_min) << "\n      per_frame:\n";
       for (const FrameMeasure& m : s.measures)
         out << "        - {frame: " << m.frame << ", rms_mm: " << formatNumber (m.gt_rms)
-            << ", median_mm: " << formatNumber (m.gt_median) << ", below_1mm: " << formatNumber (m.gt_below_1mm) << "}\n";
+            << ", median_mm: " << formatNumber (m.gt_median) << ", below_1mm: " << formatNumber (m.gt_below_1mm)
+            << ", vertices: " << m.count << ", median_mm_all: " << formatNumber (m.gt_median_all)
+            << ", below_1mm_all: " << formatNumber (m.gt_below_1mm_all) << ", vertices_all: " << m.count_all << "}\n";
     }
   }
   return out.str ();

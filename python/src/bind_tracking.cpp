@@ -78,12 +78,13 @@ bindTracking (py::module_& m)
   py::class_<PythonTracker> (m, "SequenceTracker",
                              "Tracks a motion sequence frame by frame (paper section 5.3): the first frame is a full\n"
                              "static fit; every later one starts from the previous frame's weights and similarity\n"
-                             "with the identity fixed (the similarity refined from the surface), and the temporal term (fit.temporal_weight, rho_T) pulls it\n"
+                             "(the identity free on every frame by default, fixed after K frames with identity_frames=K; the\n"
+                             "similarity refined from the surface), and the temporal term (fit.temporal_weight, rho_T) pulls it\n"
                              "towards the previous shape.\n\n"
                              "config: None (launch_configs/track_bu4dfe.yaml, mlw_track's default), a launch config\n"
                              "path (as mlw_track --config), or a dict of fit keys (or {'fit': {...}, 'track':\n"
                              "{'identity_frames': K}}) over the default. identity_frames overrides track.identity_frames:\n"
-                             "the identity is fitted on the first K frames, then fixed to their mean.")
+                             "the identity is fitted on the first K frames, then fixed to their mean (0: free on every frame).")
     .def (py::init<ModelPtr, py::object, std::optional<int>> (), py::arg ("model"), py::arg ("config") = py::none (),
           py::arg ("identity_frames") = py::none ())
     .def ("track", &PythonTracker::track, py::arg ("frame_points"), py::arg ("landmarks") = py::none (),

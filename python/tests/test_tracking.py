@@ -35,7 +35,7 @@ def rms(a, b):
 
 def test_tracks_frames_from_the_previous_one_with_the_identity_fixed(small_model):
     sequence = frames(small_model, 3)
-    tracker = mlw.SequenceTracker(small_model, CONFIG)
+    tracker = mlw.SequenceTracker(small_model, CONFIG, identity_frames=1)  # the paper's (the default frees it)
     assert tracker.frames_tracked == 0 and tracker.identity_frames == 1 and tracker.temporal_weight == 1.0
     with pytest.raises(mlw.InvalidInputError, match="landmark"):
         tracker.track(sequence[0][1])  # the first frame needs landmarks
@@ -62,11 +62,13 @@ def test_tracks_frames_from_the_previous_one_with_the_identity_fixed(small_model
 
 
 def test_tracking_options_come_from_the_config_and_the_keyword(small_model):
-    assert mlw.SequenceTracker(small_model).temporal_weight == 0.2  # launch_configs/track_bu4dfe.yaml
+    default = mlw.SequenceTracker(small_model)  # launch_configs/track_bu4dfe.yaml
+    assert default.temporal_weight == 0.2 and default.identity_frames == 0
     assert mlw.SequenceTracker(small_model, {"track": {"identity_frames": 3}}).identity_frames == 3
     assert mlw.SequenceTracker(small_model, CONFIG, identity_frames=2).identity_frames == 2
     assert mlw.SequenceTracker(small_model, {"temporal_weight": 0.0}).temporal_weight == 0.0
     with pytest.raises(mlw.InvalidInputError, match="identity_frames"):
-        mlw.SequenceTracker(small_model, CONFIG, identity_frames=0)
+        mlw.SequenceTracker(small_model, CONFIG, identity_frames=-1)
+    assert mlw.SequenceTracker(small_model, CONFIG, identity_frames=0).identity_frames == 0  # free on every frame
     with pytest.raises(mlw.InvalidInputError, match="unknown key 'track.identity_frame'"):
         mlw.SequenceTracker(small_model, {"track": {"identity_frame": 3}})

@@ -146,7 +146,7 @@ TEST (ToolHelp, UsageErrorsExitWithOneAndSayWhat)
     {"mlw_fit --unit foo -s a -l b -o c", "--unit"},       // 105
     {fit + " --bogus", "--bogus"},                        // 109
     {fit + " --threads -1", "--threads"},                 // 104
-    {"mlw_track -i in -o out --identity-frames 0", "'0' is not a whole number of at least 1"},
+    {"mlw_track -i in -o out --identity-frames -1", "'-1' is not a whole number of at least 0"},
     {"mlw_synth", "subcommand"},
     {"mlw_synth scans --set noisy", "--output is required"},
     {"mlw_synth database -o x --coupling transferred", "--coupling"},

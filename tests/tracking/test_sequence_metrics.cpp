@@ -63,6 +63,19 @@ TEST (SequenceMetrics, GroundTruthMeasureOfOneFrame)
   EXPECT_DOUBLE_EQ (m.gt_rms, std::sqrt ((0.25 + 2.25 + 9.0 + 0.01) / 4.0));
   EXPECT_EQ (m.gt_median, 1.0);
   EXPECT_EQ (m.gt_below_1mm, 0.5);
+  EXPECT_EQ (m.count, 4);
+  EXPECT_EQ (m.gt_below_1mm_all, 0.5);
+
+  // Over the vertices with a correspondence, as mlw_eval fit; the far vertex (3 mm) only in the _all figures.
+  const FrameMeasure paired = groundTruthMeasure (7, distances, {1, 1, 0, 1});
+  EXPECT_EQ (paired.count, 3);
+  EXPECT_DOUBLE_EQ (paired.gt_rms, std::sqrt ((0.25 + 2.25 + 0.01) / 3.0));
+  EXPECT_EQ (paired.gt_median, 0.5);
+  EXPECT_DOUBLE_EQ (paired.gt_below_1mm, 2.0 / 3.0);
+  EXPECT_EQ (paired.count_all, 4);
+  EXPECT_EQ (paired.gt_median_all, 1.0);
+  EXPECT_EQ (paired.gt_below_1mm_all, 0.5);
+  EXPECT_THROW (groundTruthMeasure (7, distances, {1, 0}), InvalidInputError);
 }
 
 TEST (SequenceMetrics, FrameRowsGiveCountsTimingsAndMeans)

@@ -91,8 +91,26 @@ TEST_F (SequenceTrackerTest, IdentityIsFixedToTheMeanOfTheFirstKFrames)
   EXPECT_FALSE (tracker.nextStart (false).fit_identity);
 
   TrackingOptions invalid;
-  invalid.identity_frames = 0;
+  invalid.identity_frames = -1;
   EXPECT_THROW (SequenceTracker (*fitter_, invalid), InvalidInputError);
+}
+
+TEST_F (SequenceTrackerTest, IdentityAlwaysFreeFollowsTheLastFrameAndKeepsNoHistory)
+{
+  TrackingOptions options;
+  options.identity_frames = TrackingOptions::kIdentityAlwaysFree;
+  const Eigen::MatrixXd a = identity_, b = identity_ * 1.5, c = identity_ * 3.0;
+  const SimilarityTransform none;
+  const TrackingState three =
+    SequenceTracker::stateAfter ({{a, expression_}, {b, expression_}, {c, 2.0 * expression_}}, none, options);
+  EXPECT_EQ (three.frames_tracked, 3);
+  EXPECT_TRUE (three.identity_history.empty ());
+  EXPECT_EQ (three.identity_weights, c);  // the last frame's, not a mean
+  SequenceTracker tracker (*fitter_, options);
+  tracker.restore (three);
+  const FittingStart start = tracker.nextStart (false);
+  EXPECT_TRUE (start.fit_identity);
+  EXPECT_EQ (start.identity_weights, c);
 }
 
 TEST_F (SequenceTrackerTest, FrameQualityIsTheTrueMedianOverCorrespondedVertices)

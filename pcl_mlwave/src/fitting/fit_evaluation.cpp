@@ -1,6 +1,7 @@
 #include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/fitting/fit_evaluation.h>
 #include <pcl/mlwave/common/statistics.h>
+#include "fitting_support.h"
 
 #include <algorithm>
 #include <cmath>
@@ -50,6 +51,20 @@ measureFitErrors (const FaceTemplate& face, const FitResult& fit, const Triangle
       errors.data_distance[chosen[i]] = to_scan[static_cast<Eigen::Index> (i)];
   }
   return errors;
+}
+
+std::vector<std::uint8_t>
+surfaceCorrespondenceFlags (const FaceTemplate& face, const Eigen::Matrix3Xd& fitted, const FittingTarget& target,
+                            const FittingOptions& options)
+{
+  if (fitted.cols () != face.numVertices ())
+    throw InvalidInputError ("surface correspondences: the shape has " + std::to_string (fitted.cols ()) +
+                             " vertices, the template " + std::to_string (face.numVertices ()));
+  const fitting_detail::Correspondences found = fitting_detail::findCorrespondences (face, fitted, target, options);
+  std::vector<std::uint8_t> flags (found.index.size (), 0);
+  for (std::size_t g = 0; g < flags.size (); ++g)
+    flags[g] = found.index[g] >= 0 ? 1 : 0;
+  return flags;
 }
 
 ErrorSummary

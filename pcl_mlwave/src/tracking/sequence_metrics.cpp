@@ -1,5 +1,6 @@
 #include <pcl/mlwave/tracking/sequence_metrics.h>
 #include <pcl/mlwave/tracking/sequence_tracker.h>
+#include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/common/statistics.h>
 #include <pcl/mlwave/fitting/fit_evaluation.h>
 
@@ -29,13 +30,25 @@ trackedFrameDistances (const FitResult& result)
 }
 
 FrameMeasure
-groundTruthMeasure (int frame, const Eigen::VectorXd& distances)
+groundTruthMeasure (int frame, const Eigen::VectorXd& distances, const std::vector<std::uint8_t>& with_correspondence)
 {
+  if (!with_correspondence.empty () && with_correspondence.size () != static_cast<std::size_t> (distances.size ()))
+    throw InvalidInputError ("ground-truth measure: " + std::to_string (with_correspondence.size ()) +
+                             " correspondence flags for " + std::to_string (distances.size ()) + " distances");
   FrameMeasure measure;
   measure.frame = frame;
-  measure.gt_rms = std::sqrt (distances.squaredNorm () / static_cast<double> (distances.size ()));
-  measure.gt_median = median (std::vector<double> (distances.data (), distances.data () + distances.size ()));
-  measure.gt_below_1mm = (distances.array () < 1.0).cast<double> ().mean ();
+  std::vector<double> all (distances.data (), distances.data () + distances.size ()), paired;
+  for (std::size_t k = 0; k < all.size (); ++k)
+    if (with_correspondence.empty () || with_correspondence[k])
+      paired.push_back (all[k]);
+  const ErrorSummary summary = summariseErrors (std::move (paired)), summary_all = summariseErrors (std::move (all));
+  measure.count = summary.count;
+  measure.gt_rms = summary.rms;
+  measure.gt_median = summary.median;
+  measure.gt_below_1mm = summary.below_1mm;
+  measure.count_all = summary_all.count;
+  measure.gt_median_all = summary_all.median;
+  measure.gt_below_1mm_all = summary_all.below_1mm;
   return measure;
 }
 
@@ -77,18 +90,22 @@ summariseGroundTruth (SequenceMetrics& metrics)
     metrics.gt_rms_mean = rms / count;
     metrics.gt_median_mean = med / count;
   }
-  double below = 0.0, worst = 2.0;
-  int measured = 0;
-  for (const FrameMeasure& measure : metrics.measures)
-    if (std::isfinite (measure.gt_below_1mm)) {
-      below += measure.gt_below_1mm;
-      worst = std::min (worst, measure.gt_below_1mm);
-      ++measured;
+  const auto mean_and_worst = [&] (double FrameMeasure::*fraction, double& mean, double& worst) {
+    double sum = 0.0, lowest = 2.0;
+    int measured = 0;
+    for (const FrameMeasure& measure : metrics.measures)
+      if (std::isfinite (measure.*fraction)) {
+        sum += measure.*fraction;
+        lowest = std::min (lowest, measure.*fraction);
+        ++measured;
+      }
+    if (measured > 0) {
+      mean = sum / measured;
+      worst = lowest;
     }
-  if (measured > 0) {
-    metrics.gt_below_1mm_mean = below / measured;
-    metrics.gt_below_1mm_min = worst;
-  }
+  };
+  mean_and_worst (&FrameMeasure::gt_below_1mm, metrics.gt_below_1mm_mean, metrics.gt_below_1mm_min);
+  mean_and_worst (&FrameMeasure::gt_below_1mm_all, metrics.gt_below_1mm_all_mean, metrics.gt_below_1mm_all_min);
 }
 
 double

@@ -16,8 +16,9 @@ namespace mlwave {
 void
 TrackingOptions::validate () const
 {
-  if (identity_frames < 1)
-    throw InvalidInputError ("identity_frames must be at least 1, not " + std::to_string (identity_frames));
+  if (identity_frames < 0)
+    throw InvalidInputError ("identity_frames must be at least 0 (0: free on every frame), not " +
+                             std::to_string (identity_frames));
   const auto nonNegative = [] (double value) { return std::isfinite (value) && value >= 0.0; };
   if (!nonNegative (degraded_median_factor) || !nonNegative (degraded_median_jump_mm) ||
       !nonNegative (degraded_coverage_drop))
@@ -89,8 +90,8 @@ SequenceTracker::nextStart (bool has_landmarks) const
   start.expression_weights = state_.expression_weights;
   start.similarity = state_.similarity;
   start.run_initialisation = has_landmarks;
-  // Identity stays free until K frames are fitted; then it is their mean.
-  start.fit_identity = state_.frames_tracked < options_.identity_frames;
+  // Identity stays free until K frames are fitted (on every frame for K = 0); then it is their mean.
+  start.fit_identity = options_.identityFree (state_.frames_tracked);
   start.fit_expression = true;
   start.previous_shape = previousShape ();
   return start;
@@ -176,14 +177,16 @@ void
 SequenceTracker::advance (TrackingState& state, const Eigen::MatrixXd& identity, const Eigen::MatrixXd& expression,
                           const SimilarityTransform& similarity, const TrackingOptions& options)
 {
-  const bool identity_free = state.frames_tracked < options.identity_frames;
+  const bool identity_free = options.identityFree (state.frames_tracked);
   ++state.frames_tracked;
   state.expression_weights = expression;
   state.similarity = similarity;
   if (!identity_free)
     return;
-  state.identity_history.push_back (identity);
   state.identity_weights = identity;
+  if (options.identity_frames == TrackingOptions::kIdentityAlwaysFree)
+    return;  // never averaged: no history to keep over a long sequence
+  state.identity_history.push_back (identity);
   if (state.frames_tracked == options.identity_frames && options.identity_frames > 1) {
     // Summed in frame order, so that a restored state gets the same bits.
     Eigen::MatrixXd sum = Eigen::MatrixXd::Zero (identity.rows (), identity.cols ());

@@ -2,6 +2,8 @@
 
 #include <pcl/mlwave/template/face_template.h>
 #include <pcl/mlwave/fitting/fit_result.h>
+#include <pcl/mlwave/fitting/fitting_options.h>
+#include <pcl/mlwave/fitting/fitting_target.h>
 #include <pcl/mlwave/geometry/triangle_mesh_search.h>
 
 #include <Eigen/Core>
@@ -38,6 +40,13 @@ struct FitErrors
 FitErrors
 measureFitErrors (const FaceTemplate& face, const FitResult& fit, const TriangleMeshSearch& ground_truth,
                   const TriangleMeshSearch& scan, const std::vector<std::uint8_t>& region = {});
+
+/** \brief Per grid vertex of \a fitted (the scan frame): 1 where the surface term of \a options would pair it with a
+  * point of \a target (unmasked, nearest point within tau, normal test), the test that sets a fit's
+  * vertex_has_correspondence, applied to a fitted shape read back from disk (mlw_track's summary). */
+std::vector<std::uint8_t>
+surfaceCorrespondenceFlags (const FaceTemplate& face, const Eigen::Matrix3Xd& fitted, const FittingTarget& target,
+                            const FittingOptions& options);
 
 /** \brief Median, mean, RMS and the share under 1 mm of a sample of errors (mm). */
 struct ErrorSummary

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <utility>
@@ -30,18 +31,27 @@ struct TrackedFrameDistances
 TrackedFrameDistances
 trackedFrameDistances (const FitResult& result);
 
-/** \brief One fitted frame against its ground-truth mesh (NaN where the frame has none). */
+/** \brief One fitted frame against its ground-truth mesh (NaN where the frame has none). The headline figures are over
+  * the vertices with a correspondence in the surface term, the definition of mlw_eval fit's "% < 1 mm (ground
+  * truth)" and of the paper's tables; the _all figures over every unmasked vertex, those far from any scan point
+  * (ears, neck, the side turned away) included. */
 struct FrameMeasure
 {
   int frame = 0;
+  int count = 0;                                                   ///< vertices with a correspondence
   double gt_rms = std::numeric_limits<double>::quiet_NaN ();
   double gt_median = std::numeric_limits<double>::quiet_NaN ();
-  double gt_below_1mm = std::numeric_limits<double>::quiet_NaN ();  ///< fraction of the vertices within 1 mm
+  double gt_below_1mm = std::numeric_limits<double>::quiet_NaN ();  ///< fraction of them within 1 mm
+  int count_all = 0;                                               ///< unmasked vertices
+  double gt_median_all = std::numeric_limits<double>::quiet_NaN ();
+  double gt_below_1mm_all = std::numeric_limits<double>::quiet_NaN ();
 };
 
-/** \brief The measure of \a frame from \a distances: the fitted (unmasked) vertices' distances to the true surface. */
+/** \brief The measure of \a frame from \a distances (the fitted unmasked vertices' distances to the true surface) and
+  * \a with_correspondence (one flag per entry of \a distances; empty: every vertex has one). Throws
+  * InvalidInputError when the sizes differ. */
 FrameMeasure
-groundTruthMeasure (int frame, const Eigen::VectorXd& distances);
+groundTruthMeasure (int frame, const Eigen::VectorXd& distances, const std::vector<std::uint8_t>& with_correspondence = {});
 
 /** \brief One recorded frame of the summary's per-frame list. */
 struct FrameTiming
@@ -67,6 +77,8 @@ struct SequenceMetrics
   double gt_median_mean = std::numeric_limits<double>::quiet_NaN ();
   double gt_below_1mm_min = std::numeric_limits<double>::quiet_NaN ();  ///< the worst frame's fraction within 1 mm
   double gt_below_1mm_mean = std::numeric_limits<double>::quiet_NaN ();
+  double gt_below_1mm_all_min = std::numeric_limits<double>::quiet_NaN ();  ///< the same over every unmasked vertex
+  double gt_below_1mm_all_mean = std::numeric_limits<double>::quiet_NaN ();
 
   /** sequenceJitter of the fitted shapes, and of the ground-truth meshes on the same frames (the true motion's share). */
   double jitter_mm = std::numeric_limits<double>::quiet_NaN ();

@@ -22,8 +22,17 @@ class FittingTarget;
 struct TrackingOptions
 {
   /** K: identity is fitted on the first K frames and then fixed to the mean of their identity weights (the
-    * paper's suggested extension); 1 fits it on the first frame only, as the paper does. */
+    * paper's suggested extension); 1 fits it on the first frame only, as the paper does; kIdentityAlwaysFree (0)
+    * keeps it free on every frame, starting from the previous frame's, so that the identity space can take what
+    * an expression the model never saw needs (the drift is measured, not prevented). */
   int identity_frames = 1;
+  static constexpr int kIdentityAlwaysFree = 0;
+
+  /** \brief Whether the identity is fitted on a frame after \a frames_tracked fitted ones. */
+  bool identityFree (int frames_tracked) const
+  {
+    return identity_frames == kIdentityAlwaysFree || frames_tracked < identity_frames;
+  }
 
   /** A later frame is degraded when its median distance to the scan (nearest points, corresponded vertices) exceeds
     * both degraded_median_factor x and degraded_median_jump_mm + the last good frame's, or its coverage (fraction of
@@ -36,7 +45,7 @@ struct TrackingOptions
     * no temporal term (landmarks re-solve the pose when the frame has them); the better fit is kept. */
   bool reinitialise_degraded = true;
 
-  /** \brief Throws InvalidInputError when identity_frames < 1 or a degradation threshold is negative or not finite. */
+  /** \brief Throws InvalidInputError when identity_frames < 0 or a degradation threshold is negative or not finite. */
   void validate () const;
 };
 
