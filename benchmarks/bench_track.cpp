@@ -1,5 +1,6 @@
 // Tracking: the time of one frame after the first, as mlw_track fits it with the shipped track_bu4dfe.yaml
-// (identity fixed, the previous frame's weights and pose as the start, the temporal term on). The frames are the
+// (the identity free on every frame, the previous frame's weights and pose as the start, the temporal term on);
+// BM_TrackLevelFixedIdentity holds the identity after frame 0 as the paper does (and v2 did until session 6). The frames are the
 // shipped sample scan moved rigidly a little from frame to frame (1 degree of yaw, 0.5 degree of pitch, 1 mm),
 // like a head in a 25 fps capture. The "paper" solver (every coefficient optimised on its own) runs in the same
 // process, so that the ratio of the two holds on a noisy machine. The paper: 4.35 s per frame (2014).
@@ -16,6 +17,7 @@
 #include <Eigen/Geometry>
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace {
@@ -62,18 +64,21 @@ sequence ()
 /** Frames 1.. of the sequence tracked with the shipped tracking config and \a solver; frame 0 (a static fit) is
   * untimed. */
 void
-trackFrames (benchmark::State& state, FittingSolver solver)
+trackFrames (benchmark::State& state, FittingSolver solver, std::optional<int> identity_frames = std::nullopt)
 {
   Sequence& s = sequence ();
   const LaunchConfig config = LaunchConfig::load (MLW_SOURCE_DIR "/launch_configs/track_bu4dfe.yaml");
   FittingOptions options = loadFittingOptions (config);
+  TrackingOptions tracking = loadTrackingOptions (config);
+  if (identity_frames)
+    tracking.identity_frames = *identity_frames;
   options.solver = solver;
   options.threads = static_cast<unsigned> (state.range (0));
   s.fitter->setOptions (options);
   double frames = 0.0, surface_seconds = 0.0;
   for (auto _ : state) {
     state.PauseTiming ();
-    SequenceTracker tracker (*s.fitter);
+    SequenceTracker tracker (*s.fitter, tracking);
     FittingOptions first = options;
     first.solver = FittingSolver::LevelProblem;  // frame 0 is a static fit whatever the solver measured
     s.fitter->setOptions (first);
@@ -93,9 +98,11 @@ trackFrames (benchmark::State& state, FittingSolver solver)
 
 void BM_TrackLevel (benchmark::State& state) { trackFrames (state, FittingSolver::LevelProblem); }
 void BM_TrackPaper (benchmark::State& state) { trackFrames (state, FittingSolver::PerCoefficient); }
+void BM_TrackLevelFixedIdentity (benchmark::State& state) { trackFrames (state, FittingSolver::LevelProblem, 1); }
 
 } // namespace
 
 BENCHMARK (BM_TrackLevel)->Arg (2)->Unit (benchmark::kSecond)->Iterations (1)->UseRealTime ();
 BENCHMARK (BM_TrackPaper)->Arg (2)->Unit (benchmark::kSecond)->Iterations (1)->UseRealTime ();
+BENCHMARK (BM_TrackLevelFixedIdentity)->Arg (2)->Unit (benchmark::kSecond)->Iterations (1)->UseRealTime ();
 BENCHMARK_MAIN ();

@@ -31,6 +31,11 @@ fit:
   # sequence: 73 % of the vertices within 1 mm on the worst frame, jitter 0.75x the truth's), 0 jitters (1.69x the
   # truth's); 0.2 gives 78 % and 1.05x (README, "Head motion on frames without landmarks").
   temporal_weight: 0.2
+  # Where |X - X_prev|^2 is measured: coefficients (rho_T d_c |s_c - s_c,prev|^2 per wavelet coefficient, d_c its
+  # basis function's squared norm) gives the vertex form's accuracy and jitter at a fraction of its rows (the
+  # paper's vertices form: 3 rows per vertex, 3x the surface term's): validation sequence 90.5 / 87.5 % -> 90.6 /
+  # 88.8 % within 1 mm, jitter 1.05x -> 1.04x, 5.8 -> 2.9 s per tracked frame.
+  temporal_term: coefficients
   max_solver_iterations: 10
   solver_function_tolerance: 1e-3  # a solve stops when an iteration lowers the cost by less (paper: 1e-6)
   max_linear_solver_iterations: 20
@@ -44,9 +49,13 @@ track:
   # suggested extension); 1: identity from the first frame only, as in the paper; 0: free on every frame.
   # 0: the model's 3 expression components per coefficient cannot hold an expression it never saw, and a fixed
   # identity leaves the fit nothing else (unseen head-motion sequences, % of the corresponded vertices within
-  # 1 mm of the truth, mean / worst frame: 1 -> 83.9 / 61.9 % and 90.8 / 84.6 %; 0 -> 95.7 / 92.6 % and
-  # 95.3 / 93.3 %, at 1.6-2.0 mm RMS of identity drift and about twice the seconds per frame; README, "Head
-  # motion on frames without landmarks").
+  # 1 mm of the truth, mean / worst frame: 1 -> 83.9 / 61.9 % and 90.8 / 84.6 %; 0 with this file's other
+  # settings -> 96.2 / 93.4 % and 94.8 / 92.4 %, at 2.0-2.4 mm RMS of identity drift; README, "Head motion on
+  # frames without landmarks").
   identity_frames: 0
+  # Surface passes per level of the frames after the first (the first: fit.surface_passes). A tracked frame starts
+  # next to its answer: [6, 5, 4, 1, 1, 1] loses 0.1 points on the tuning and gains 0.2 on the validation
+  # sequence against the first frame's schedule, at 2.1 instead of 2.9 s per tracked frame.
+  surface_passes: [6, 5, 4, 1, 1, 1]
   # Landmark name table; auto: by format (.bnd -> landmarks/bu3dfe_bnd.yaml, .lm3 -> bosphorus.yaml, text: template names).
   landmark_mapping: auto

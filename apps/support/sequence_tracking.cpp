@@ -552,8 +552,7 @@ loadTrackConfig (TrackSettings& settings)
   FittingOptions defaults;
   defaults.temporal_weight = 1.0;
   settings.fit = loadFittingOptions (config, defaults);
-  if (const auto frames = config.getInteger ("track.identity_frames"))
-    settings.track.identity_frames = static_cast<int> (*frames);
+  settings.track = loadTrackingOptions (config, settings.track);
   if (const auto mapping = config.getString ("track.landmark_mapping"))
     settings.landmark_mapping = *mapping == "auto" ? std::string () : *mapping;
   const std::vector<std::string> unused = config.unusedKeys ();

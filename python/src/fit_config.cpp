@@ -15,8 +15,7 @@ namespace {
 void
 applyTrackSection (const LaunchConfig& config, TrackingOptions& track)
 {
-  if (const auto frames = config.getInteger ("track.identity_frames"))
-    track.identity_frames = static_cast<int> (*frames);
+  track = loadTrackingOptions (config, track);
   // Landmarks reach the tracker under template names (load_landmarks maps them), so the table is not needed here.
   config.getString ("track.landmark_mapping");
 }

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace {
 
 using namespace pcl::mlwave;
@@ -172,6 +174,81 @@ TEST (MultilinearWaveletFitter, TrackingStartHoldsTheIdentityAndUsesThePreviousF
   EXPECT_EQ (fit.identity_weights, start.identity_weights);
   EXPECT_EQ (fit.similarity.matrix (), similarity.matrix ());
   EXPECT_NE (fit.expression_weights, model->getCoefficients ().expression_mean);
+}
+
+/** A tracked frame whose temporal weight dwarfs the surface term: the fit must land on the previous shape, which
+  * the coefficient form reaches only if the wavelet analysis gives the previous shape's own coefficients. */
+Eigen::Matrix3Xd
+fitUnderHeavyTemporalTerm (TemporalTerm form, const MultilinearWaveletModel::ConstPtr& model, const Truth& previous,
+                           const FittingTarget& target, const SimilarityTransform& similarity)
+{
+  MultilinearWaveletFitter fitter (model);
+  FittingOptions options = smallModelOptions ();
+  options.temporal_weight = 1e4;
+  options.temporal_term = form;
+  options.solver_function_tolerance = 1e-12;
+  options.max_solver_iterations = 30;
+  fitter.setOptions (options);
+  FittingStart start;
+  start.identity_weights = previous.identity;  // held: the expression alone is linear, the solves exact
+  start.similarity = similarity;
+  start.run_initialisation = false;
+  start.fit_identity = false;
+  start.previous_shape = previous.shape;
+  return fitter.fit (target, LandmarkSet (), start).model_shape;
+}
+
+TEST (MultilinearWaveletFitter, TemporalTermInEitherFormHoldsThePreviousShape)
+{
+  const auto model = landmarkedModel ();
+  const Truth previous = truthOf (*model, 0.3, 21);
+  Truth moved = previous;
+  Truth other = truthOf (*model, 0.3, 22);
+  moved.expression = other.expression;
+  moved.shape = model->synthesise (moved.identity, moved.expression);
+  const SimilarityTransform similarity = knownSimilarity ();
+  const FittingTarget target = cleanScan (model->getFaceTemplate (), moved.shape, similarity);
+  const double apart = rmsVertexError (previous.shape, moved.shape);
+  ASSERT_GT (apart, 0.1);
+  for (TemporalTerm form : {TemporalTerm::Vertices, TemporalTerm::Coefficients}) {
+    const Eigen::Matrix3Xd fitted = fitUnderHeavyTemporalTerm (form, model, previous, target, similarity);
+    EXPECT_LT (rmsVertexError (fitted, previous.shape), 0.02 * apart) << toString (form);
+  }
+  EXPECT_EQ (parseTemporalTerm ("coefficients"), TemporalTerm::Coefficients);
+  EXPECT_THROW (parseTemporalTerm ("frames"), InvalidInputError);
+}
+
+TEST (MultilinearWaveletFitter, TemporalTermInCoefficientsIsAsLightAsTheVertexFormAtTheSameWeight)
+{
+  const auto model = landmarkedModel ();
+  const Truth previous = truthOf (*model, 0.3, 23);
+  Truth moved = previous;
+  moved.expression = truthOf (*model, 0.3, 24).expression;
+  moved.shape = model->synthesise (moved.identity, moved.expression);
+  const SimilarityTransform similarity = knownSimilarity ();
+  const FittingTarget target = cleanScan (model->getFaceTemplate (), moved.shape, similarity);
+  const auto fitWith = [&] (double weight, TemporalTerm form) {
+    MultilinearWaveletFitter fitter (model);
+    FittingOptions options = smallModelOptions ();
+    options.temporal_weight = weight;
+    options.temporal_term = form;
+    fitter.setOptions (options);
+    FittingStart start;
+    start.identity_weights = previous.identity;
+    start.expression_weights = previous.expression;
+    start.similarity = similarity;
+    start.run_initialisation = false;
+    start.fit_identity = false;
+    start.previous_shape = previous.shape;
+    return rmsVertexError (fitter.fit (target, LandmarkSet (), start).model_shape, moved.shape);
+  };
+  const double free = fitWith (0.0, TemporalTerm::Vertices);
+  const double vertices = fitWith (0.2, TemporalTerm::Vertices);
+  const double coefficients = fitWith (0.2, TemporalTerm::Coefficients);
+  // Measured: no temporal term 0.254, vertices 0.1549, coefficients 0.1553 mm RMS (the previous shape: 0.188). The
+  // coefficient form is the diagonal of the vertex form's Gram: the same pull, to within a few per cent.
+  EXPECT_NEAR (coefficients, vertices, 0.05 * vertices) << "no temporal term: " << free;
+  EXPECT_GT (std::abs (free - vertices), 0.2 * vertices) << "the term must matter at this weight";
 }
 
 TEST (MultilinearWaveletFitter, RejectsTooFewLandmarksNamingTheCounts)

@@ -36,7 +36,7 @@ landmark_frames: first
 )";
 
 // track_bu4dfe.yaml's pose and prior settings with fewer passes per level (the test's cost; the shipped schedule
-// gives the same accuracy within a few per cent on this sequence) and rho_T = 0.
+// gives the same accuracy within a few per cent on this sequence), the shipped temporal term and identity setting.
 const char* kTrackConfig = R"(fit:
   landmark_passes: 2
   surface_passes: [2, 2, 2, 1, 1, 1]
@@ -46,10 +46,12 @@ const char* kTrackConfig = R"(fit:
   similarity_refinement_iterations: 5
   scale_prior_sigma: 0.02
   initial_trust_region_radius: 0.1
-  temporal_weight: 0
+  temporal_weight: 0.2
+  temporal_term: coefficients
   threads: 2
 track:
   identity_frames: 0
+  surface_passes: [2, 2, 1, 1, 1, 1]
 )";
 
 const int kFrames = 3;
@@ -106,8 +108,8 @@ TEST (HeadMotionTracking, EveryFrameFollowsTheHeadWithoutLandmarksAfterFrameZero
   EXPECT_NE (summary.find ("fitted: 3"), std::string::npos) << summary;
   EXPECT_NE (summary.find ("degraded_frames: 0"), std::string::npos) << summary;
   // Every frame on its own, against the ground truth, over the vertices with a correspondence (mlw_eval fit's
-  // definition) and over every unmasked vertex: measured 95.8, 94.0, 94.5 % (every unmasked vertex: 82.4, 79.5,
-  // 78.0 %), medians 0.17-0.21 mm, identity drift 1.56 mm RMS (v1, the pose kept on frames without landmarks:
+  // definition) and over every unmasked vertex: measured 95.8, 94.0, 95.3 % (every unmasked vertex: 82.4, 83.4,
+  // 82.5 %), medians 0.17-0.21 mm, identity drift 0.63 mm RMS (v1, the pose kept on frames without landmarks:
   // 7-13 % after the head turned; the identity fixed after frame 0: 82.4, 81.7, 79.6 % of every unmasked vertex).
   double sum = 0.0;
   for (int f = 0; f < kFrames; ++f) {

@@ -3,12 +3,14 @@
 #include "fitting/small_model.h"
 
 #include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/common/launch_config.h>
 #include <pcl/mlwave/fitting/fitting_target.h>
 #include <pcl/mlwave/tracking/sequence_tracker.h>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 using namespace pcl::mlwave;
 
@@ -111,6 +113,62 @@ TEST_F (SequenceTrackerTest, IdentityAlwaysFreeFollowsTheLastFrameAndKeepsNoHist
   const FittingStart start = tracker.nextStart (false);
   EXPECT_TRUE (start.fit_identity);
   EXPECT_EQ (start.identity_weights, c);
+}
+
+/** The surface passes of \a result per level (surface stage only). */
+std::vector<int>
+surfacePassesPerLevel (const FitResult& result, int levels)
+{
+  std::vector<int> passes (static_cast<std::size_t> (levels), 0);
+  for (const FitPassReport& pass : result.report.passes)
+    if (pass.stage == FittingStage::Surface)
+      ++passes.at (static_cast<std::size_t> (pass.level));
+  return passes;
+}
+
+TEST_F (SequenceTrackerTest, TrackedFramesRunTheirOwnSurfacePassesAndTheFirstFrameTheFittersOwn)
+{
+  TrackingOptions options;
+  options.tracked_surface_passes = {2, 1};
+  SequenceTracker tracker (*fitter_, options);
+  const int levels = model_->getHierarchy ().numLevels ();
+  ASSERT_GE (levels, 3);
+  const FittingTarget target (model_->synthesise (identity_, expression_));
+  const FitResult first = tracker.track (target, LandmarkSet (), SimilarityTransform ());
+  std::vector<int> expected (static_cast<std::size_t> (levels), 0);
+  for (int level = 0; level < levels && level < static_cast<int> (fitter_->getOptions ().surface_passes.size ()); ++level)
+    expected[static_cast<std::size_t> (level)] = fitter_->getOptions ().surface_passes[static_cast<std::size_t> (level)];
+  EXPECT_EQ (surfacePassesPerLevel (first, levels), expected);
+  EXPECT_EQ (tracker.nextStart (false).surface_passes, options.tracked_surface_passes);
+
+  const FitResult second = tracker.track (target, LandmarkSet ());
+  expected.assign (static_cast<std::size_t> (levels), 0);
+  expected[0] = 2;
+  expected[1] = 1;  // levels the list does not reach get none, as FittingOptions::surface_passes
+  EXPECT_EQ (surfacePassesPerLevel (second, levels), expected);
+
+  options.tracked_surface_passes = {1, -1};
+  EXPECT_THROW (SequenceTracker (*fitter_, options), InvalidInputError);
+}
+
+TEST (TrackingOptionsConfig, ReadsTheTrackSectionAndNamesTheConfigForABadValue)
+{
+  const TrackingOptions read =
+    loadTrackingOptions (LaunchConfig::parse ("track:\n  identity_frames: 3\n  surface_passes: [3, 2, 1]\n", "t.yaml"));
+  EXPECT_EQ (read.identity_frames, 3);
+  EXPECT_EQ (read.tracked_surface_passes, (std::vector<int> {3, 2, 1}));
+  TrackingOptions defaults;
+  defaults.identity_frames = TrackingOptions::kIdentityAlwaysFree;
+  EXPECT_EQ (loadTrackingOptions (LaunchConfig::parse ("fit:\n  temporal_weight: 1\n", "t.yaml"), defaults).identity_frames,
+             TrackingOptions::kIdentityAlwaysFree);
+  try {
+    loadTrackingOptions (LaunchConfig::parse ("track:\n  surface_passes: [3, two]\n", "bad.yaml"));
+    FAIL () << "a word among the passes was accepted";
+  }
+  catch (const FileError& error) {
+    EXPECT_NE (std::string (error.what ()).find ("bad.yaml"), std::string::npos) << error.what ();
+    EXPECT_NE (std::string (error.what ()).find ("'two'"), std::string::npos) << error.what ();
+  }
 }
 
 TEST_F (SequenceTrackerTest, FrameQualityIsTheTrueMedianOverCorrespondedVertices)

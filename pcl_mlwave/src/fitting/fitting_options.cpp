@@ -25,6 +25,22 @@ parseFittingSolver (const std::string& text)
   throw InvalidInputError ("fitting solver '" + text + "' is neither 'level' nor 'paper'");
 }
 
+std::string
+toString (TemporalTerm term)
+{
+  return term == TemporalTerm::Coefficients ? "coefficients" : "vertices";
+}
+
+TemporalTerm
+parseTemporalTerm (const std::string& text)
+{
+  if (text == "vertices")
+    return TemporalTerm::Vertices;
+  if (text == "coefficients")
+    return TemporalTerm::Coefficients;
+  throw InvalidInputError ("temporal term '" + text + "' is neither 'vertices' nor 'coefficients'");
+}
+
 namespace {
 
 void
@@ -156,6 +172,7 @@ loadFittingOptions (const LaunchConfig& config, FittingOptions options)
   integer ("vertex_sampling_levels", options.vertex_sampling_levels);
   number ("landmark_weight", options.landmark_weight);
   number ("temporal_weight", options.temporal_weight);
+  named ("temporal_term", parseTemporalTerm, options.temporal_term);
   integer ("max_solver_iterations", options.max_solver_iterations);
   integer ("max_linear_solver_iterations", options.max_linear_solver_iterations);
   number ("solver_function_tolerance", options.solver_function_tolerance);

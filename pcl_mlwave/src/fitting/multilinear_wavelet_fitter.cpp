@@ -257,14 +257,41 @@ public:
       vertex_level_[g] = hierarchy.coefficientLevel (model_.gridToHierarchy ()[g]);
     prepareLandmarks (landmarks);
     surface_loss_ = makeSurfaceLoss (options_.surface_loss, options_.surface_loss_scale, 1.0);
+    if (options_.temporal_term == TemporalTerm::Coefficients && start.previous_shape.size ())
+      prepareCoefficientTemporalTerm ();
+  }
+
+  /** The previous shape in coefficient space (the wavelet analysis, exact) and each basis function's squared norm
+    * over the unmasked vertices, for the coefficient form of the temporal term. */
+  void
+  prepareCoefficientTemporalTerm ()
+  {
+    const std::vector<int>& to_hierarchy = model_.gridToHierarchy ();
+    Eigen::MatrixXd hierarchy_shape (model_.getWavelet ().numRows (), 3);
+    for (std::size_t g = 0; g < to_hierarchy.size (); ++g)
+      hierarchy_shape.row (to_hierarchy[g]) = start_.previous_shape.col (static_cast<Eigen::Index> (g)).transpose ();
+    previous_values_ = model_.getWavelet ().analyse (hierarchy_shape).transpose ();
+    const SynthesisBasis& basis = model_.getSynthesisBasis ();
+    const std::vector<int>& grid_of = gridOfHierarchy ();
+    temporal_norms_.setZero (basis.numCoefficients ());
+    for (int c = 0; c < basis.numCoefficients (); ++c) {
+      const int* support = basis.vertices ().data () + basis.offsets ()[static_cast<std::size_t> (c)];
+      const double* weights = basis.supportWeights (c);
+      for (std::size_t i = 0; i < basis.supportSize (c); ++i)
+        if (!face_.isMasked (grid_of[static_cast<std::size_t> (support[i])]))
+          temporal_norms_[c] += weights[i] * weights[i];
+    }
   }
 
   FitResult
   execute ()
   {
     const auto start = Clock::now ();
+    FittingOptions scheduled = options_;
+    if (!start_.surface_passes.empty ())
+      scheduled.surface_passes = start_.surface_passes;
     const std::vector<fitting_detail::ScheduledPass> schedule =
-      fitting_detail::buildSchedule (options_, model_.getHierarchy ().numLevels (), start_.run_initialisation);
+      fitting_detail::buildSchedule (scheduled, model_.getHierarchy ().numLevels (), start_.run_initialisation);
     reference_weights_ = weights_;
     bool surface_started = false;
     for (const fitting_detail::ScheduledPass& step : schedule) {
@@ -505,6 +532,16 @@ private:
                                                        options_.temporal_weight * term_scale_));
   }
 
+  /** The coefficient form of the temporal term for coefficient \a c (TemporalTerm::Coefficients). */
+  std::optional<BuiltTerm>
+  temporalCoefficientTerm (int c)
+  {
+    if (!(temporal_norms_[c] > 0.0))
+      return std::nullopt;
+    return finish (std::make_unique<TemporalResidual> (makePoint ({{c, 1.0}}), Eigen::Vector3d (previous_values_.col (c)),
+                                                       options_.temporal_weight * temporal_norms_[c]));
+  }
+
   std::optional<BuiltTerm>
   smoothingTerm (const std::vector<CoefficientContribution>& stencil, const FreeRange& range, double weight)
   {
@@ -611,7 +648,8 @@ private:
     const int vertices = static_cast<int> (face_.numVertices ());
     const double smoothing = smoothingWeight (stage);
     const Precomputed* stencils = smoothing > 0.0 ? &fitter_.smoothingTerms () : nullptr;
-    const bool temporal = temporalActive (stage);
+    const bool temporal_at_coefficients = temporalActive (stage) && options_.temporal_term == TemporalTerm::Coefficients;
+    const bool temporal = temporalActive (stage) && !temporal_at_coefficients;
     // Vertex terms at the vertices of level + vertex_sampling_levels only, weighted up by the sampling ratio.
     const int finest = model_.getHierarchy ().finestLevel ();
     const int sample_level = options_.vertex_sampling_levels < 0 ? finest
@@ -651,6 +689,10 @@ private:
     for (const LandmarkTerm& landmark : landmarks_)
       if (std::optional<BuiltTerm> term = landmarkTerm (landmark, range))
         terms.push_back (std::move (*term));
+    if (temporal_at_coefficients)
+      for (int c = range.begin; c < range.end; ++c)
+        if (std::optional<BuiltTerm> term = temporalCoefficientTerm (c))
+          terms.push_back (std::move (*term));
     terms = mergeIntoPatches (model_, std::move (terms));
     const SolveOutcome outcome = solve (terms, range, stage, detail::workerCount (options_.threads));
     term_scale_ = 1.0;
@@ -668,7 +710,8 @@ private:
   {
     const double smoothing = smoothingWeight (stage);
     const Precomputed* stencils = smoothing > 0.0 ? &fitter_.smoothingTerms () : nullptr;
-    const bool temporal = temporalActive (stage);
+    const bool temporal_at_coefficients = temporalActive (stage) && options_.temporal_term == TemporalTerm::Coefficients;
+    const bool temporal = temporalActive (stage) && !temporal_at_coefficients;
     const SynthesisBasis& basis = model_.getSynthesisBasis ();
     const std::vector<int>& grid_of = gridOfHierarchy ();
     SolveOutcome total;
@@ -692,6 +735,8 @@ private:
           keep (smoothingTerm (stencils->stencils[static_cast<std::size_t> (g)], single, smoothing));
       for (const LandmarkTerm& landmark : landmarks_)
         keep (landmarkTerm (landmark, single));
+      if (temporal_at_coefficients)
+        keep (temporalCoefficientTerm (c));
       const SolveOutcome outcome = solve (terms, single, stage, 1);
       updateValue (c);
       total.initial_cost += outcome.initial_cost;
@@ -751,6 +796,8 @@ private:
   Eigen::VectorXd distances_;
   std::vector<int> grid_of_hierarchy_;
   std::vector<int> vertex_level_;  ///< per grid vertex: the level that introduces it
+  Eigen::Matrix3Xd previous_values_;  ///< 3 x n: the previous shape's coefficients (TemporalTerm::Coefficients)
+  Eigen::VectorXd temporal_norms_;    ///< per coefficient: its basis function's squared norm over unmasked vertices
   FitReport report_;
 };
 

@@ -1,4 +1,5 @@
 #include <pcl/mlwave/tracking/sequence_tracker.h>
+#include <pcl/mlwave/common/launch_config.h>
 
 #include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/template/face_template.h>
@@ -7,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <charconv>
 #include <iomanip>
 #include <sstream>
 
@@ -19,11 +21,32 @@ TrackingOptions::validate () const
   if (identity_frames < 0)
     throw InvalidInputError ("identity_frames must be at least 0 (0: free on every frame), not " +
                              std::to_string (identity_frames));
+  for (int passes : tracked_surface_passes)
+    if (passes < 0)
+      throw InvalidInputError ("track.surface_passes must be >= 0, not " + std::to_string (passes));
   const auto nonNegative = [] (double value) { return std::isfinite (value) && value >= 0.0; };
   if (!nonNegative (degraded_median_factor) || !nonNegative (degraded_median_jump_mm) ||
       !nonNegative (degraded_coverage_drop))
     throw InvalidInputError ("degraded_median_factor, degraded_median_jump_mm and degraded_coverage_drop must be "
                              "finite and >= 0");
+}
+
+TrackingOptions
+loadTrackingOptions (const LaunchConfig& config, TrackingOptions options)
+{
+  if (const auto frames = config.getInteger ("track.identity_frames"))
+    options.identity_frames = static_cast<int> (*frames);
+  if (const auto items = config.getStringList ("track.surface_passes")) {
+    options.tracked_surface_passes.clear ();
+    for (const std::string& text : *items) {
+      int value = 0;
+      const auto [end, error] = std::from_chars (text.data (), text.data () + text.size (), value);
+      if (error != std::errc () || end != text.data () + text.size ())
+        throw FileError (config.source (), "'track.surface_passes' must be a list of whole numbers, not '" + text + "'");
+      options.tracked_surface_passes.push_back (value);
+    }
+  }
+  return options;
 }
 
 std::string
@@ -94,6 +117,7 @@ SequenceTracker::nextStart (bool has_landmarks) const
   start.fit_identity = options_.identityFree (state_.frames_tracked);
   start.fit_expression = true;
   start.previous_shape = previousShape ();
+  start.surface_passes = options_.tracked_surface_passes;
   return start;
 }
 

@@ -20,9 +20,28 @@ enum class FittingSolver
   PerCoefficient
 };
 
+/** \brief Where the temporal term rho_T |X - X_prev|^2 is measured. */
+enum class TemporalTerm
+{
+  /** At every sampled unmasked vertex, 3 rows each (the paper): the term's rows outnumber the surface term's 3:1. */
+  Vertices,
+  /** At every wavelet coefficient of the level, rho_T d_c |s_c - s_c,prev|^2 with d_c the squared norm of basis
+    * function c over the unmasked vertices: the diagonal of |B (S - S_prev)|^2, the vertex form in coefficient
+    * space; 3 rows per coefficient on its own block, so it adds almost nothing to a solve. */
+  Coefficients
+};
+
 /** \brief "level" or "paper". */
 std::string
 toString (FittingSolver solver);
+
+/** \brief "vertices" or "coefficients". */
+std::string
+toString (TemporalTerm term);
+
+/** \brief Parses "vertices" / "coefficients"; throws InvalidInputError for anything else. */
+TemporalTerm
+parseTemporalTerm (const std::string& text);
 
 /** \brief Parses "level" / "paper"; throws InvalidInputError for anything else. */
 FittingSolver
@@ -97,6 +116,8 @@ struct FittingOptions
   double landmark_weight = 1.0;
   /** rho_T of the temporal term (tracking; 0 = off). */
   double temporal_weight = 0.0;
+  /** Where the temporal term is measured (the previous shape's coefficients come from the wavelet analysis). */
+  TemporalTerm temporal_term = TemporalTerm::Vertices;
   /** Levenberg-Marquardt iterations per Ceres solve (each pass repeats the solve). */
   int max_solver_iterations = 10;
   /** A solve stops when an iteration lowers the cost by less than this fraction (Ceres' function tolerance):

@@ -36,6 +36,9 @@ struct FittingStart
   bool fit_expression = true;
   /** The previous frame's model shape (3 x grid vertices) for the temporal term; empty: none. */
   Eigen::Matrix3Xd previous_shape;
+  /** Surface passes per level for this fit (FittingOptions::surface_passes' meaning); empty: the options'. A tracked
+    * frame starts next to its answer and may need fewer. */
+  std::vector<int> surface_passes;
 };
 
 /** \brief Fits a MultilinearWaveletModel to a scan (paper section 5): landmark, point-to-plane surface,

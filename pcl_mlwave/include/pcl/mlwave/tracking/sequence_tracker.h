@@ -15,6 +15,7 @@ namespace pcl {
 namespace mlwave {
 
 class FaceTemplate;
+class LaunchConfig;
 class FittingTarget;
 
 /** \brief How a sequence is tracked (paper section 5.3); the temporal weight rho_T is
@@ -27,6 +28,10 @@ struct TrackingOptions
     * an expression the model never saw needs (the drift is measured, not prevented). */
   int identity_frames = 1;
   static constexpr int kIdentityAlwaysFree = 0;
+
+  /** Surface passes per level of every frame after the first (FittingOptions::surface_passes' meaning); empty: the
+    * fitter's, as for the first frame. A tracked frame starts from the previous frame's answer. */
+  std::vector<int> tracked_surface_passes;
 
   /** \brief Whether the identity is fitted on a frame after \a frames_tracked fitted ones. */
   bool identityFree (int frames_tracked) const
@@ -45,9 +50,15 @@ struct TrackingOptions
     * no temporal term (landmarks re-solve the pose when the frame has them); the better fit is kept. */
   bool reinitialise_degraded = true;
 
-  /** \brief Throws InvalidInputError when identity_frames < 0 or a degradation threshold is negative or not finite. */
+  /** \brief Throws InvalidInputError when identity_frames < 0, a tracked pass count is negative, or a degradation threshold is negative or not finite. */
   void validate () const;
 };
+
+/** \brief \a defaults with the `track:` keys of \a config applied: identity_frames, surface_passes
+  * (tracked_surface_passes); FileError naming the config for a malformed value. Other track keys (landmark_mapping)
+  * are the caller's. */
+TrackingOptions
+loadTrackingOptions (const LaunchConfig& config, TrackingOptions defaults = TrackingOptions ());
 
 /** \brief How one frame was tracked (frames.csv's tracking column). */
 enum class FrameTracking
