@@ -151,3 +151,50 @@ TEST (FitEvaluation, SummaryAndCumulativeCurveOfKnownValues)
 }
 
 } // namespace
+
+namespace {
+
+TEST (FitEvaluation, SurfaceCorrespondenceFlagsFollowTauTheMaskAndTheAdaptiveGate)
+{
+  const TinyScan tiny;
+  const FaceTemplate& face = *tiny.face;
+  // The scan is the truth's vertices; the fitted shape moves every 7th vertex 4 mm off its point, one 12 mm off.
+  Eigen::Matrix3Xd fitted = tiny.truth.vertices;
+  std::vector<Eigen::Index> moved;
+  for (Eigen::Index g = 0; g < fitted.cols (); g += 7)
+    if (!face.isMasked (g)) {
+      fitted (2, g) += 4.0;
+      moved.push_back (g);
+    }
+  ASSERT_GE (moved.size (), 3u);
+  fitted (2, moved.front ()) += 8.0;
+  const FittingTarget target (tiny.truth.vertices);
+  FittingOptions options;
+  options.max_correspondence_distance = 10.0;
+  const std::vector<std::uint8_t> tau_only = surfaceCorrespondenceFlags (face, fitted, target, options);
+  options.correspondence_gate_factor = 3.0;
+  options.correspondence_gate_floor = 2.0;  // the pairs' median is 0: the floor decides
+  const std::vector<std::uint8_t> gated = surfaceCorrespondenceFlags (face, fitted, target, options);
+  for (Eigen::Index g = 0; g < fitted.cols (); ++g) {
+    const bool is_moved = std::find (moved.begin (), moved.end (), g) != moved.end ();
+    const auto k = static_cast<std::size_t> (g);
+    if (face.isMasked (g)) {
+      EXPECT_EQ (tau_only[k], 0) << g;
+      continue;
+    }
+    // Nearest points, not the vertex's own: a moved vertex may pair with a neighbour closer than its 4 mm.
+    const double nearest = std::sqrt (target.nearest (Eigen::Vector3d (fitted.col (g))).squared_distance);
+    EXPECT_EQ (tau_only[k], nearest <= 10.0 ? 1 : 0) << g;
+    EXPECT_EQ (gated[k], nearest <= 2.0 ? 1 : 0) << g;
+    if (!is_moved)
+      EXPECT_EQ (gated[k], 1) << g;
+  }
+  EXPECT_EQ (tau_only[static_cast<std::size_t> (moved.front ())], 0);  // 12 mm: beyond tau
+  int dropped_by_gate = 0;
+  for (std::size_t k = 0; k < gated.size (); ++k)
+    dropped_by_gate += tau_only[k] && !gated[k] ? 1 : 0;
+  EXPECT_GE (dropped_by_gate, static_cast<int> (moved.size ()) / 2);
+  EXPECT_THROW (surfaceCorrespondenceFlags (face, fitted.leftCols (5), target, options), InvalidInputError);
+}
+
+} // namespace

@@ -81,6 +81,9 @@ FittingOptions::validate () const
   require (max_correspondence_distance > 0.0 && std::isfinite (max_correspondence_distance),
            "max_correspondence_distance must be finite and > 0 (mm)");
   require (max_normal_angle_deg > 0.0 && max_normal_angle_deg <= 180.0, "max_normal_angle_deg must be in (0, 180]");
+  require (nonNegative (correspondence_gate_factor), "correspondence_gate_factor must be finite and >= 0");
+  require (correspondence_gate_floor > 0.0 && std::isfinite (correspondence_gate_floor),
+           "correspondence_gate_floor must be finite and > 0 (mm)");
   require (vertex_sampling_levels >= -1, "vertex_sampling_levels must be -1 (every vertex) or >= 0");
   require (nonNegative (landmark_weight), "landmark_weight must be finite and >= 0");
   require (nonNegative (temporal_weight), "temporal_weight must be finite and >= 0");
@@ -169,6 +172,8 @@ loadFittingOptions (const LaunchConfig& config, FittingOptions options)
   number ("surface_box_half_width", options.surface_box_half_width);
   number ("max_correspondence_distance", options.max_correspondence_distance);
   number ("max_normal_angle_deg", options.max_normal_angle_deg);
+  number ("correspondence_gate_factor", options.correspondence_gate_factor);
+  number ("correspondence_gate_floor", options.correspondence_gate_floor);
   integer ("vertex_sampling_levels", options.vertex_sampling_levels);
   number ("landmark_weight", options.landmark_weight);
   number ("temporal_weight", options.temporal_weight);

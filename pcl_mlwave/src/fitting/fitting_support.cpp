@@ -1,5 +1,7 @@
 #include "fitting_support.h"
 
+#include <pcl/mlwave/common/statistics.h>
+
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -40,6 +42,18 @@ findCorrespondences (const FaceTemplate& face, const Eigen::Matrix3Xd& fitted, c
         continue;
     }
     result.index[static_cast<std::size_t> (g)] = p.index;
+  }
+  if (options.correspondence_gate_factor > 0.0) {
+    std::vector<double> paired;
+    for (Eigen::Index g = 0; g < fitted.cols (); ++g)
+      if (result.index[static_cast<std::size_t> (g)] >= 0)
+        paired.push_back (result.distances[g]);
+    if (!paired.empty ()) {
+      const double gate = std::max (options.correspondence_gate_floor, options.correspondence_gate_factor * median (paired));
+      for (Eigen::Index g = 0; g < fitted.cols (); ++g)
+        if (result.distances[g] > gate)
+          result.index[static_cast<std::size_t> (g)] = -1;
+    }
   }
   return result;
 }

@@ -80,6 +80,12 @@ struct FittingOptions
   /** Neighbours whose normal deviates more than this from the model normal are dropped (degrees;
     * 180 disables the test, as in the reference MLW fitter). */
   double max_normal_angle_deg = 180.0;
+  /** An adaptive gate under tau: a pass keeps only the pairs within max(correspondence_gate_floor,
+    * correspondence_gate_factor x the median pair distance); 0 = off (tau only). Why: an occluder (a hand, hair) in
+    * front of the face lies a few mm to a few cm off it; once the face is close to its data (median 0.2-0.5 mm),
+    * the occluder's points are outliers by that measure, where a fixed tau still pulls the face towards them. */
+  double correspondence_gate_factor = 0.0;
+  double correspondence_gate_floor = 3.0;  ///< mm
 
   /** Box half-width per surface level (index = level); levels beyond the list use surface_box_half_width.
     * Empty: surface_box_half_width everywhere. */
