@@ -298,11 +298,12 @@ poseReportYaml (const AutomaticInitialisation* automatic)
       << "pose:\n  found_by: automatic\n  method: \"" << automatic->method << "\"\n"
       << "  mean_face_coverage: " << automatic->coverage << "\n  scan_coverage: " << automatic->scan_coverage
       << "\n  median_distance_mm: " << automatic->median_distance
-      << "\n  robust_residual_mm2: " << automatic->robust_residual << "\n  runner_up_ratio: " << automatic->runner_up_ratio
+      << "\n  robust_residual_mm2: " << automatic->robust_residual
+      << "\n  close_residual_mm2: " << automatic->close_residual << "\n  runner_up_ratio: " << automatic->runner_up_ratio
       << "\n  initial_scale: " << automatic->similarity.scale << "\n  hypotheses:\n";
   for (const PoseHypothesis& hypothesis : automatic->hypotheses)
     out << "    - {start: \"" << hypothesis.start << "\", robust_residual_mm2: " << hypothesis.robust_residual
-        << ", coverage: " << hypothesis.coverage << ", scale: " << hypothesis.transform.scale << "}\n";
+        << ", close_residual_mm2: " << hypothesis.close_residual << ", coverage: " << hypothesis.coverage << ", scale: " << hypothesis.transform.scale << "}\n";
   return out.str ();
 }
 

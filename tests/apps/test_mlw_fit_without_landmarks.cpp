@@ -79,6 +79,14 @@ TEST (MlwFitWithoutLandmarks, FitsATurnedCentimetreScanAndWritesTheDetectedLandm
   EXPECT_NE (report.find ("pose:\n  found_by: automatic\n  method: \"automatic: "), std::string::npos) << report;
   EXPECT_NE (report.find ("  mean_face_coverage: "), std::string::npos);
   EXPECT_NE (report.find ("  hypotheses:\n    - {start: "), std::string::npos);
+  // The close residual (what accepts an occluded face) is reported beside the robust one; the unoccluded sample's
+  // is far under the 4 mm^2 acceptance.
+  const std::size_t close = report.find ("\n  close_residual_mm2: ");
+  ASSERT_NE (close, std::string::npos) << report;
+  const double close_residual = std::stod (report.substr (close + 22));
+  EXPECT_GT (close_residual, 0.0);
+  EXPECT_LT (close_residual, 4.0);
+  EXPECT_NE (report.find (", close_residual_mm2: ", close), std::string::npos) << "per hypothesis too";
 }
 
 /** \a n points drawn by \a draw, as a cloud file. */
