@@ -5,6 +5,7 @@
 #include "numpy_arrays.h"
 
 #include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/fitting/automatic_initialisation.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
 #include <pcl/mlwave/tracking/sequence_tracker.h>
 
@@ -51,8 +52,19 @@ public:
       py::gil_scoped_release release;
       const std::lock_guard<std::mutex> lock (mutex_);  // one frame at a time: each starts from the last
       const FittingTarget target = FittingTarget::fromMesh (scan);
-      out.result = tracker_->track (target, data_landmarks);
-      out.fitted_landmarks = fitter_->modelLandmarks (out.result.fitted_vertices, data_landmarks);
+      // A first frame without landmarks starts, as in mlw_track, from the face found on the scan (NoFaceError
+      // without one); every template landmark is then reported on it.
+      std::optional<SimilarityTransform> first_pose;
+      LandmarkSet reported = data_landmarks;
+      if (tracker_->state ().empty () && data_landmarks.empty ()) {
+        AutomaticInitialisationOptions initialisation;
+        initialisation.threads = fitter_->getOptions ().threads;
+        out.initialisation = initialisePoseAutomatically (*model_, target, initialisation);
+        first_pose = out.initialisation->similarity;
+        reported = out.initialisation->landmarks;
+      }
+      out.result = tracker_->track (target, data_landmarks, first_pose);
+      out.fitted_landmarks = fitter_->modelLandmarks (out.result.fitted_vertices, reported);
     }
     warnAboutFit (out.result, "track");
     return out;
@@ -90,8 +102,10 @@ bindTracking (py::module_& m)
     .def ("track", &PythonTracker::track, py::arg ("frame_points"), py::arg ("landmarks") = py::none (),
           py::arg ("normals") = py::none (), py::arg ("faces") = py::none (),
           "Fits the next frame (points (N, 3) or a Mesh, mm) and advances the state. landmarks {template name: (x, y, z)}\n"
-          "re-solve the similarity; without them (None, later frames only) it starts from the previous one and is\n"
-          "refined from the surface (fit.similarity_refinement_last_level). Returns the frame's FitResult. A frame that\n"
+          "re-solve the similarity; without them a later frame starts from the previous one and is refined from the\n"
+          "surface (fit.similarity_refinement_last_level), and a first frame from the face found on the scan, as\n"
+          "mlw_track and fit() without landmarks do (FitResult.initialisation says how; NoFaceError when the scan holds\n"
+          "no face). Returns the frame's FitResult. A frame that\n"
           "raises leaves the state as it was, so the next frame starts from the last good one; so does a frame whose fit\n"
           "stays degraded after a refit from the last good frame (last_tracking 'degraded').")
     .def_property_readonly ("last_tracking", [] (const PythonTracker& self) { return toString (self.tracker ().lastOutcome ().tracking); },

@@ -74,3 +74,26 @@ def test_a_scan_without_a_face_raises_no_face_error():
     assert isinstance(raised.value, mlw.InvalidInputError)
     with pytest.raises(mlw.InvalidInputError, match="landmarks"):
         mlw.fit(model, plane, landmarks={"nose_tip": (0.0, 0.0, 0.0)}, config={"threads": 1})
+
+
+def test_a_sequence_starts_without_landmarks_from_the_face_found_on_its_first_frame(source_dir):
+    # As mlw_track does for a sequence with no landmark file (BU-4DFE): frame 0's pose from the scan's geometry,
+    # the next frame tracked from it
+    model = mlw.load_model()
+    scan = mlw.load_mesh(os.path.join(source_dir, "data", "sample", "bs000_E_HAPPY_0.bnt.gz"))
+    tracker = mlw.SequenceTracker(model, {"threads": 1})
+    first = tracker.track(scan)
+    assert tracker.last_tracking == "first" and tracker.frames_tracked == 1
+    found = first.initialisation
+    assert found is not None and found["method"].startswith("automatic"), found
+    alone = mlw.fit(model, scan, config={"threads": 1}).initialisation
+    assert found["method"] == alone["method"] and abs(found["scale"] - alone["scale"]) < 1e-12
+    assert len(first.landmarks) >= 20  # every template landmark, as fit() without landmarks
+    assert np.median(first.distances[first.has_correspondence]) < 1.0
+
+    moved = mlw.Mesh(scan.vertices + np.array([2.0, -1.0, 0.5]), scan.faces, normals=scan.normals, mask=scan.mask)
+    second = tracker.track(moved)
+    assert tracker.last_tracking == "tracked" and second.initialisation is None
+    assert np.median(second.distances[second.has_correspondence]) < 1.0
+    shift = second.similarity[:3, 3] - first.similarity[:3, 3]
+    np.testing.assert_allclose(shift, [2.0, -1.0, 0.5], atol=0.5)

@@ -37,8 +37,8 @@ def test_tracks_frames_from_the_previous_one_with_the_identity_fixed(small_model
     sequence = frames(small_model, 3)
     tracker = mlw.SequenceTracker(small_model, CONFIG, identity_frames=1)  # the paper's (the default frees it)
     assert tracker.frames_tracked == 0 and tracker.identity_frames == 1 and tracker.temporal_weight == 1.0
-    with pytest.raises(mlw.InvalidInputError, match="landmark"):
-        tracker.track(sequence[0][1])  # the first frame needs landmarks
+    with pytest.raises(mlw.NoFaceError):
+        tracker.track(sequence[0][1])  # without landmarks the face is searched: the small model's is not accepted
     assert tracker.frames_tracked == 0
 
     first = tracker.track(sequence[0][1], landmarks=sequence[0][2])
