@@ -189,7 +189,7 @@ withoutExpression (const TrainingDatabase& all, const std::string& code)
 /** A method's results over one set: pooled errors and per-scan times. */
 struct Pool
 {
-  std::vector<double> truth, truth_detail, truth_all, data;
+  std::vector<double> truth, truth_detail, truth_all, truth_with_data, data;
   std::vector<double> seconds;
   std::vector<double> scale_errors;  ///< |fitted scale / true scale - 1| per scan
   int scans = 0;
@@ -383,16 +383,19 @@ runFitEvaluation (const FitEvaluationArguments& arguments, const std::function<v
   summary_csv << std::setprecision (9);
   scans_csv << "set,scan,expression,fraction,occlusion,method,model_expression,seconds,truth_vertices,truth_median_mm,"
                "truth_below_1mm,truth_detail_below_1mm,truth_all_vertices,truth_all_median_mm,truth_all_below_1mm,"
-               "data_median_mm,data_below_1mm,fitted_scale,true_scale,error\n";
+               "data_median_mm,data_below_1mm,fitted_scale,true_scale,truth_with_data_vertices,truth_with_data_below_1mm,"
+               "error\n";
   summary_csv << "set,method,scans,failures,truth_vertices,truth_median_mm,truth_mean_mm,truth_below_1mm,"
                  "truth_detail_below_1mm,truth_all_below_1mm,data_median_mm,data_below_1mm,median_seconds,truth_all_median_mm,"
-                 "median_scale_error\n";
+                 "median_scale_error,truth_with_data_vertices,truth_with_data_median_mm,truth_with_data_below_1mm\n";
   markdown << "# Fitting accuracy (paper sections 6.2 and 6.3)\n\n"
            << "Paper (Bosphorus, all vertices with a correspondence): 72.4 % (MLW, rho_S = 0) / 71.6 % (MLW, rho_S = 100) "
               "of the vertices under 1 mm, local wavelet PCA 63.2 %, global multilinear 62.0 %.\n\n"
            << "Error to ground truth: exact point-to-triangle distance from each fitted vertex to the ground-truth "
               "surface, over unmasked vertices with a correspondence in the final surface term (\"all\": every "
-              "unmasked vertex); occluded scans only over the unoccluded region of their occlusion type. "
+              "unmasked vertex; \"with data\": every unmasked vertex whose closest point on the true surface has the "
+              "scan within 2 mm, a set fixed by the scan and the truth, the same for every method, where the first "
+              "column's set is each fit's own); occluded scans only over the unoccluded region of their occlusion type. "
               "Distance to data: to the scan's triangulated surface, same vertices. Percentages and medians pool the "
               "vertices of all scans of a set.\n\n";
 
@@ -454,16 +457,19 @@ runFitEvaluation (const FitEvaluationArguments& arguments, const std::function<v
           const std::vector<double> truth = selectErrors (errors.ground_truth_error, errors.evaluated);
           const std::vector<double> detail = selectErrors (errors.ground_truth_error, errors.evaluated, &errors.detail);
           const std::vector<double> truth_all = selectErrors (errors.ground_truth_error, errors.evaluated_all);
+          const std::vector<double> truth_with_data = selectErrors (errors.ground_truth_error, errors.evaluated_with_data);
           const std::vector<double> data = selectErrors (errors.data_distance, errors.evaluated);
           const ErrorSummary a = summariseErrors (truth), d = summariseErrors (detail), all = summariseErrors (truth_all),
-                             b = summariseErrors (data);
+                             b = summariseErrors (data), w = summariseErrors (truth_with_data);
           scans_csv << model_expression << ',' << seconds << ',' << a.count << ',' << a.median << ',' << a.below_1mm << ','
                     << d.below_1mm << ',' << all.count << ',' << all.median << ',' << all.below_1mm << ',' << b.median
-                    << ',' << b.below_1mm << ',' << result.similarity.scale << ',' << entry.scale << ",\n";
+                    << ',' << b.below_1mm << ',' << result.similarity.scale << ',' << entry.scale << ',' << w.count << ','
+                    << w.below_1mm << ",\n";
           pool.scale_errors.push_back (std::abs (result.similarity.scale / entry.scale - 1.0));
           pool.truth.insert (pool.truth.end (), truth.begin (), truth.end ());
           pool.truth_detail.insert (pool.truth_detail.end (), detail.begin (), detail.end ());
           pool.truth_all.insert (pool.truth_all.end (), truth_all.begin (), truth_all.end ());
+          pool.truth_with_data.insert (pool.truth_with_data.end (), truth_with_data.begin (), truth_with_data.end ());
           pool.data.insert (pool.data.end (), data.begin (), data.end ());
           pool.seconds.push_back (seconds);
           if (arguments.vertex_files) {
@@ -482,30 +488,33 @@ runFitEvaluation (const FitEvaluationArguments& arguments, const std::function<v
           std::string message = error.what ();
           std::replace (message.begin (), message.end (), ',', ';');
           std::replace (message.begin (), message.end (), '\n', ' ');
-          scans_csv << model_expression << ",,,,,,,,,,,,," << message << "\n";
+          scans_csv << model_expression << ",,,,,,,,,,,,,,," << message << "\n";
           log (set_name + " " + scan_name + " " + method.name + ": failed: " + error.what ());
         }
       }
     }
 
     markdown << "## " << set_name << " (" << entries.size () << " scans, " << set_dir << ")\n\n"
-             << "| method | % < 1 mm (ground truth) | % < 1 mm, detail region | % < 1 mm, all unmasked | median (mm) | "
-                "mean (mm) | median, all unmasked (mm) | distance to data: median (mm) | % < 1 mm to data | "
-                "scale error: max (%) | median fit time (s) | failed |\n"
-             << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+             << "| method | % < 1 mm (ground truth) | % < 1 mm, detail region | % < 1 mm, all unmasked | % < 1 mm, with "
+                "data | median (mm) | mean (mm) | median, all unmasked (mm) | median, with data (mm) | distance to data: "
+                "median (mm) | % < 1 mm to data | scale error: max (%) | median fit time (s) | failed |\n"
+             << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const Method& method : methods) {
       const Pool& pool = pools[method.name];
       const ErrorSummary a = summariseErrors (pool.truth), d = summariseErrors (pool.truth_detail),
-                         all = summariseErrors (pool.truth_all), b = summariseErrors (pool.data);
+                         all = summariseErrors (pool.truth_all), b = summariseErrors (pool.data),
+                         with_data = summariseErrors (pool.truth_with_data);
       // The median: the first fit of a fitter also builds its one-time tables (smoothing stencils).
       const double mean_seconds = summariseErrors (pool.seconds).median;
       summary_csv << set_name << ',' << method.name << ',' << pool.scans << ',' << pool.failures << ',' << a.count << ','
                   << a.median << ',' << a.mean << ',' << a.below_1mm << ',' << d.below_1mm << ',' << all.below_1mm << ','
                   << b.median << ',' << b.below_1mm << ',' << mean_seconds << ',' << all.median << ','
-                  << summariseErrors (pool.scale_errors).median << '\n';
+                  << summariseErrors (pool.scale_errors).median << ',' << with_data.count << ',' << with_data.median << ','
+                  << with_data.below_1mm << '\n';
       markdown << "| " << method.title << " | " << percent (a.below_1mm) << " | " << percent (d.below_1mm) << " | "
-               << percent (all.below_1mm) << " | " << millimetres (a.median) << " | " << millimetres (a.mean) << " | "
-               << millimetres (all.median) << " | " << millimetres (b.median) << " | " << percent (b.below_1mm) << " | "
+               << percent (all.below_1mm) << " | " << percent (with_data.below_1mm) << " | " << millimetres (a.median)
+               << " | " << millimetres (a.mean) << " | " << millimetres (all.median) << " | "
+               << millimetres (with_data.median) << " | " << millimetres (b.median) << " | " << percent (b.below_1mm) << " | "
                << (pool.scale_errors.empty () ? std::string ("n/a")
                                               : percent (*std::max_element (pool.scale_errors.begin (), pool.scale_errors.end ())))
                << " | " << std::fixed << std::setprecision (1)

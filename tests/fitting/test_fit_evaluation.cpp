@@ -121,6 +121,47 @@ TEST (FitEvaluation, TableNumbersAgreeWithThePerVertexCsv)
   EXPECT_NEAR (truth.distances (tiny.truth.vertices).maxCoeff (), 0.0, 1e-9);
 }
 
+TEST (FitEvaluation, TheWithDataSetIsFixedByTheScanAndTheTruthNotByTheFit)
+{
+  const TinyScan tiny;
+  const FitResult fit = tiny.fit ();
+  const TriangleMeshSearch truth (tiny.truth);
+  const FitErrors errors = measureFitErrors (*tiny.face, fit, truth, TriangleMeshSearch (tiny.scan));
+  int with_data = 0, all = 0;
+  for (std::size_t g = 0; g < errors.evaluated_all.size (); ++g) {
+    EXPECT_LE (errors.evaluated_with_data[g], errors.evaluated_all[g]) << "vertex " << g;
+    with_data += errors.evaluated_with_data[g];
+    all += errors.evaluated_all[g];
+  }
+  EXPECT_GE (with_data, all * 9 / 10) << "the scan covers the whole truth (noise 0.8 mm)";
+  EXPECT_EQ (csvColumn (formatFitErrorsCsv (errors), "evaluated_with_data")[0],
+             static_cast<double> (errors.evaluated_with_data[0]));
+
+  // An occluder: half of the scan moved 10 mm off the face. Its vertices leave the set, whatever the fit paired.
+  Mesh occluded = tiny.scan;
+  const double middle = tiny.truth.vertices.row (0).mean ();
+  for (Eigen::Index v = 0; v < occluded.vertices.cols (); ++v)
+    if (tiny.truth.vertices (0, v) > middle + 5.0)
+      occluded.vertices (2, v) += 10.0;
+  const FitErrors shadowed = measureFitErrors (*tiny.face, fit, truth, TriangleMeshSearch (occluded));
+  int kept_far = 0, kept_near = 0, far = 0;
+  for (Eigen::Index g = 0; g < static_cast<Eigen::Index> (shadowed.evaluated_all.size ()); ++g) {
+    const auto k = static_cast<std::size_t> (g);
+    if (!shadowed.evaluated_all[k])
+      continue;
+    const double x = truth.closestPoint (fit.fitted_vertices.col (g)).point.x ();
+    if (x > middle + 8.0) {
+      ++far;
+      kept_far += shadowed.evaluated_with_data[k];
+    }
+    else if (x < middle)
+      kept_near += shadowed.evaluated_with_data[k] == errors.evaluated_with_data[k] ? 1 : 0;
+  }
+  ASSERT_GT (far, 5);
+  EXPECT_EQ (kept_far, 0);
+  EXPECT_GT (kept_near, 0);
+}
+
 TEST (FitEvaluation, ARegionRestrictsTheEvaluatedVertices)
 {
   const TinyScan tiny;

@@ -25,6 +25,7 @@ measureFitErrors (const FaceTemplate& face, const FitResult& fit, const Triangle
   FitErrors errors;
   errors.evaluated.assign (static_cast<std::size_t> (n), 0);
   errors.evaluated_all.assign (static_cast<std::size_t> (n), 0);
+  errors.evaluated_with_data.assign (static_cast<std::size_t> (n), 0);
   errors.detail = face.findRegion (FaceTemplate::kCharacteristicDetailRegion)
                     ? face.regionMask (FaceTemplate::kCharacteristicDetailRegion)
                     : std::vector<std::uint8_t> (static_cast<std::size_t> (n), 0);
@@ -42,6 +43,13 @@ measureFitErrors (const FaceTemplate& face, const FitResult& fit, const Triangle
     queries.col (static_cast<Eigen::Index> (i)) = fit.fitted_vertices.col (chosen[i]);
   const Eigen::VectorXd to_truth = ground_truth.distances (queries);
   const Eigen::VectorXd to_scan = scan.distances (queries);
+  Eigen::Matrix3Xd feet (3, queries.cols ());  // each vertex's closest point on the true surface
+  for (Eigen::Index i = 0; i < queries.cols (); ++i)
+    feet.col (i) = ground_truth.closestPoint (queries.col (i)).point;
+  const Eigen::VectorXd feet_to_scan = scan.distances (feet);
+  for (std::size_t i = 0; i < chosen.size (); ++i)
+    errors.evaluated_with_data[static_cast<std::size_t> (chosen[i])] =
+      feet_to_scan[static_cast<Eigen::Index> (i)] <= FitErrors::kTrueDataRadius ? 1 : 0;
   const double nan = std::numeric_limits<double>::quiet_NaN ();
   errors.ground_truth_error.setConstant (n, nan);
   errors.data_distance.setConstant (n, nan);
@@ -124,14 +132,15 @@ formatFitErrorsCsv (const FitErrors& errors)
 {
   std::ostringstream out;
   out.precision (9);
-  out << "vertex,evaluated,evaluated_all,detail,ground_truth_mm,data_mm\n";
+  out << "vertex,evaluated,evaluated_all,evaluated_with_data,detail,ground_truth_mm,data_mm\n";
   const auto field = [&] (double v) {
     if (!std::isnan (v))
       out << v;
   };
   for (Eigen::Index g = 0; g < errors.ground_truth_error.size (); ++g) {
     const auto k = static_cast<std::size_t> (g);
-    out << g << ',' << int (errors.evaluated[k]) << ',' << int (errors.evaluated_all[k]) << ',' << int (errors.detail[k])
+    out << g << ',' << int (errors.evaluated[k]) << ',' << int (errors.evaluated_all[k]) << ','
+        << int (errors.evaluated_with_data.empty () ? 0 : errors.evaluated_with_data[k]) << ',' << int (errors.detail[k])
         << ',';
     field (errors.ground_truth_error[g]);
     out << ',';

@@ -22,14 +22,19 @@ namespace mlwave {
   * evaluated: unmasked, inside the evaluation region (the unoccluded region for occluded scans, else all)
   * and with a correspondence in the fit's final surface term (vertex_has_correspondence); evaluated_all: the
   * same without the correspondence condition (ground-truth error only). detail: inside the characteristic
-  * detail region.
+  * detail region. evaluated_with_data: of evaluated_all, the vertices whose closest point on the true surface has
+  * the scan within kTrueDataRadius: a vertex set fixed by the scan and the truth, not by the fit's own
+  * correspondences, so that methods (or options) that pair different vertices are compared on the same vertices.
   */
 struct FitErrors
 {
+  static constexpr double kTrueDataRadius = 2.0;  ///< mm: the scan's noise and sampling, far under an occluder's offset
+
   Eigen::VectorXd ground_truth_error;
   Eigen::VectorXd data_distance;
   std::vector<std::uint8_t> evaluated;
   std::vector<std::uint8_t> evaluated_all;
+  std::vector<std::uint8_t> evaluated_with_data;
   std::vector<std::uint8_t> detail;
 };
 
@@ -73,7 +78,7 @@ selectErrors (const Eigen::VectorXd& values, const std::vector<std::uint8_t>& se
 std::vector<double>
 cumulativeErrorCurve (const std::vector<double>& values, const std::vector<double>& thresholds);
 
-/** \brief Per grid vertex: "vertex,evaluated,evaluated_all,detail,ground_truth_mm,data_mm" (empty fields for
+/** \brief Per grid vertex: "vertex,evaluated,evaluated_all,evaluated_with_data,detail,ground_truth_mm,data_mm" (empty fields for
   * NaN), with a header line; exact to 9 significant digits. */
 std::string
 formatFitErrorsCsv (const FitErrors& errors);
