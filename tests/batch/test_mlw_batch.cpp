@@ -1,12 +1,13 @@
 // mlw_batch without a cluster: plan in each native layout and from a user manifest, sharded runs equal to a serial
 // run, a killed run resumed without redoing or double-counting items, failures recorded with their reasons, shards
 // taken from the Slurm environment, and sequences tracked as items. The scans are of the small fitting-test model,
-// so each fit costs milliseconds.
+// so each fit costs milliseconds; one test fits the shipped sample with the default model, without landmarks.
 #include "batch/batch_test_data.h"
 #include "batch/batch_test_support.h"
 #include "test_support.h"
 
 #include <pcl/mlwave/io/fit_result_io.h>
+#include <pcl/mlwave/io/mesh_io.h>
 
 #include <gtest/gtest.h>
 
@@ -335,6 +336,42 @@ TEST_F (MlwBatchTest, SequencesAreTrackedAsOneItemEachShardedAsSerially)
   const std::string frames = readText (serial / "items/F001/Happy/frames.csv");
   EXPECT_EQ (countOf (frames, ",ok,"), 3) << frames;
   EXPECT_FALSE (fs::exists (serial / "results_curves.csv"));  // tracking has no pooled vertex curves
+}
+
+} // namespace
+
+namespace {
+
+// The shipped default model and sample scan, as a user's Bosphorus folder without its .lm3: the item is fitted from
+// the face found on the scan, as mlw_fit without --landmarks (one real fit, a few seconds).
+TEST (MlwBatchDefaultModel, ABosphorusScanWithoutLandmarksIsFittedFromTheFaceFoundOnIt)
+{
+  ScratchDir dir;
+  const fs::path data = dir.path () / "bosphorus";
+  fs::create_directories (data / "bs000");
+  fs::copy_file (fs::path (MLW_SOURCE_DIR) / "data/sample/bs000_E_HAPPY_0.bnt.gz", data / "bs000/bs000_E_HAPPY_0.bnt.gz");
+  const fs::path batch = dir.path () / "batch";
+  ASSERT_EQ (runBatchTool ("plan --input " + quoted (data) + " --batch " + quoted (batch) + " --threads 2",
+                           dir.path () / "plan.log"),
+             0)
+    << readText (dir.path () / "plan.log");
+  EXPECT_NE (readText (dir.path () / "plan.log").find ("1 scan(s) without a landmark file"), std::string::npos)
+    << readText (dir.path () / "plan.log");
+  ASSERT_EQ (runBatchTool ("run --batch " + quoted (batch), dir.path () / "run.log"), 0) << readText (dir.path () / "run.log");
+  ASSERT_EQ (runBatchTool ("collect --batch " + quoted (batch) + " --no-plots", dir.path () / "collect.log"), 0)
+    << readText (dir.path () / "collect.log");
+  const auto rows = readCsv (batch / "results.csv");
+  ASSERT_EQ (rows.size (), 1u);
+  EXPECT_EQ (rows[0].at ("status"), "ok") << rows[0].at ("reason");
+  EXPECT_EQ (rows[0].at ("landmarks_used"), "0");
+  EXPECT_NEAR (std::stod (rows[0].at ("scale")), 1.0, 0.05);
+  EXPECT_LT (std::stod (rows[0].at ("scan_median_mm")), 1.5);
+  const fs::path item = batch / "items/bs000/bs000_E_HAPPY_0";
+  const std::string report = readText (item / "fit.report.yaml");
+  EXPECT_NE (report.find ("pose:\n  found_by: automatic\n"), std::string::npos) << report;
+  EXPECT_NE (report.find ("  close_residual_mm2: "), std::string::npos) << report;
+  // Every template landmark of the fitted face, as mlw_fit writes them without --landmarks.
+  EXPECT_GE (pcl::mlwave::loadLandmarks ((item / "fit.landmarks.txt").string ()).size (), 22u);
 }
 
 } // namespace
