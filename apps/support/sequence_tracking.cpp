@@ -420,15 +420,12 @@ trackSequence (const SequenceInput& sequence, const fs::path& out_dir, const Mul
         }
         const FittingTarget target = FittingTarget::fromMesh (scan);
         std::optional<SimilarityTransform> first_pose;
-        if (tracker.state ().empty () && landmarks.empty ()) {
-          AutomaticInitialisationOptions initialisation;
-          initialisation.threads = fitter.getOptions ().threads;
-          const AutomaticInitialisation found =
-            initialisePoseAutomatically (fitter.getModel (), target, initialisation);  // NoFaceError: the frame fails
+        // NoFaceError: the frame fails like any bad frame.
+        if (const std::optional<AutomaticInitialisation> found = tracker.firstFramePose (target, landmarks)) {
           if (!settings.quiet)
-            std::cout << kTool << ": " << frame.path.string () << ": pose found without landmarks (" << found.method
+            std::cout << kTool << ": " << frame.path.string () << ": pose found without landmarks (" << found->method
                       << ")\n";
-          first_pose = found.similarity;
+          first_pose = found->similarity;
         }
         // Bad landmarks on a later frame: tracked from the previous similarity instead.
         std::string landmarks_dropped;

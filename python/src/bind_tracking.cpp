@@ -5,7 +5,6 @@
 #include "numpy_arrays.h"
 
 #include <pcl/mlwave/common/exceptions.h>
-#include <pcl/mlwave/fitting/automatic_initialisation.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
 #include <pcl/mlwave/tracking/sequence_tracker.h>
 
@@ -54,16 +53,11 @@ public:
       const FittingTarget target = FittingTarget::fromMesh (scan);
       // A first frame without landmarks starts, as in mlw_track, from the face found on the scan (NoFaceError
       // without one); every template landmark is then reported on it.
-      std::optional<SimilarityTransform> first_pose;
-      LandmarkSet reported = data_landmarks;
-      if (tracker_->state ().empty () && data_landmarks.empty ()) {
-        AutomaticInitialisationOptions initialisation;
-        initialisation.threads = fitter_->getOptions ().threads;
-        out.initialisation = initialisePoseAutomatically (*model_, target, initialisation);
-        first_pose = out.initialisation->similarity;
-        reported = out.initialisation->landmarks;
-      }
-      out.result = tracker_->track (target, data_landmarks, first_pose);
+      out.initialisation = tracker_->firstFramePose (target, data_landmarks);
+      const LandmarkSet& reported = out.initialisation ? out.initialisation->landmarks : data_landmarks;
+      out.result = tracker_->track (target, data_landmarks,
+                                    out.initialisation ? std::optional<SimilarityTransform> (out.initialisation->similarity)
+                                                       : std::nullopt);
       out.fitted_landmarks = fitter_->modelLandmarks (out.result.fitted_vertices, reported);
     }
     warnAboutFit (out.result, "track");

@@ -50,6 +50,22 @@ TEST_F (SequenceTrackerTest, FirstFrameWithoutLandmarksIsRejectedAndLeavesTheSta
   EXPECT_FALSE (start.similarity.has_value ());
 }
 
+TEST_F (SequenceTrackerTest, OnlyAFirstFrameWithoutLandmarksSearchesForTheFace)
+{
+  SequenceTracker tracker (*fitter_);
+  const FittingTarget target (model_->synthesise (identity_, expression_));
+  LandmarkSet one;
+  one.add ("nose_tip", Eigen::Vector3d::Zero ());
+  EXPECT_FALSE (tracker.firstFramePose (target, one).has_value ());  // the landmarks place it
+  // A first frame without landmarks: the face is searched for on the scan (here the model's own shape, unposed).
+  const std::optional<AutomaticInitialisation> found = tracker.firstFramePose (target, LandmarkSet ());
+  ASSERT_TRUE (found.has_value ());
+  EXPECT_NEAR (found->similarity.scale, 1.0, 0.05);
+  EXPECT_FALSE (found->method.empty ());
+  tracker.track (target, LandmarkSet (), SimilarityTransform ());
+  EXPECT_FALSE (tracker.firstFramePose (target, LandmarkSet ()).has_value ());  // later frames follow the last one
+}
+
 TEST_F (SequenceTrackerTest, LaterFramesStartFromThePreviousFrameWithIdentityFixed)
 {
   SequenceTracker tracker (*fitter_);

@@ -577,6 +577,15 @@ private:
     return stage == FittingStage::Surface && options_.temporal_weight > 0.0 && start_.previous_shape.size () > 0;
   }
 
+  /** Whether the temporal term of \a stage goes on the vertex terms (\a at_vertices) or on the coefficients. */
+  void
+  temporalForms (FittingStage stage, bool& at_vertices, bool& at_coefficients) const
+  {
+    const bool active = temporalActive (stage);
+    at_coefficients = active && options_.temporal_term == TemporalTerm::Coefficients;
+    at_vertices = active && !at_coefficients;
+  }
+
   using SolveOutcome = fitting_detail::SolveOutcome;
 
   /** Adds \a terms to a problem over the coefficients of \a range, bounds them by the box prior, solves. */
@@ -648,8 +657,8 @@ private:
     const int vertices = static_cast<int> (face_.numVertices ());
     const double smoothing = smoothingWeight (stage);
     const Precomputed* stencils = smoothing > 0.0 ? &fitter_.smoothingTerms () : nullptr;
-    const bool temporal_at_coefficients = temporalActive (stage) && options_.temporal_term == TemporalTerm::Coefficients;
-    const bool temporal = temporalActive (stage) && !temporal_at_coefficients;
+    bool temporal = false, temporal_at_coefficients = false;
+    temporalForms (stage, temporal, temporal_at_coefficients);
     // Vertex terms at the vertices of level + vertex_sampling_levels only, weighted up by the sampling ratio.
     const int finest = model_.getHierarchy ().finestLevel ();
     const int sample_level = options_.vertex_sampling_levels < 0 ? finest
@@ -710,8 +719,8 @@ private:
   {
     const double smoothing = smoothingWeight (stage);
     const Precomputed* stencils = smoothing > 0.0 ? &fitter_.smoothingTerms () : nullptr;
-    const bool temporal_at_coefficients = temporalActive (stage) && options_.temporal_term == TemporalTerm::Coefficients;
-    const bool temporal = temporalActive (stage) && !temporal_at_coefficients;
+    bool temporal = false, temporal_at_coefficients = false;
+    temporalForms (stage, temporal, temporal_at_coefficients);
     const SynthesisBasis& basis = model_.getSynthesisBasis ();
     const std::vector<int>& grid_of = gridOfHierarchy ();
     SolveOutcome total;

@@ -13,10 +13,7 @@ namespace mlwave {
 TrackedFrameDistances
 trackedFrameDistances (const FitResult& result)
 {
-  std::vector<double> used;
-  for (Eigen::Index g = 0; g < result.vertex_distances.size (); ++g)
-    if (result.vertex_has_correspondence[static_cast<std::size_t> (g)])
-      used.push_back (result.vertex_distances[g]);
+  std::vector<double> used = selectErrors (result.vertex_distances, result.vertex_has_correspondence);
   TrackedFrameDistances distances;
   distances.count = static_cast<int> (used.size ());
   if (used.empty ())
@@ -37,11 +34,9 @@ groundTruthMeasure (int frame, const Eigen::VectorXd& distances, const std::vect
                              " correspondence flags for " + std::to_string (distances.size ()) + " distances");
   FrameMeasure measure;
   measure.frame = frame;
-  std::vector<double> all (distances.data (), distances.data () + distances.size ()), paired;
-  for (std::size_t k = 0; k < all.size (); ++k)
-    if (with_correspondence.empty () || with_correspondence[k])
-      paired.push_back (all[k]);
-  const ErrorSummary summary = summariseErrors (std::move (paired)), summary_all = summariseErrors (std::move (all));
+  std::vector<double> all (distances.data (), distances.data () + distances.size ());
+  const ErrorSummary summary = summariseErrors (with_correspondence.empty () ? all : selectErrors (distances, with_correspondence));
+  const ErrorSummary summary_all = summariseErrors (std::move (all));
   measure.count = summary.count;
   measure.gt_rms = summary.rms;
   measure.gt_median = summary.median;

@@ -180,6 +180,16 @@ SequenceTracker::track (const FittingTarget& target, const LandmarkSet& landmark
   return result;
 }
 
+std::optional<AutomaticInitialisation>
+SequenceTracker::firstFramePose (const FittingTarget& target, const LandmarkSet& landmarks,
+                                 AutomaticInitialisationOptions options) const
+{
+  if (!state_.empty () || !landmarks.empty ())
+    return std::nullopt;
+  options.threads = fitter_.getOptions ().threads;
+  return initialisePoseAutomatically (fitter_.getModel (), target, options);
+}
+
 FitResult
 SequenceTracker::trackWithLandmarkFallback (const FittingTarget& target, LandmarkSet& landmarks, std::string& dropped,
                                             const std::optional<SimilarityTransform>& first_pose)

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <pcl/mlwave/fitting/automatic_initialisation.h>
 #include <pcl/mlwave/fitting/fit_result.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
 #include <pcl/mlwave/common/landmark_set.h>
@@ -151,6 +152,13 @@ public:
   FitResult
   trackWithLandmarkFallback (const FittingTarget& target, LandmarkSet& landmarks, std::string& dropped,
                              const std::optional<SimilarityTransform>& first_pose = std::nullopt);
+
+  /** \brief The face found on \a target (initialisePoseAutomatically, on the fitter's threads) when the next frame is
+    * a first one without landmarks, the pose track () then starts from (its first_pose); nothing otherwise. Throws
+    * NoFaceError when the scan holds no face. mlw_track and Python start landmark-free sequences this way. */
+  std::optional<AutomaticInitialisation>
+  firstFramePose (const FittingTarget& target, const LandmarkSet& landmarks,
+                  AutomaticInitialisationOptions options = AutomaticInitialisationOptions ()) const;
 
   /** \brief How the last track () went. */
   const TrackedFrameOutcome& lastOutcome () const { return outcome_; }
