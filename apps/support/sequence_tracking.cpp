@@ -35,6 +35,7 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 using namespace pcl::mlwave;
@@ -166,6 +167,7 @@ measureSequence (SequenceSummary& summary, const MultilinearWaveletModel& model,
   std::vector<Eigen::Matrix3Xd> fitted;
   std::vector<Eigen::Matrix3Xd> identity_shapes;
   std::vector<Eigen::Matrix3Xd> truths;  // ground-truth vertices per fitted frame (empty where none)
+  std::optional<TruthAnchors> anchors;   // on the first fitted frame's truth
   const Eigen::MatrixXd& neutral_expression = model.getCoefficients ().expression_mean;
   summary.has_ground_truth = !gt_dir.empty ();
   for (const TrackedFrame& row : rows) {
@@ -188,6 +190,8 @@ measureSequence (SequenceSummary& summary, const MultilinearWaveletModel& model,
     if (fs::is_regular_file (gt)) {
       const Mesh truth = loadMesh (gt.string ());
       truths.back () = truth.vertices;
+      if (!anchors)
+        anchors = anchorOnTruth (fitted.back (), truth);
       // The vertices with a correspondence, as mlw_eval fit counts them: the surface term's test on the fitted
       // shape against the frame's scan.
       Mesh scan = loadMesh (frame.path.string ());
@@ -205,9 +209,19 @@ measureSequence (SequenceSummary& summary, const MultilinearWaveletModel& model,
   if (summary.has_ground_truth)
     summariseGroundTruth (summary);
   summary.jitter_mm = sequenceJitter (numbers, fitted);
-  // The ground truth's own acceleration (head motion and expression) on the same frames, where its meshes share one
-  // vertex order.
-  summary.ground_truth_jitter_mm = sequenceJitter (numbers, truths);
+  // The ground truth's own acceleration (head motion and expression) against the fit's, at the same surface points
+  // and on the frames that have a truth of the anchor frame's vertex order.
+  if (anchors) {
+    std::vector<Eigen::Matrix3Xd> fitted_at_anchors (fitted.size ()), truth_at_anchors (fitted.size ());
+    for (std::size_t k = 0; k < fitted.size (); ++k) {
+      truth_at_anchors[k] = pointsOnTruth (*anchors, truths[k]);
+      if (truth_at_anchors[k].cols () > 0)
+        fitted_at_anchors[k] = anchoredVertices (*anchors, fitted[k]);
+    }
+    summary.anchored_jitter_mm = sequenceJitter (numbers, fitted_at_anchors);
+    summary.ground_truth_jitter_mm = sequenceJitter (numbers, truth_at_anchors);
+    summary.jitter_vertices = static_cast<int> (anchors->vertices.size ());
+  }
   const IdentityDrift drift = identityDrift (identity_shapes);
   summary.identity_drift_rms_mm = drift.rms_mm;
   summary.identity_drift_max_mm = drift.max_mm;
@@ -508,7 +522,9 @@ formatSummary (const std::vector<SequenceSummary>& summaries, const TrackSetting
     if (s.has_ground_truth) {
       out << "    ground_truth:\n      rms_mm_mean: " << formatNumber (s.gt_rms_mean)
           << "\n      jitter_mm: " << formatNumber (s.ground_truth_jitter_mm)
-          << "\n      jitter_ratio: " << formatNumber (s.jitter_mm / s.ground_truth_jitter_mm)
+          << "\n      fit_jitter_mm: " << formatNumber (s.anchored_jitter_mm)
+          << "\n      jitter_ratio: " << formatNumber (s.anchored_jitter_mm / s.ground_truth_jitter_mm)
+          << "\n      jitter_vertices: " << s.jitter_vertices
           << "\n      median_mm_mean: " << formatNumber (s.gt_median_mean)
           << "\n      below_1mm_mean: " << formatNumber (s.gt_below_1mm_mean)
           << "\n      below_1mm_worst: " << formatNumber (s.gt_below_1mm_min)
@@ -536,7 +552,8 @@ printSummary (std::ostream& out, const SequenceSummary& s, const std::string& kT
   if (s.has_ground_truth)
     out << "; ground truth: RMS " << formatNumber (s.gt_rms_mean, 4) << " mm, median " << formatNumber (s.gt_median_mean, 4)
         << " mm, worst frame " << formatNumber (100.0 * s.gt_below_1mm_min, 3) << " % within 1 mm, jitter "
-        << formatNumber (s.ground_truth_jitter_mm, 4) << " mm";
+        << formatNumber (s.anchored_jitter_mm, 4) << " mm against the truth's " << formatNumber (s.ground_truth_jitter_mm, 4)
+        << " mm at the same points";
   out << "\n";
   for (const auto& [frame, status] : s.skipped)
     out << kTool << ": " << s.name << ": frame " << frame << " " << status << "\n";

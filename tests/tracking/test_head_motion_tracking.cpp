@@ -126,8 +126,10 @@ TEST (HeadMotionTracking, EveryFrameFollowsTheHeadWithoutLandmarksAfterFrameZero
   }
   EXPECT_GE (sum / kFrames, 0.90) << summary;
   EXPECT_NEAR (numberAfter (summary, "below_1mm_mean", truth), sum / kFrames, 1e-5) << summary;
-  // Smoothness against the truth's own motion; the identity, free on every frame, drifts by a measured amount.
+  // Smoothness against the truth's own motion at the same surface points (measured 0.82x); the identity, free on
+  // every frame, drifts by a measured amount.
   const double ratio = numberAfter (summary, "jitter_ratio", truth);
+  EXPECT_GT (numberAfter (summary, "jitter_vertices", truth), 10000.0) << summary;
   EXPECT_GT (ratio, 0.0) << summary;
   EXPECT_LE (ratio, 1.2) << summary;
   const double drift = numberAfter (summary, "identity_drift_rms_mm");

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 
 using namespace pcl::mlwave;
@@ -140,6 +142,52 @@ TEST (SequenceMetrics, JitterIsTheSecondDifferencePerFrameIntervalSquared)
   // Triples with a missing or differently sized shape (ground truth without one vertex order) are left out.
   EXPECT_TRUE (std::isnan (sequenceJitter ({0, 1, 2}, {at (0, 0), Eigen::Matrix3Xd (), at (2, 0)})));
   EXPECT_DOUBLE_EQ (sequenceJitter ({0, 1, 2, 3}, {Eigen::Matrix3Xd (3, 5), at (1, 0), at (2, 0), at (3, 0)}), 10.0);
+}
+
+TEST (SequenceMetrics, JitterAgainstTheTruthIsMeasuredAtTheSameSurfacePoints)
+{
+  // The truth: a 40 mm square (10 x 10 quads) turning about the y axis with an accelerating angle. The fit: points on
+  // that square plus points 60-70 mm out (ears beyond the truth's region), all moving exactly as the truth does.
+  Mesh truth;
+  const int n = 10;
+  truth.vertices.resize (3, (n + 1) * (n + 1));
+  for (int r = 0; r <= n; ++r)
+    for (int c = 0; c <= n; ++c)
+      truth.vertices.col (r * (n + 1) + c) << 40.0 * (c / double (n) - 0.5), 40.0 * (r / double (n) - 0.5), 0.0;
+  for (int r = 0; r < n; ++r)
+    for (int c = 0; c < n; ++c) {
+      const int a = r * (n + 1) + c;
+      truth.faces.add ({a, a + 1, a + n + 2, a + n + 1});
+    }
+  Eigen::Matrix3Xd fitted (3, 35);
+  fitted.leftCols (30) = 19.0 * Eigen::Matrix3Xd::Random (3, 30);
+  fitted.leftCols (30).row (2).setZero ();
+  fitted.rightCols (5) = Eigen::Matrix3Xd::Random (3, 5);
+  fitted.rightCols (5).row (0).array () += 65.0;
+  const auto turned = [] (const Eigen::Matrix3Xd& points, int frame) {
+    return Eigen::Matrix3Xd (Eigen::AngleAxisd (0.02 * frame * frame, Eigen::Vector3d::UnitY ()).toRotationMatrix () * points);
+  };
+  const TruthAnchors anchors = anchorOnTruth (fitted, truth);
+  ASSERT_EQ (anchors.vertices.size (), 30u);
+  EXPECT_EQ (anchors.vertices.back (), 29);
+  EXPECT_EQ (anchors.truth_vertices, truth.vertices.cols ());
+  EXPECT_LT ((pointsOnTruth (anchors, truth.vertices) - anchoredVertices (anchors, fitted)).cwiseAbs ().maxCoeff (), 1e-9);
+  EXPECT_EQ (pointsOnTruth (anchors, Eigen::Matrix3Xd::Zero (3, 7)).cols (), 0);
+
+  const std::vector<int> frames {0, 1, 2, 3};
+  std::vector<Eigen::Matrix3Xd> fits, truths, fits_at_anchors, truths_at_anchors;
+  for (int f : frames) {
+    fits.push_back (turned (fitted, f));
+    truths.push_back (turned (truth.vertices, f));
+    fits_at_anchors.push_back (anchoredVertices (anchors, fits.back ()));
+    truths_at_anchors.push_back (pointsOnTruth (anchors, truths.back ()));
+  }
+  // A fit that moves exactly as the truth has the truth's jitter at the same points...
+  const double truth_jitter = sequenceJitter (frames, truths_at_anchors);
+  EXPECT_GT (truth_jitter, 0.1);
+  EXPECT_NEAR (sequenceJitter (frames, fits_at_anchors) / truth_jitter, 1.0, 1e-9);
+  // ...while over the two vertex sets the points far from the axis make it look 1.6x as jittery (measured 1.62).
+  EXPECT_GT (sequenceJitter (frames, fits) / sequenceJitter (frames, truths), 1.4);
 }
 
 TEST (SequenceMetrics, IdentityDriftIsTheSpreadAroundTheMeanIdentityShape)

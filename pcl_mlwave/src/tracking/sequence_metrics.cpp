@@ -3,6 +3,7 @@
 #include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/common/statistics.h>
 #include <pcl/mlwave/fitting/fit_evaluation.h>
+#include <pcl/mlwave/geometry/triangle_mesh_search.h>
 
 #include <algorithm>
 #include <cmath>
@@ -120,6 +121,51 @@ sequenceJitter (const std::vector<int>& frames, const std::vector<Eigen::Matrix3
     ++triples;
   }
   return triples > 0 ? acceleration / triples : std::numeric_limits<double>::quiet_NaN ();
+}
+
+TruthAnchors
+anchorOnTruth (const Eigen::Matrix3Xd& fitted, const Mesh& truth, double radius)
+{
+  const TriangleMeshSearch search (truth);
+  TruthAnchors anchors;
+  anchors.truth_vertices = truth.vertices.cols ();
+  std::vector<SurfacePoint> kept;
+  for (Eigen::Index v = 0; v < fitted.cols (); ++v) {
+    const SurfacePoint closest = search.closestPoint (fitted.col (v));
+    if (closest.triangle >= 0 && closest.distance <= radius) {
+      anchors.vertices.push_back (v);
+      kept.push_back (closest);
+    }
+  }
+  anchors.corners.resize (3, static_cast<Eigen::Index> (kept.size ()));
+  anchors.barycentric.resize (3, static_cast<Eigen::Index> (kept.size ()));
+  for (std::size_t k = 0; k < kept.size (); ++k) {
+    anchors.corners.col (static_cast<Eigen::Index> (k)) = kept[k].corners;
+    anchors.barycentric.col (static_cast<Eigen::Index> (k)) = kept[k].barycentric;
+  }
+  return anchors;
+}
+
+Eigen::Matrix3Xd
+pointsOnTruth (const TruthAnchors& anchors, const Eigen::Matrix3Xd& truth_vertices)
+{
+  if (truth_vertices.cols () != anchors.truth_vertices)
+    return Eigen::Matrix3Xd ();
+  Eigen::Matrix3Xd points (3, anchors.corners.cols ());
+  for (Eigen::Index k = 0; k < anchors.corners.cols (); ++k)
+    points.col (k) = anchors.barycentric (0, k) * truth_vertices.col (anchors.corners (0, k)) +
+                     anchors.barycentric (1, k) * truth_vertices.col (anchors.corners (1, k)) +
+                     anchors.barycentric (2, k) * truth_vertices.col (anchors.corners (2, k));
+  return points;
+}
+
+Eigen::Matrix3Xd
+anchoredVertices (const TruthAnchors& anchors, const Eigen::Matrix3Xd& fitted)
+{
+  Eigen::Matrix3Xd chosen (3, static_cast<Eigen::Index> (anchors.vertices.size ()));
+  for (std::size_t k = 0; k < anchors.vertices.size (); ++k)
+    chosen.col (static_cast<Eigen::Index> (k)) = fitted.col (anchors.vertices[k]);
+  return chosen;
 }
 
 IdentityDrift

@@ -5,6 +5,7 @@
 
 #include <pcl/mlwave/fitting/fit_result.h>
 #include <pcl/mlwave/io/sequence_io.h>
+#include <pcl/mlwave/common/mesh.h>
 
 #include <Eigen/Core>
 
@@ -80,9 +81,13 @@ struct SequenceMetrics
   double gt_below_1mm_all_min = std::numeric_limits<double>::quiet_NaN ();  ///< the same over every unmasked vertex
   double gt_below_1mm_all_mean = std::numeric_limits<double>::quiet_NaN ();
 
-  /** sequenceJitter of the fitted shapes, and of the ground-truth meshes on the same frames (the true motion's share). */
+  /** sequenceJitter of the fitted shapes (every unmasked vertex). */
   double jitter_mm = std::numeric_limits<double>::quiet_NaN ();
+  /** With a ground truth, the two jitters compared on the same surface points (TruthAnchors): the fit's, at the
+    * vertices anchored on the truth, and the truth's own at their anchors, on the frames that have both. */
+  double anchored_jitter_mm = std::numeric_limits<double>::quiet_NaN ();
   double ground_truth_jitter_mm = std::numeric_limits<double>::quiet_NaN ();
+  int jitter_vertices = 0;  ///< the anchored vertices
   /** identityDrift of the fitted frames' identity shapes. */
   double identity_drift_rms_mm = std::numeric_limits<double>::quiet_NaN ();
   double identity_drift_max_mm = std::numeric_limits<double>::quiet_NaN ();
@@ -103,6 +108,38 @@ summariseGroundTruth (SequenceMetrics& metrics);
   * (ground truth without one vertex order); NaN when none is left. */
 double
 sequenceJitter (const std::vector<int>& frames, const std::vector<Eigen::Matrix3Xd>& shapes);
+
+/** \brief Fitted vertices tied to surface points of a ground truth whose frames share one vertex order, so that the
+  * fit's motion and the truth's are measured at the same points: the truth's mesh covers another region than the
+  * template (a face without ears and neck, other vertex counts), and under head rotation the acceleration of a point
+  * grows with its distance from the axis, so two different vertex sets do not compare.
+  *
+  * Each kept vertex is anchored at its closest point on the anchor frame's truth (the corners of that triangle and
+  * the barycentric coordinates); a later truth frame places the anchor with the same coordinates. */
+struct TruthAnchors
+{
+  std::vector<Eigen::Index> vertices;  ///< columns of the fitted shapes that are anchored
+  Eigen::Matrix3Xi corners;            ///< per anchored vertex: the truth's vertex indices of its triangle
+  Eigen::Matrix3Xd barycentric;        ///< per anchored vertex: the coordinates of its point on that triangle
+  Eigen::Index truth_vertices = 0;     ///< the anchor frame's vertex count; frames with another have no anchors
+};
+
+/** Fitted vertices farther than this from the anchor frame's truth lie beyond it and are not anchored (mm). */
+constexpr double kTruthAnchorRadiusMm = 2.0;
+
+/** \brief Anchors the columns of \a fitted (one frame's fitted vertices) within \a radius mm of \a truth, the
+  * ground truth of the same frame. Throws InvalidInputError for a truth without faces. */
+TruthAnchors
+anchorOnTruth (const Eigen::Matrix3Xd& fitted, const Mesh& truth, double radius = kTruthAnchorRadiusMm);
+
+/** \brief The anchors' points on the truth frame \a truth_vertices (3 x the anchor frame's vertex count); empty when
+  * the count differs. */
+Eigen::Matrix3Xd
+pointsOnTruth (const TruthAnchors& anchors, const Eigen::Matrix3Xd& truth_vertices);
+
+/** \brief The anchored columns of \a fitted (3 x as many columns as the anchor frame's fit). */
+Eigen::Matrix3Xd
+anchoredVertices (const TruthAnchors& anchors, const Eigen::Matrix3Xd& fitted);
 
 /** \brief How far the identity moves over a sequence: per frame the RMS vertex distance of its identity shape to the
   * mean of all, then their RMS and maximum. */
