@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 namespace {
@@ -40,6 +41,39 @@ TEST (FittingTarget, NearestNeighboursMatchABruteForceSearch)
   ASSERT_EQ (five.size (), 5u);
   for (std::size_t i = 1; i < five.size (); ++i)
     EXPECT_LE (five[i - 1].squared_distance, five[i].squared_distance);
+}
+
+TEST (FittingTarget, BoundedSearchFindsTheSameNeighboursWithinTheBoundAndSkipsFlaggedQueries)
+{
+  const Eigen::Matrix3Xd points = randomCloud (2000, 3);
+  const FittingTarget target (points);
+  Eigen::Matrix3Xd queries = randomCloud (400, 4);
+  queries.rightCols (100).array () += 80.0;  // a quarter far outside the cloud
+  std::vector<std::uint8_t> skip (400, 0);
+  for (std::size_t q = 0; q < skip.size (); q += 7)
+    skip[q] = 1;
+  const double bound = 6.0;
+  const std::vector<NearestTargetPoint> all = target.nearest (queries, 2);
+  const std::vector<NearestTargetPoint> within = target.nearest (queries, 2, skip, bound);
+  int inside = 0, beyond = 0;
+  for (std::size_t q = 0; q < all.size (); ++q) {
+    if (skip[q] || all[q].squared_distance > bound * bound) {
+      EXPECT_EQ (within[q].index, -1) << q;
+      EXPECT_TRUE (std::isinf (within[q].squared_distance)) << q;
+      beyond += skip[q] ? 0 : 1;
+      continue;
+    }
+    ++inside;
+    EXPECT_EQ (within[q].index, all[q].index) << q;
+    EXPECT_EQ (within[q].squared_distance, all[q].squared_distance) << q;
+  }
+  EXPECT_GT (inside, 100);
+  EXPECT_GT (beyond, 80);
+  // No bound: every query not skipped gets its nearest point, exactly as the plain search.
+  const std::vector<NearestTargetPoint> unbounded = target.nearest (queries, 1, skip);
+  for (std::size_t q = 0; q < all.size (); ++q)
+    EXPECT_EQ (unbounded[q].index, skip[q] ? -1 : all[q].index) << q;
+  EXPECT_THROW (target.nearest (queries, 1, std::vector<std::uint8_t> (3, 0)), InvalidInputError);
 }
 
 /** A tilted plane z = 0.5 x - 0.25 y sampled on a grid, as a mesh of quads or as a cloud. */

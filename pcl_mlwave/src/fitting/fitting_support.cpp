@@ -14,9 +14,12 @@ namespace fitting_detail {
 
 Correspondences
 findCorrespondences (const FaceTemplate& face, const Eigen::Matrix3Xd& fitted, const FittingTarget& target,
-                     const FittingOptions& options)
+                     const FittingOptions& options, FarDistances far)
 {
-  const std::vector<NearestTargetPoint> nearest = target.nearest (fitted, options.threads);
+  const std::vector<NearestTargetPoint> nearest =
+    target.nearest (fitted, options.threads, face.mask (),
+                    far == FarDistances::Skipped ? options.max_correspondence_distance
+                                                 : std::numeric_limits<double>::infinity ());
   const double tau2 = options.max_correspondence_distance * options.max_correspondence_distance;
   const bool check_normals = options.max_normal_angle_deg < 180.0;
   const double min_cos = std::cos (options.max_normal_angle_deg * M_PI / 180.0);

@@ -23,12 +23,20 @@ struct Correspondences
   Eigen::VectorXd distances;  ///< per grid vertex: distance to the nearest target point; NaN where masked
 };
 
+/** \brief What a correspondence search reports of the vertices farther than tau from the scan. */
+enum class FarDistances
+{
+  Measured,  ///< their distance to the nearest target point (a fit's final report)
+  Skipped    ///< infinity: the search stops at tau (between passes, where only the pairs are used)
+};
+
 /** \brief Nearest neighbours of the unmasked \a fitted grid vertices (scan frame): dropped beyond
   * max_correspondence_distance and, when max_normal_angle_deg < 180, where the grid normal (central
-  * differences, orientation ignored) and the target normal differ by more. */
+  * differences, orientation ignored) and the target normal differ by more. Masked vertices are not searched;
+  * \a far says what the vertices beyond tau report (their pairs are the same either way). */
 Correspondences
 findCorrespondences (const FaceTemplate& face, const Eigen::Matrix3Xd& fitted, const FittingTarget& target,
-                     const FittingOptions& options);
+                     const FittingOptions& options, FarDistances far = FarDistances::Measured);
 
 /** \brief The bounds of one weight component. */
 struct WeightBounds

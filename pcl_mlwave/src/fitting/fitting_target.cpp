@@ -188,6 +188,61 @@ FittingTarget::nearest (const Eigen::Matrix3Xd& queries, unsigned threads) const
   return result;
 }
 
+namespace {
+
+/** nanoflann result set of the nearest point within a squared bound: the bound prunes from the first node on. */
+class NearestWithin
+{
+public:
+  explicit NearestWithin (double bound_squared) : squared_ (bound_squared) {}
+  bool full () const { return true; }
+  bool addPoint (double squared, unsigned index)
+  {
+    if (squared < squared_) {
+      squared_ = squared;
+      index_ = static_cast<int> (index);
+    }
+    return true;
+  }
+  double worstDist () const { return squared_; }
+  NearestTargetPoint found () const
+  {
+    return index_ >= 0 ? NearestTargetPoint {index_, squared_}
+                       : NearestTargetPoint {-1, std::numeric_limits<double>::infinity ()};
+  }
+
+private:
+  double squared_;
+  int index_ = -1;
+};
+
+} // namespace
+
+std::vector<NearestTargetPoint>
+FittingTarget::nearest (const Eigen::Matrix3Xd& queries, unsigned threads, const std::vector<std::uint8_t>& skip,
+                        double max_distance) const
+{
+  if (!skip.empty () && skip.size () != static_cast<std::size_t> (queries.cols ()))
+    throw InvalidInputError ("FittingTarget::nearest: " + std::to_string (skip.size ()) + " skip flags for " +
+                             std::to_string (queries.cols ()) + " queries");
+  const NearestTargetPoint none {-1, std::numeric_limits<double>::infinity ()};
+  std::vector<NearestTargetPoint> result (static_cast<std::size_t> (queries.cols ()), none);
+  if (points_.cols () == 0)
+    return result;
+  // Squared bound a hair above the bound, so that a point exactly at max_distance is found as nearest () finds it.
+  const double bound = std::isfinite (max_distance) ? std::nextafter (max_distance * max_distance, HUGE_VAL)
+                                                    : std::numeric_limits<double>::infinity ();
+  detail::parallelFor<Eigen::Index> (queries.cols (), threads, [&] (Eigen::Index i) {
+    if (!skip.empty () && skip[static_cast<std::size_t> (i)])
+      return;
+    NearestWithin within (bound);
+    const Eigen::Vector3d query = queries.col (i);
+    index_->tree.findNeighbors (within, query.data (), nanoflann::SearchParams ());
+    result[static_cast<std::size_t> (i)] = within.found ();
+  });
+  return result;
+}
+
 std::vector<NearestTargetPoint>
 FittingTarget::nearestK (const Eigen::Vector3d& query, int k) const
 {

@@ -322,7 +322,7 @@ public:
       finishInitialisation ();
     const auto t = Clock::now ();
     const Eigen::Matrix3Xd final_shape = shape ();
-    updateCorrespondences (final_shape);
+    updateCorrespondences (final_shape, fitting_detail::FarDistances::Measured);
     report_.correspondence_seconds += secondsSince (t);
     report_.landmarks_used = static_cast<int> (landmarks_.size ());
     report_.total_seconds = secondsSince (start);
@@ -432,12 +432,14 @@ private:
     return true;
   }
 
-  /** Nearest neighbours of every unmasked fitted vertex; beyond tau (or failing the normal test): none. */
+  /** Nearest neighbours of every unmasked fitted vertex; beyond tau (or failing the normal test): none. Only the
+    * final search (\a far Measured) measures the vertices beyond tau, for the result's distances. */
   void
-  updateCorrespondences (const Eigen::Matrix3Xd& model_shape)
+  updateCorrespondences (const Eigen::Matrix3Xd& model_shape,
+                         fitting_detail::FarDistances far = fitting_detail::FarDistances::Skipped)
   {
     fitting_detail::Correspondences found =
-      fitting_detail::findCorrespondences (face_, similarity_.apply (model_shape), target_, options_);
+      fitting_detail::findCorrespondences (face_, similarity_.apply (model_shape), target_, options_, far);
     correspondence_ = std::move (found.index);
     distances_ = std::move (found.distances);
   }

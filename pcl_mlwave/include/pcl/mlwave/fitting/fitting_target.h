@@ -5,6 +5,8 @@
 #include <Eigen/Core>
 
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -63,6 +65,13 @@ public:
   NearestTargetPoint nearest (const Eigen::Vector3d& query) const;
   /** \brief The nearest target point of every column of \a queries, on \a threads threads (0: all cores). */
   std::vector<NearestTargetPoint> nearest (const Eigen::Matrix3Xd& queries, unsigned threads = 0) const;
+  /** \brief As nearest (queries, threads), but columns flagged nonzero in \a skip (empty: none) are not searched, and
+    * only target points within \a max_distance count: a column with none beyond gets index -1 and an infinite
+    * squared distance. The bound prunes the kd-tree search, so queries far from the scan (ears, neck, the side
+    * turned away) cost little. */
+  std::vector<NearestTargetPoint> nearest (const Eigen::Matrix3Xd& queries, unsigned threads,
+                                           const std::vector<std::uint8_t>& skip,
+                                           double max_distance = std::numeric_limits<double>::infinity ()) const;
   /** \brief The \a k nearest target points of \a query, nearest first. */
   std::vector<NearestTargetPoint> nearestK (const Eigen::Vector3d& query, int k) const;
 
