@@ -53,6 +53,13 @@ track:
   # settings -> 96.2 / 93.4 % and 94.8 / 92.4 %, at 2.0-2.4 mm RMS of identity drift; README, "Head motion on
   # frames without landmarks").
   identity_frames: 0
+  # rho_P: the pose steps of every frame after the first are pulled towards the pose the last two frames' motion
+  # predicts (constant velocity), weighted as rho_L against the surface; 0: none. On a smooth face the surface holds
+  # the pose loosely in some directions and the pose and the shape trade within them from frame to frame (jitter).
+  # Chosen on nine validation sequences as the largest weight tried whose mean accuracy stays within 0.2 points of
+  # none: 0.003 -> 93.8 / 90.9 % (mean / worst frame, averaged) and jitter 0.87x, against 93.7 / 90.7 % and 0.94x
+  # without; 0.01 -> -0.5 points, 0.03 -> -2.2 (README, "Head motion on frames without landmarks").
+  pose_prior_weight: 0.003
   # Surface passes per level of the frames after the first (the first: fit.surface_passes). A tracked frame starts
   # next to its answer: [6, 5, 4, 1, 1, 1] loses 0.1 points on the tuning and gains 0.2 on the validation
   # sequence against the first frame's schedule, at 2.1 instead of 2.9 s per tracked frame.

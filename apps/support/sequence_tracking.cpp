@@ -386,6 +386,7 @@ trackSequence (const SequenceInput& sequence, const fs::path& out_dir, const Mul
     // Rows are a prefix of the frame list; the state is rebuilt from the fitted frames' saved files.
     std::vector<std::pair<Eigen::MatrixXd, Eigen::MatrixXd>> weights;
     SimilarityTransform last_similarity;
+    std::optional<SimilarityTransform> earlier_similarity;  // the fitted frame before the last (pose prediction)
     TrackedFrameQuality reference;
     for (const TrackedFrame& row : rows) {
       while (next < sequence.frames.size () && sequence.frames[next].number != row.frame)
@@ -397,6 +398,8 @@ trackSequence (const SequenceInput& sequence, const fs::path& out_dir, const Mul
       if (row.ok () && row.tracking != toString (FrameTracking::Degraded)) {
         const std::string base = (out_dir / sequence.frames[next].stem).string ();
         const FitWeights saved = loadFitWeights (base + ".weights.txt.gz");
+        if (!weights.empty ())
+          earlier_similarity = last_similarity;
         weights.emplace_back (saved.identity, saved.expression);
         last_similarity = loadSimilarity (base + ".transform.txt");
         reference.median_mm = row.median_mm;
@@ -404,7 +407,7 @@ trackSequence (const SequenceInput& sequence, const fs::path& out_dir, const Mul
       }
       ++next;
     }
-    TrackingState state = SequenceTracker::stateAfter (weights, last_similarity, settings.track);
+    TrackingState state = SequenceTracker::stateAfter (weights, last_similarity, settings.track, earlier_similarity);
     state.reference = reference;
     tracker.restore (std::move (state));
     if (!settings.quiet && !rows.empty ())

@@ -158,6 +158,41 @@ TEST (SimilarityRefinement, RigidModeKeepsTheScale)
   EXPECT_LT (rotationErrorDeg (refined.transform, truth), 0.5);
 }
 
+TEST (SimilarityRefinement, APosePriorHoldsTheDirectionsTheSurfaceLeavesOpen)
+{
+  // A plane z = 0 seen 2 mm higher: the data fix z, two tilts and the scale, but not the slide within the plane.
+  SimilarityRefinementProblem problem;
+  const int n = 20;
+  problem.model_points.resize (3, n * n);
+  for (int r = 0; r < n; ++r)
+    for (int c = 0; c < n; ++c)
+      problem.model_points.col (r * n + c) << 4.0 * c - 40.0, 4.0 * r - 40.0, 0.0;
+  problem.targets = problem.model_points;
+  problem.targets.row (2).array () += 2.0;
+  problem.normals = Eigen::Matrix3Xd::Zero (3, n * n);
+  problem.normals.row (2).setOnes ();
+  SimilarityRefinementOptions options;
+  options.loss = SurfaceLoss::None;
+  options.fit_scale = false;
+  options.iterations = 10;
+  SimilarityTransform start;  // the previous frame's pose, 3 mm along x from where the prior holds it
+  start.translation = Eigen::Vector3d (3.0, 0.0, 0.0);
+  const SimilarityRefinementResult free = refineSimilarity (start, problem, options);
+  EXPECT_NEAR (free.transform.translation.z (), 2.0, 1e-6);
+  EXPECT_NEAR (free.transform.translation.x (), 3.0, 1e-6);  // nothing in the data moves it
+  // The prior, at the weight of a tenth of the surface pairs, pulls the open direction to its reference and
+  // leaves the determined one nearly where the data put it.
+  problem.prior_points = problem.model_points;
+  problem.prior_targets = problem.prior_points;
+  problem.prior_weight = 0.1;
+  const SimilarityRefinementResult held = refineSimilarity (start, problem, options);
+  EXPECT_NEAR (held.transform.translation.x (), 0.0, 1e-3);
+  EXPECT_NEAR (held.transform.translation.y (), 0.0, 1e-3);
+  EXPECT_NEAR (held.transform.translation.z (), 2.0 / 1.1, 1e-2);  // data 1 : prior 0.1 on z
+  problem.prior_targets.conservativeResize (3, 10);
+  EXPECT_THROW (refineSimilarity (start, problem, options), InvalidInputError);
+}
+
 TEST (SimilarityRefinement, TooFewPairsKeepTheStartAndBadSizesThrow)
 {
   const SimilarityTransform truth = truePose ();

@@ -52,6 +52,7 @@ const char* kTrackConfig = R"(fit:
 track:
   identity_frames: 0
   surface_passes: [2, 2, 1, 1, 1, 1]
+  pose_prior_weight: 0.003
 )";
 
 const int kFrames = 3;
@@ -108,8 +109,8 @@ TEST (HeadMotionTracking, EveryFrameFollowsTheHeadWithoutLandmarksAfterFrameZero
   EXPECT_NE (summary.find ("fitted: 3"), std::string::npos) << summary;
   EXPECT_NE (summary.find ("degraded_frames: 0"), std::string::npos) << summary;
   // Every frame on its own, against the ground truth, over the vertices with a correspondence (mlw_eval fit's
-  // definition) and over every unmasked vertex: measured 95.8, 94.0, 95.3 % (every unmasked vertex: 82.4, 83.4,
-  // 82.5 %), medians 0.17-0.21 mm, identity drift 0.63 mm RMS (v1, the pose kept on frames without landmarks:
+  // definition) and over every unmasked vertex: measured 95.8, 93.8, 95.2 % (every unmasked vertex: 82.4, 83.5,
+  // 82.4 %), medians 0.17-0.20 mm, identity drift 0.63 mm RMS (v1, the pose kept on frames without landmarks:
   // 7-13 % after the head turned; the identity fixed after frame 0: 82.4, 81.7, 79.6 % of every unmasked vertex).
   double sum = 0.0;
   for (int f = 0; f < kFrames; ++f) {
@@ -126,8 +127,8 @@ TEST (HeadMotionTracking, EveryFrameFollowsTheHeadWithoutLandmarksAfterFrameZero
   }
   EXPECT_GE (sum / kFrames, 0.90) << summary;
   EXPECT_NEAR (numberAfter (summary, "below_1mm_mean", truth), sum / kFrames, 1e-5) << summary;
-  // Smoothness against the truth's own motion at the same surface points (measured 0.82x); the identity, free on
-  // every frame, drifts by a measured amount.
+  // Smoothness against the truth's own motion at the same surface points (measured 0.64x with the pose prior, 0.82x
+  // without); the identity, free on every frame, drifts by a measured amount.
   const double ratio = numberAfter (summary, "jitter_ratio", truth);
   EXPECT_GT (numberAfter (summary, "jitter_vertices", truth), 10000.0) << summary;
   EXPECT_GT (ratio, 0.0) << summary;

@@ -50,6 +50,10 @@ track:
   identity_frames: 1
 )";
 
+// The surface pose with the pose prior of the shipped track_bu4dfe.yaml (the track section ends the config above): a
+// resumed run must rebuild the last two poses.
+const std::string kFastPosePriorConfig = std::string (kFastSurfacePoseConfig) + "  pose_prior_weight: 0.003\n";
+
 const int kFrames = 3;
 
 int
@@ -172,6 +176,26 @@ protected:
   static inline std::string config_;
   static inline std::string surface_pose_config_;
 };
+
+TEST_F (MlwTrackTest, RestartAfterTwoFramesWithThePosePriorEqualsAnUninterruptedRun)
+{
+  ensureData ();
+  if (IsSkipped () || HasFatalFailure ())
+    return;
+  // Frame 2's pose prior is predicted from frames 0 and 1: after a kill there, both poses come back from the files.
+  const std::string config = scratch_->write ("fast_pose_prior.yaml", kFastPosePriorConfig);
+  const fs::path whole = scratch_->path () / "prior_whole", resumed = scratch_->path () / "prior_resumed";
+  ASSERT_EQ (track (data_, whole, "", config), 0) << test::readAll (whole.string () + ".stderr");
+  EXPECT_EQ (track (data_, resumed, "--stop-after 2", config), 128 + SIGKILL);
+  ASSERT_EQ (track (data_, resumed, "", config), 0) << test::readAll (resumed.string () + ".stderr");
+  for (const char* name : {"002.obj", "002.weights.txt.gz", "002.transform.txt"}) {
+    const std::string expected = test::readAll ((whole / "F001" / "Happy" / name).string ());
+    ASSERT_FALSE (expected.empty ()) << name;
+    EXPECT_TRUE (test::readAll ((resumed / "F001" / "Happy" / name).string ()) == expected)
+      << name << " differs after the restart";
+  }
+  // (That the prior acts on a fit: SequenceTrackerTest.ThePosePriorIsTheConstantMotionPrediction.)
+}
 
 TEST_F (MlwTrackTest, TracksEveryFrameWithinAFewMillimetresOfTheGroundTruth)
 {

@@ -7,6 +7,8 @@
 #include <pcl/mlwave/fitting/fitting_target.h>
 #include <pcl/mlwave/tracking/sequence_tracker.h>
 
+#include <Eigen/Geometry>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -85,6 +87,76 @@ TEST_F (SequenceTrackerTest, LaterFramesStartFromThePreviousFrameWithIdentityFix
   EXPECT_EQ (without.expression_weights, expression_);
   EXPECT_EQ (without.previous_shape, model_->synthesise (identity_, expression_));
   EXPECT_TRUE (tracker.nextStart (true).run_initialisation);
+}
+
+TEST_F (SequenceTrackerTest, ThePosePriorIsTheConstantMotionPrediction)
+{
+  // S_k = M^k o S_0 for a fixed motion M (a turn of 2 degrees, a shift, 1 % growth): after S_0 and S_1 the
+  // prediction is S_2 exactly; after one frame it is S_0 itself; without a weight there is no prior.
+  SimilarityTransform motion;
+  motion.scale = 1.01;
+  motion.rotation = Eigen::AngleAxisd (2.0 * M_PI / 180.0, Eigen::Vector3d (0.1, 1.0, 0.2).normalized ()).toRotationMatrix ();
+  motion.translation = Eigen::Vector3d (1.0, -0.5, 0.5);
+  SimilarityTransform s0;
+  s0.scale = 0.98;
+  s0.rotation = Eigen::AngleAxisd (0.3, Eigen::Vector3d::UnitX ()).toRotationMatrix ();
+  s0.translation = Eigen::Vector3d (1.0, 2.0, 3.0);
+  const auto after = [&] (const SimilarityTransform& s) {
+    SimilarityTransform next;
+    next.scale = motion.scale * s.scale;
+    next.rotation = motion.rotation * s.rotation;
+    next.translation = motion.scale * (motion.rotation * s.translation) + motion.translation;
+    return next;
+  };
+  const SimilarityTransform s1 = after (s0), s2 = after (s1);
+  TrackingOptions options;
+  options.identity_frames = TrackingOptions::kIdentityAlwaysFree;
+  options.pose_prior_weight = 0.05;
+  const TrackingState two =
+    SequenceTracker::stateAfter ({{identity_, expression_}, {identity_, expression_}}, s1, options, s0);
+  const SimilarityTransform predicted = two.predictedSimilarity ();
+  EXPECT_NEAR (predicted.scale, s2.scale, 1e-12);
+  EXPECT_LT ((predicted.rotation - s2.rotation).norm (), 1e-12);
+  EXPECT_LT ((predicted.translation - s2.translation).norm (), 1e-9);
+
+  SequenceTracker tracker (*fitter_, options);
+  tracker.restore (two);
+  const FittingStart start = tracker.nextStart (false);
+  EXPECT_EQ (start.pose_prior_weight, 0.05);
+  ASSERT_TRUE (start.pose_prior.has_value ());
+  EXPECT_LT ((start.pose_prior->translation - s2.translation).norm (), 1e-9);
+  EXPECT_EQ (start.similarity->translation, s1.translation);  // the fit starts from the last pose
+  // One frame: the prediction is that frame's pose; the earlier similarity of a one-frame state is dropped.
+  const TrackingState one = SequenceTracker::stateAfter ({{identity_, expression_}}, s0, options, s1);
+  EXPECT_FALSE (one.earlier_similarity.has_value ());
+  EXPECT_EQ (one.predictedSimilarity ().translation, s0.translation);
+  options.pose_prior_weight = 0.0;
+  SequenceTracker without (*fitter_, options);
+  without.restore (two);
+  EXPECT_FALSE (without.nextStart (false).pose_prior.has_value ());
+  options.pose_prior_weight = -1.0;
+  EXPECT_THROW (SequenceTracker (*fitter_, options), InvalidInputError);
+
+  // The fitter honours the prior: the face seen 3 mm beside the prediction is fitted there without the prior and
+  // pulled towards the prediction with it.
+  FittingOptions fitting = fitter_->getOptions ();
+  fitting.similarity_refinement_last_level = 10;
+  fitting.temporal_weight = 0.0;
+  MultilinearWaveletFitter posed (model_);
+  posed.setOptions (fitting);
+  SimilarityTransform seen = s2;
+  seen.translation += Eigen::Vector3d (3.0, 0.0, 0.0);
+  const FittingTarget target (seen.apply (model_->synthesise (identity_, expression_)));
+  const auto trackedPose = [&] (double weight) {
+    TrackingOptions tracking = options;
+    tracking.pose_prior_weight = weight;
+    SequenceTracker tracker (posed, tracking);
+    tracker.restore (two);
+    return tracker.track (target, LandmarkSet ()).similarity;
+  };
+  const SimilarityTransform free = trackedPose (0.0), held = trackedPose (1.0);
+  EXPECT_LT ((free.translation - seen.translation).norm (), 1.0);
+  EXPECT_LT ((held.translation - s2.translation).norm (), (free.translation - s2.translation).norm () - 0.5);
 }
 
 TEST_F (SequenceTrackerTest, IdentityIsFixedToTheMeanOfTheFirstKFrames)
@@ -170,8 +242,10 @@ TEST_F (SequenceTrackerTest, TrackedFramesRunTheirOwnSurfacePassesAndTheFirstFra
 TEST (TrackingOptionsConfig, ReadsTheTrackSectionAndNamesTheConfigForABadValue)
 {
   const TrackingOptions read =
-    loadTrackingOptions (LaunchConfig::parse ("track:\n  identity_frames: 3\n  surface_passes: [3, 2, 1]\n", "t.yaml"));
+    loadTrackingOptions (LaunchConfig::parse ("track:\n  identity_frames: 3\n  surface_passes: [3, 2, 1]\n"
+                                              "  pose_prior_weight: 0.02\n", "t.yaml"));
   EXPECT_EQ (read.identity_frames, 3);
+  EXPECT_EQ (read.pose_prior_weight, 0.02);
   EXPECT_EQ (read.tracked_surface_passes, (std::vector<int> {3, 2, 1}));
   TrackingOptions defaults;
   defaults.identity_frames = TrackingOptions::kIdentityAlwaysFree;

@@ -98,7 +98,7 @@ SimilarityRefinementResult
 refineSurfaceSimilarity (const SimilarityTransform& similarity, const Eigen::Matrix3Xd& model_shape,
                          const std::vector<int>& correspondence, const FittingTarget& target,
                          const Eigen::Matrix3Xd& model_landmarks, const Eigen::Matrix3Xd& data_landmarks, int unmasked,
-                         const FittingOptions& options)
+                         const FittingOptions& options, const PosePrior& prior)
 {
   Eigen::Index pairs = 0;
   for (int p : correspondence)
@@ -126,6 +126,11 @@ refineSurfaceSimilarity (const SimilarityTransform& similarity, const Eigen::Mat
     model_landmarks.cols () > 0 ? options.surface_landmark_weight * unmasked / static_cast<double> (model_landmarks.cols ()) : 0.0;
   if (options.scale_prior_sigma > 0.0)
     problem.scale_prior_weight = 2.0 * unmasked / (options.scale_prior_sigma * options.scale_prior_sigma);
+  if (prior.reference && prior.weight > 0.0 && prior.points.cols () > 0) {
+    problem.prior_points = prior.points;
+    problem.prior_targets = prior.reference->apply (prior.points);
+    problem.prior_weight = prior.weight * unmasked / static_cast<double> (prior.points.cols ());
+  }
   SimilarityRefinementOptions refinement;
   refinement.iterations = options.similarity_refinement_iterations;
   // The pose is refined robustly even when the weight solves use plain squares: a few spikes or an occluder

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include <optional>
 #include <vector>
 
 namespace pcl {
@@ -62,11 +63,20 @@ assembleFitResult (Eigen::Matrix3Xd model_shape, const SimilarityTransform& simi
   * frame) with a correspondence, and from the landmarks (model frame, data frame) weighted as the surface stage's
   * landmark term, rho_L |X| / |L| with |X| = \a unmasked. Returns \a similarity unchanged when the refinement is
   * off or has too few pairs. */
+/** \brief A pull of the refined pose towards \a reference: \a points (model frame) should land where \a reference puts
+  * them, the whole set weighing \a weight x the unmasked vertex count (rho_P |X|, as rho_L |X| for the landmarks). */
+struct PosePrior
+{
+  std::optional<SimilarityTransform> reference;
+  Eigen::Matrix3Xd points;
+  double weight = 0.0;
+};
+
 SimilarityRefinementResult
 refineSurfaceSimilarity (const SimilarityTransform& similarity, const Eigen::Matrix3Xd& model_shape,
                          const std::vector<int>& correspondence, const FittingTarget& target,
                          const Eigen::Matrix3Xd& model_landmarks, const Eigen::Matrix3Xd& data_landmarks, int unmasked,
-                         const FittingOptions& options);
+                         const FittingOptions& options, const PosePrior& prior = PosePrior ());
 
 } // namespace fitting_detail
 } // namespace mlwave

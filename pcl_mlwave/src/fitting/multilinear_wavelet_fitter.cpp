@@ -423,8 +423,19 @@ private:
       model_landmarks.col (static_cast<Eigen::Index> (i)) = combination (landmarks_[i].contributions, values_);
       data_landmarks.col (static_cast<Eigen::Index> (i)) = landmarks_[i].target;
     }
+    fitting_detail::PosePrior prior;
+    if (start_.pose_prior_weight > 0.0 && start_.pose_prior) {
+      // The pull acts on the coarse grid (the vertices of levels 0-2): a pose is rigid, a few hundred points hold it.
+      std::vector<Eigen::Index> coarse;
+      for (Eigen::Index g = 0; g < model_shape.cols (); ++g)
+        if (vertex_level_[static_cast<std::size_t> (g)] <= kPosePriorLevel && !face_.isMasked (g))
+          coarse.push_back (g);
+      prior.reference = start_.pose_prior;
+      prior.weight = start_.pose_prior_weight;
+      prior.points = model_shape (Eigen::all, coarse);
+    }
     const SimilarityRefinementResult refined = fitting_detail::refineSurfaceSimilarity (
-      similarity_, model_shape, correspondence_, target_, model_landmarks, data_landmarks, unmasked_, options_);
+      similarity_, model_shape, correspondence_, target_, model_landmarks, data_landmarks, unmasked_, options_, prior);
     if (!refined.refined)
       return false;
     similarity_ = refined.transform;
@@ -786,6 +797,8 @@ private:
   static constexpr SynthesisedPoint::BlockLayout kLayout = SynthesisedPoint::BlockLayout::Joint;
   /** A pose step that moves no vertex farther keeps the correspondences found before it (mm). */
   static constexpr double kCorrespondenceRefreshMm = 0.1;
+  /** The pose prior's points: the unmasked grid vertices of levels 0 to this one. */
+  static constexpr int kPosePriorLevel = 2;
 
   int m2_ = 0;
   int m3_ = 0;

@@ -91,8 +91,9 @@ refineSimilarity (const SimilarityTransform& start, const SimilarityRefinementPr
 {
   const Eigen::Index pairs = problem.model_points.cols ();
   if (problem.targets.cols () != pairs || (problem.normals.size () && problem.normals.cols () != pairs) ||
-      problem.model_landmarks.cols () != problem.data_landmarks.cols ())
-    throw InvalidInputError ("similarity refinement: point, target, normal and landmark counts differ");
+      problem.model_landmarks.cols () != problem.data_landmarks.cols () ||
+      problem.prior_points.cols () != problem.prior_targets.cols ())
+    throw InvalidInputError ("similarity refinement: point, target, normal, landmark and prior counts differ");
   if (options.loss != SurfaceLoss::None && !(options.loss_scale > 0.0))
     throw InvalidInputError ("similarity refinement: the loss scale must be positive");
   SimilarityRefinementResult result;
@@ -113,6 +114,9 @@ refineSimilarity (const SimilarityTransform& start, const SimilarityRefinementPr
     for (Eigen::Index j = 0; j < problem.model_landmarks.cols (); ++j)
       sum += landmark_weight *
              (transform.apply (Eigen::Vector3d (problem.model_landmarks.col (j))) - problem.data_landmarks.col (j)).squaredNorm ();
+    for (Eigen::Index j = 0; j < problem.prior_points.cols (); ++j)
+      sum += problem.prior_weight *
+             (transform.apply (Eigen::Vector3d (problem.prior_points.col (j))) - problem.prior_targets.col (j)).squaredNorm ();
     sum += problem.scale_prior_weight * std::pow (std::log (transform.scale), 2);
     return 0.5 * sum;
   };
@@ -161,6 +165,10 @@ refineSimilarity (const SimilarityTransform& start, const SimilarityRefinementPr
     for (Eigen::Index j = 0; j < problem.model_landmarks.cols (); ++j) {
       const Eigen::Vector3d y = result.transform.apply (Eigen::Vector3d (problem.model_landmarks.col (j)));
       accumulate (jacobianAt (y), y - problem.data_landmarks.col (j), nullptr, landmark_weight);
+    }
+    for (Eigen::Index j = 0; j < problem.prior_points.cols (); ++j) {
+      const Eigen::Vector3d y = result.transform.apply (Eigen::Vector3d (problem.prior_points.col (j)));
+      accumulate (jacobianAt (y), y - problem.prior_targets.col (j), nullptr, problem.prior_weight);
     }
     // The scale prior on ln s: s' = s e^ds, so d (ln s') / d ds = 1.
     normal_matrix (0, 0) += problem.scale_prior_weight;

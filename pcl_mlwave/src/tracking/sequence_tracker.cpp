@@ -25,6 +25,8 @@ TrackingOptions::validate () const
     if (passes < 0)
       throw InvalidInputError ("track.surface_passes must be >= 0, not " + std::to_string (passes));
   const auto nonNegative = [] (double value) { return std::isfinite (value) && value >= 0.0; };
+  if (!nonNegative (pose_prior_weight))
+    throw InvalidInputError ("track.pose_prior_weight must be finite and >= 0");
   if (!nonNegative (degraded_median_factor) || !nonNegative (degraded_median_jump_mm) ||
       !nonNegative (degraded_coverage_drop))
     throw InvalidInputError ("degraded_median_factor, degraded_median_jump_mm and degraded_coverage_drop must be "
@@ -46,6 +48,8 @@ loadTrackingOptions (const LaunchConfig& config, TrackingOptions options)
       options.tracked_surface_passes.push_back (value);
     }
   }
+  if (const auto weight = config.getDouble ("track.pose_prior_weight"))
+    options.pose_prior_weight = *weight;
   return options;
 }
 
@@ -118,6 +122,9 @@ SequenceTracker::nextStart (bool has_landmarks) const
   start.fit_expression = true;
   start.previous_shape = previousShape ();
   start.surface_passes = options_.tracked_surface_passes;
+  start.pose_prior_weight = options_.pose_prior_weight;
+  if (options_.pose_prior_weight > 0.0)
+    start.pose_prior = state_.predictedSimilarity ();
   return start;
 }
 
@@ -212,6 +219,8 @@ SequenceTracker::advance (TrackingState& state, const Eigen::MatrixXd& identity,
                           const SimilarityTransform& similarity, const TrackingOptions& options)
 {
   const bool identity_free = options.identityFree (state.frames_tracked);
+  if (state.frames_tracked > 0)
+    state.earlier_similarity = state.similarity;
   ++state.frames_tracked;
   state.expression_weights = expression;
   state.similarity = similarity;
@@ -232,13 +241,32 @@ SequenceTracker::advance (TrackingState& state, const Eigen::MatrixXd& identity,
 
 TrackingState
 SequenceTracker::stateAfter (const std::vector<std::pair<Eigen::MatrixXd, Eigen::MatrixXd>>& weights,
-                             const SimilarityTransform& last_similarity, const TrackingOptions& options)
+                             const SimilarityTransform& last_similarity, const TrackingOptions& options,
+                             const std::optional<SimilarityTransform>& earlier_similarity)
 {
   options.validate ();
   TrackingState state;
   for (const auto& [identity, expression] : weights)
     advance (state, identity, expression, last_similarity, options);
+  state.earlier_similarity = weights.size () >= 2 ? earlier_similarity : std::nullopt;
   return state;
+}
+
+SimilarityTransform
+TrackingState::predictedSimilarity () const
+{
+  if (!earlier_similarity)
+    return similarity;
+  // The last step's motion M = S_last o S_earlier^-1 (scan frame), applied once more: M o S_last.
+  const SimilarityTransform back = earlier_similarity->inverse ();
+  const auto compose = [] (const SimilarityTransform& a, const SimilarityTransform& b) {
+    SimilarityTransform ab;
+    ab.scale = a.scale * b.scale;
+    ab.rotation = a.rotation * b.rotation;
+    ab.translation = a.scale * (a.rotation * b.translation) + a.translation;
+    return ab;
+  };
+  return compose (compose (similarity, back), similarity);
 }
 
 void

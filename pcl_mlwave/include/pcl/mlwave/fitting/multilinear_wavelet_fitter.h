@@ -39,6 +39,10 @@ struct FittingStart
   /** Surface passes per level for this fit (FittingOptions::surface_passes' meaning); empty: the options'. A tracked
     * frame starts next to its answer and may need fewer. */
   std::vector<int> surface_passes;
+  /** rho_P: every surface pose step is pulled towards \a pose_prior (a tracked frame: the pose its motion so far
+    * predicts), weighted as rho_L is against the surface; 0 (or no pose_prior): no pull. */
+  double pose_prior_weight = 0.0;
+  std::optional<SimilarityTransform> pose_prior;
 };
 
 /** \brief Fits a MultilinearWaveletModel to a scan (paper section 5): landmark, point-to-plane surface,

@@ -43,6 +43,12 @@ struct SimilarityRefinementProblem
   /** A prior on the scale, w (ln s)^2 / 2 added to the cost (0: none): scans in known units hold faces at scale 1,
     * and the model's identity space, not the similarity, should explain a face's size. */
   double scale_prior_weight = 0.0;
+  /** A prior on the pose (none when empty): model-frame points and where a reference pose puts them, each weighted as
+    * \a prior_weight surface pairs. A tracked frame holds the previous frame's pose this way in the directions
+    * its surface leaves open (the face sliding along itself while the shape makes up for it). */
+  Eigen::Matrix3Xd prior_points;
+  Eigen::Matrix3Xd prior_targets;
+  double prior_weight = 0.0;
 };
 
 /** \brief How the refinement runs. */

@@ -34,6 +34,12 @@ struct TrackingOptions
     * fitter's, as for the first frame. A tracked frame starts from the previous frame's answer. */
   std::vector<int> tracked_surface_passes;
 
+  /** rho_P (FittingStart::pose_prior_weight): the pose steps of every frame after the first are pulled towards the
+    * pose the last two frames' motion predicts (constant velocity; the previous frame's pose after one); 0: none. Why: on a smooth face the surface holds the pose only loosely in some
+    * directions, and from frame to frame the pose and the shape can trade within them (the face sliding along
+    * itself), which shows as jitter. */
+  double pose_prior_weight = 0.0;
+
   /** \brief Whether the identity is fitted on a frame after \a frames_tracked fitted ones. */
   bool identityFree (int frames_tracked) const
   {
@@ -51,12 +57,13 @@ struct TrackingOptions
     * no temporal term (landmarks re-solve the pose when the frame has them); the better fit is kept. */
   bool reinitialise_degraded = true;
 
-  /** \brief Throws InvalidInputError when identity_frames < 0, a tracked pass count is negative, or a degradation threshold is negative or not finite. */
+  /** \brief Throws InvalidInputError when identity_frames < 0, a tracked pass count is negative, or the pose prior
+    * weight or a degradation threshold is negative or not finite. */
   void validate () const;
 };
 
 /** \brief \a defaults with the `track:` keys of \a config applied: identity_frames, surface_passes
-  * (tracked_surface_passes); FileError naming the config for a malformed value. Other track keys (landmark_mapping)
+  * (tracked_surface_passes), pose_prior_weight; FileError naming the config for a malformed value. Other track keys (landmark_mapping)
   * are the caller's. */
 TrackingOptions
 loadTrackingOptions (const LaunchConfig& config, TrackingOptions defaults = TrackingOptions ());
@@ -106,6 +113,10 @@ struct TrackingState
   /** The last fitted frame's expression weights and similarity. */
   Eigen::MatrixXd expression_weights;
   SimilarityTransform similarity;
+  /** The similarity of the frame before the last (none before two frames): with the last, the motion so far. */
+  std::optional<SimilarityTransform> earlier_similarity;
+  /** \brief The pose a constant motion predicts for the next frame (the last pose when there is no earlier one). */
+  SimilarityTransform predictedSimilarity () const;
   /** Identity weights of the first min (frames_tracked, K) fitted frames, in order. */
   std::vector<Eigen::MatrixXd> identity_history;
   /** The last good (not degraded) frame's quality: the reference of the degradation test. */
@@ -182,7 +193,8 @@ public:
     * whose last similarity is \a last_similarity: what track () would have left. */
   static TrackingState
   stateAfter (const std::vector<std::pair<Eigen::MatrixXd, Eigen::MatrixXd>>& weights,
-              const SimilarityTransform& last_similarity, const TrackingOptions& options);
+              const SimilarityTransform& last_similarity, const TrackingOptions& options,
+              const std::optional<SimilarityTransform>& earlier_similarity = std::nullopt);
 
   /** \brief Whether \a quality is degraded against \a reference (empty: why not; otherwise the reason). */
   static std::string
