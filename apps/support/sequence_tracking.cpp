@@ -189,9 +189,10 @@ measureSequence (SequenceSummary& summary, const MultilinearWaveletModel& model,
     const fs::path gt = gt_dir / (frame.stem + ".obj");
     if (fs::is_regular_file (gt)) {
       const Mesh truth = loadMesh (gt.string ());
+      const TriangleMeshSearch truth_search (truth);
       truths.back () = truth.vertices;
       if (!anchors)
-        anchors = anchorOnTruth (fitted.back (), truth);
+        anchors = anchorOnTruth (fitted.back (), truth_search, truth.vertices.cols ());
       // The vertices with a correspondence, as mlw_eval fit counts them: the surface term's test on the fitted
       // shape against the frame's scan.
       Mesh scan = loadMesh (frame.path.string ());
@@ -202,7 +203,7 @@ measureSequence (SequenceSummary& summary, const MultilinearWaveletModel& model,
       paired_unmasked.reserve (unmasked.size ());
       for (Eigen::Index g : unmasked)
         paired_unmasked.push_back (paired[static_cast<std::size_t> (g)]);
-      measure = groundTruthMeasure (row.frame, TriangleMeshSearch (truth).distances (fitted.back ()), paired_unmasked);
+      measure = groundTruthMeasure (row.frame, truth_search.distances (fitted.back ()), paired_unmasked);
     }
     summary.measures.push_back (measure);
   }

@@ -148,6 +148,19 @@ TEST (SimilarityTransform, InverseUndoesTheTransform)
   EXPECT_LT ((t.matrix () * p.homogeneous ()).head<3> ().isApprox (t.apply (p)) ? 0.0 : 1.0, 0.5);
 }
 
+TEST (SimilarityTransform, CompositionAppliesTheRightOperandFirst)
+{
+  const SimilarityTransform a = knownSimilarity ();
+  SimilarityTransform b;
+  b.scale = 0.9;
+  b.rotation = Eigen::AngleAxisd (0.4, Eigen::Vector3d (1, 2, -1).normalized ()).toRotationMatrix ();
+  b.translation = Eigen::Vector3d (-2, 7, 1);
+  const Eigen::Vector3d p (3, -4, 5);
+  EXPECT_LT (((a * b).apply (p) - a.apply (b.apply (p))).norm (), 1e-12);
+  EXPECT_GT (((b * a).apply (p) - a.apply (b.apply (p))).norm (), 1.0);  // not commutative
+  EXPECT_LT (((a * a.inverse ()).apply (p) - p).norm (), 1e-12);
+}
+
 TEST (DetectMirroredLabelling, SwappedLeftRightLabelsAreDetected)
 {
   const LandmarkSet model = bosphorusFace ();

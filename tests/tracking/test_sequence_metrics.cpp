@@ -167,7 +167,7 @@ TEST (SequenceMetrics, JitterAgainstTheTruthIsMeasuredAtTheSameSurfacePoints)
   const auto turned = [] (const Eigen::Matrix3Xd& points, int frame) {
     return Eigen::Matrix3Xd (Eigen::AngleAxisd (0.02 * frame * frame, Eigen::Vector3d::UnitY ()).toRotationMatrix () * points);
   };
-  const TruthAnchors anchors = anchorOnTruth (fitted, truth);
+  const TruthAnchors anchors = anchorOnTruth (fitted, TriangleMeshSearch (truth), truth.vertices.cols ());
   ASSERT_EQ (anchors.vertices.size (), 30u);
   EXPECT_EQ (anchors.vertices.back (), 29);
   EXPECT_EQ (anchors.truth_vertices, truth.vertices.cols ());

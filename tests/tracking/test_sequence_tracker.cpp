@@ -101,14 +101,7 @@ TEST_F (SequenceTrackerTest, ThePosePriorIsTheConstantMotionPrediction)
   s0.scale = 0.98;
   s0.rotation = Eigen::AngleAxisd (0.3, Eigen::Vector3d::UnitX ()).toRotationMatrix ();
   s0.translation = Eigen::Vector3d (1.0, 2.0, 3.0);
-  const auto after = [&] (const SimilarityTransform& s) {
-    SimilarityTransform next;
-    next.scale = motion.scale * s.scale;
-    next.rotation = motion.rotation * s.rotation;
-    next.translation = motion.scale * (motion.rotation * s.translation) + motion.translation;
-    return next;
-  };
-  const SimilarityTransform s1 = after (s0), s2 = after (s1);
+  const SimilarityTransform s1 = motion * s0, s2 = motion * s1;
   TrackingOptions options;
   options.identity_frames = TrackingOptions::kIdentityAlwaysFree;
   options.pose_prior_weight = 0.05;

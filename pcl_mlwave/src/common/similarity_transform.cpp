@@ -31,5 +31,15 @@ SimilarityTransform::inverse () const
   return result;
 }
 
+SimilarityTransform
+operator* (const SimilarityTransform& a, const SimilarityTransform& b)
+{
+  SimilarityTransform ab;
+  ab.scale = a.scale * b.scale;
+  ab.rotation = a.rotation * b.rotation;
+  ab.translation = a.scale * (a.rotation * b.translation) + a.translation;
+  return ab;
+}
+
 } // namespace mlwave
 } // namespace pcl

@@ -59,10 +59,6 @@ assembleFitResult (Eigen::Matrix3Xd model_shape, const SimilarityTransform& simi
                    Eigen::MatrixXd expression_weights, Eigen::VectorXd distances, const std::vector<int>& correspondence,
                    FitReport report);
 
-/** \brief The pose step of the surface stage: \a similarity refined from every vertex of \a model_shape (model
-  * frame) with a correspondence, and from the landmarks (model frame, data frame) weighted as the surface stage's
-  * landmark term, rho_L |X| / |L| with |X| = \a unmasked. Returns \a similarity unchanged when the refinement is
-  * off or has too few pairs. */
 /** \brief A pull of the refined pose towards \a reference: \a points (model frame) should land where \a reference puts
   * them, the whole set weighing \a weight x the unmasked vertex count (rho_P |X|, as rho_L |X| for the landmarks). */
 struct PosePrior
@@ -72,6 +68,10 @@ struct PosePrior
   double weight = 0.0;
 };
 
+/** \brief The pose step of the surface stage: \a similarity refined from every vertex of \a model_shape (model
+  * frame) with a correspondence, and from the landmarks (model frame, data frame) weighted as the surface stage's
+  * landmark term, rho_L |X| / |L| with |X| = \a unmasked, and pulled by \a prior. Returns \a similarity unchanged
+  * when the refinement is off or has too few pairs. */
 SimilarityRefinementResult
 refineSurfaceSimilarity (const SimilarityTransform& similarity, const Eigen::Matrix3Xd& model_shape,
                          const std::vector<int>& correspondence, const FittingTarget& target,

@@ -181,11 +181,7 @@ FittingTarget::nearest (const Eigen::Vector3d& query) const
 std::vector<NearestTargetPoint>
 FittingTarget::nearest (const Eigen::Matrix3Xd& queries, unsigned threads) const
 {
-  std::vector<NearestTargetPoint> result (static_cast<std::size_t> (queries.cols ()));
-  detail::parallelFor<Eigen::Index> (queries.cols (), threads, [&] (Eigen::Index i) {
-    result[static_cast<std::size_t> (i)] = nearest (Eigen::Vector3d (queries.col (i)));
-  });
-  return result;
+  return nearest (queries, threads, {});
 }
 
 namespace {

@@ -259,6 +259,11 @@ public:
     surface_loss_ = makeSurfaceLoss (options_.surface_loss, options_.surface_loss_scale, 1.0);
     if (options_.temporal_term == TemporalTerm::Coefficients && start.previous_shape.size ())
       prepareCoefficientTemporalTerm ();
+    if (start.pose_prior_weight > 0.0 && start.pose_prior)
+      // The pull acts on the coarse grid (the vertices of levels 0-2): a pose is rigid, a few hundred points hold it.
+      for (Eigen::Index g = 0; g < static_cast<Eigen::Index> (vertex_level_.size ()); ++g)
+        if (vertex_level_[static_cast<std::size_t> (g)] <= kPosePriorLevel && !face_.isMasked (g))
+          pose_prior_vertices_.push_back (g);
   }
 
   /** The previous shape in coefficient space (the wavelet analysis, exact) and each basis function's squared norm
@@ -424,15 +429,10 @@ private:
       data_landmarks.col (static_cast<Eigen::Index> (i)) = landmarks_[i].target;
     }
     fitting_detail::PosePrior prior;
-    if (start_.pose_prior_weight > 0.0 && start_.pose_prior) {
-      // The pull acts on the coarse grid (the vertices of levels 0-2): a pose is rigid, a few hundred points hold it.
-      std::vector<Eigen::Index> coarse;
-      for (Eigen::Index g = 0; g < model_shape.cols (); ++g)
-        if (vertex_level_[static_cast<std::size_t> (g)] <= kPosePriorLevel && !face_.isMasked (g))
-          coarse.push_back (g);
+    if (!pose_prior_vertices_.empty ()) {
       prior.reference = start_.pose_prior;
       prior.weight = start_.pose_prior_weight;
-      prior.points = model_shape (Eigen::all, coarse);
+      prior.points = model_shape (Eigen::all, pose_prior_vertices_);
     }
     const SimilarityRefinementResult refined = fitting_detail::refineSurfaceSimilarity (
       similarity_, model_shape, correspondence_, target_, model_landmarks, data_landmarks, unmasked_, options_, prior);
@@ -820,6 +820,7 @@ private:
   Eigen::VectorXd distances_;
   std::vector<int> grid_of_hierarchy_;
   std::vector<int> vertex_level_;  ///< per grid vertex: the level that introduces it
+  std::vector<Eigen::Index> pose_prior_vertices_;  ///< the pose prior's points (none without a prior)
   Eigen::Matrix3Xd previous_values_;  ///< 3 x n: the previous shape's coefficients (TemporalTerm::Coefficients)
   Eigen::VectorXd temporal_norms_;    ///< per coefficient: its basis function's squared norm over unmasked vertices
   FitReport report_;

@@ -3,7 +3,6 @@
 #include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/common/statistics.h>
 #include <pcl/mlwave/fitting/fit_evaluation.h>
-#include <pcl/mlwave/geometry/triangle_mesh_search.h>
 
 #include <algorithm>
 #include <cmath>
@@ -124,14 +123,14 @@ sequenceJitter (const std::vector<int>& frames, const std::vector<Eigen::Matrix3
 }
 
 TruthAnchors
-anchorOnTruth (const Eigen::Matrix3Xd& fitted, const Mesh& truth, double radius)
+anchorOnTruth (const Eigen::Matrix3Xd& fitted, const TriangleMeshSearch& truth, Eigen::Index truth_vertices,
+               double radius)
 {
-  const TriangleMeshSearch search (truth);
   TruthAnchors anchors;
-  anchors.truth_vertices = truth.vertices.cols ();
+  anchors.truth_vertices = truth_vertices;
   std::vector<SurfacePoint> kept;
   for (Eigen::Index v = 0; v < fitted.cols (); ++v) {
-    const SurfacePoint closest = search.closestPoint (fitted.col (v));
+    const SurfacePoint closest = truth.closestPoint (fitted.col (v));
     if (closest.triangle >= 0 && closest.distance <= radius) {
       anchors.vertices.push_back (v);
       kept.push_back (closest);

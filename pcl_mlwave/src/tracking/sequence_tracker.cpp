@@ -258,15 +258,7 @@ TrackingState::predictedSimilarity () const
   if (!earlier_similarity)
     return similarity;
   // The last step's motion M = S_last o S_earlier^-1 (scan frame), applied once more: M o S_last.
-  const SimilarityTransform back = earlier_similarity->inverse ();
-  const auto compose = [] (const SimilarityTransform& a, const SimilarityTransform& b) {
-    SimilarityTransform ab;
-    ab.scale = a.scale * b.scale;
-    ab.rotation = a.rotation * b.rotation;
-    ab.translation = a.scale * (a.rotation * b.translation) + a.translation;
-    return ab;
-  };
-  return compose (compose (similarity, back), similarity);
+  return similarity * earlier_similarity->inverse () * similarity;
 }
 
 void

@@ -26,5 +26,9 @@ struct SimilarityTransform
   SimilarityTransform inverse () const;
 };
 
+/** \brief The composition a o b: b first, then a. */
+SimilarityTransform
+operator* (const SimilarityTransform& a, const SimilarityTransform& b);
+
 } // namespace mlwave
 } // namespace pcl

@@ -5,7 +5,7 @@
 
 #include <pcl/mlwave/fitting/fit_result.h>
 #include <pcl/mlwave/io/sequence_io.h>
-#include <pcl/mlwave/common/mesh.h>
+#include <pcl/mlwave/geometry/triangle_mesh_search.h>
 
 #include <Eigen/Core>
 
@@ -127,10 +127,12 @@ struct TruthAnchors
 /** Fitted vertices farther than this from the anchor frame's truth lie beyond it and are not anchored (mm). */
 constexpr double kTruthAnchorRadiusMm = 2.0;
 
-/** \brief Anchors the columns of \a fitted (one frame's fitted vertices) within \a radius mm of \a truth, the
-  * ground truth of the same frame. Throws InvalidInputError for a truth without faces. */
+/** \brief Anchors the columns of \a fitted (one frame's fitted vertices) within \a radius mm of the ground truth of
+  * the same frame, given by its search \a truth and its vertex count \a truth_vertices (the search the frame's
+  * distances are measured with serves here too). */
 TruthAnchors
-anchorOnTruth (const Eigen::Matrix3Xd& fitted, const Mesh& truth, double radius = kTruthAnchorRadiusMm);
+anchorOnTruth (const Eigen::Matrix3Xd& fitted, const TriangleMeshSearch& truth, Eigen::Index truth_vertices,
+               double radius = kTruthAnchorRadiusMm);
 
 /** \brief The anchors' points on the truth frame \a truth_vertices (3 x the anchor frame's vertex count); empty when
   * the count differs. */

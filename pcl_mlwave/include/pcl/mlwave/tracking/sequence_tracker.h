@@ -35,9 +35,9 @@ struct TrackingOptions
   std::vector<int> tracked_surface_passes;
 
   /** rho_P (FittingStart::pose_prior_weight): the pose steps of every frame after the first are pulled towards the
-    * pose the last two frames' motion predicts (constant velocity; the previous frame's pose after one); 0: none. Why: on a smooth face the surface holds the pose only loosely in some
-    * directions, and from frame to frame the pose and the shape can trade within them (the face sliding along
-    * itself), which shows as jitter. */
+    * pose the last two frames' motion predicts (constant velocity; the previous frame's pose after one); 0: none.
+    * Why: on a smooth face the surface holds the pose only loosely in some directions, and from frame to frame the
+    * pose and the shape can trade within them (the face sliding along itself), which shows as jitter. */
   double pose_prior_weight = 0.0;
 
   /** \brief Whether the identity is fitted on a frame after \a frames_tracked fitted ones. */
