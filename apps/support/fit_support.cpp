@@ -300,6 +300,7 @@ poseReportYaml (const AutomaticInitialisation* automatic)
       << "\n  median_distance_mm: " << automatic->median_distance
       << "\n  robust_residual_mm2: " << automatic->robust_residual
       << "\n  close_residual_mm2: " << automatic->close_residual << "\n  runner_up_ratio: " << automatic->runner_up_ratio
+      << "\n  occlusion_aware: " << (automatic->occlusion_aware ? "true" : "false")
       << "\n  initial_scale: " << automatic->similarity.scale << "\n  hypotheses:\n";
   for (const PoseHypothesis& hypothesis : automatic->hypotheses)
     out << "    - {start: \"" << hypothesis.start << "\", robust_residual_mm2: " << hypothesis.robust_residual

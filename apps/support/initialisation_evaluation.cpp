@@ -143,14 +143,18 @@ runInitialisationEvaluation (const InitialisationEvaluationArguments& arguments,
   const LandmarkMapping bosphorus = loadLandmarkMapping (dataFile ("launch_configs/landmarks/bosphorus.yaml"));
   AutomaticInitialisationOptions initialisation;
   initialisation.threads = arguments.threads;
+  initialisation.occlusion_retry = arguments.occlusion_retry;
 
   std::ostringstream scans_csv, landmarks_csv, markdown;
   scans_csv << std::setprecision (9)
             << "set,scan,method,status,below_1mm,median_mm,rotation_error_deg,scale_error,initial_rotation_error_deg,"
-               "initial_scale_error,mean_face_coverage,scan_coverage,runner_up_ratio,seconds\n";
+               "initial_scale_error,mean_face_coverage,scan_coverage,runner_up_ratio,occlusion_aware,seconds\n";
   landmarks_csv << std::setprecision (9) << "set,scan,method,landmark,error_mm\n";
   markdown << "Methods: `landmarks`: mlw_fit with the set's (noisy) landmarks and the set's unit; `automatic`: mlw_fit "
-              "without landmarks and with --unit auto (pose, unit and landmarks found from the scan). Config: "
+              "without landmarks and with --unit auto (pose, unit and landmarks found from the scan"
+           << (arguments.occlusion_retry ? "; searched again occlusion-aware where the plain search refuses"
+                                          : "; the plain search alone (--no-occlusion-retry)")
+           << "). Config: "
            << fs::path (config).filename ().string ()
            << ". % < 1 mm: ground-truth error of evaluated vertices pooled over the set (occluded scans: unoccluded region). "
               "Rotation and scale: the fit's similarity against the manifest's true pose (max over the set); "
@@ -214,10 +218,10 @@ runInitialisationEvaluation (const InitialisationEvaluationArguments& arguments,
             const double initial = rotationAngleDeg (found->similarity.rotation, entry.pose.rotation);
             pool.initial_rotation_errors.push_back (initial);
             scans_csv << initial << ',' << found->similarity.scale / entry.pose.scale - 1.0 << ',' << found->coverage << ','
-                      << found->scan_coverage << ',' << found->runner_up_ratio;
+                      << found->scan_coverage << ',' << found->runner_up_ratio << ',' << int (found->occlusion_aware);
           }
           else
-            scans_csv << ",,,,";
+            scans_csv << ",,,,,";
           scans_csv << ',' << seconds << '\n';
           if (!exact.empty ())
             for (const Landmark& detected : fitter.modelLandmarks (result.fitted_vertices, exact)) {
@@ -227,17 +231,19 @@ runInitialisationEvaluation (const InitialisationEvaluationArguments& arguments,
             }
           log (set_name + "/" + scan_name + " " + method + ": " + fixed (100.0 * summary.below_1mm, 1) + " % < 1 mm, rotation " +
                fixed (rotation_error, 2) + " deg, scale " + fixed (100.0 * scale_error, 2) + " %" +
-               (found ? ", initial rotation " + fixed (pool.initial_rotation_errors.back (), 2) + " deg" : std::string ()) +
+               (found ? ", initial rotation " + fixed (pool.initial_rotation_errors.back (), 2) + " deg" +
+                          (found->occlusion_aware ? " (occlusion-aware)" : "")
+                      : std::string ()) +
                ", " + fixed (seconds, 1) + " s");
         }
         catch (const NoFaceError& error) {
           ++pool.no_face;
-          scans_csv << "no_face,,,,,,,,,,\n";
+          scans_csv << "no_face,,,,,,,,,,,\n";
           log (set_name + "/" + scan_name + " " + method + ": no face: " + error.what ());
         }
         catch (const MlwException& error) {
           ++pool.failed;
-          scans_csv << "failed,,,,,,,,,,\n";
+          scans_csv << "failed,,,,,,,,,,,\n";
           log (set_name + "/" + scan_name + " " + method + ": failed: " + error.what ());
         }
       }

@@ -211,10 +211,12 @@ bindFitResult (py::module_& m)
       out["median_distance"] = found.median_distance;
       out["robust_residual"] = found.robust_residual;
       out["runner_up_ratio"] = found.runner_up_ratio;
+      out["occlusion_aware"] = found.occlusion_aware;
       out["scale"] = found.similarity.scale;
       return out;
     }, "How the pose was found for a fit without landmarks (a dict: method, coverage and scan_coverage (shares within "
-       "3 mm), median_distance and robust_residual (mm, mm^2), runner_up_ratio, scale), as mlw_fit's report 'pose:'; "
+       "3 mm), median_distance and robust_residual (mm, mm^2), runner_up_ratio, occlusion_aware (the plain search refused "
+       "the scan and the occlusion-aware one found it), scale), as mlw_fit's report 'pose:'; "
        "None for a fit with landmarks.")
     .def ("mesh",
           [] (const PythonFitResult& self, const std::string& frame, const std::string& holes) {

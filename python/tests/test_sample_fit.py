@@ -54,6 +54,7 @@ def test_the_sample_fits_without_landmarks_exactly_as_mlw_fit(tmp_path, source_d
     found = result.initialisation
     assert found is not None and found["method"].startswith("automatic"), found
     assert found["coverage"] > 0.5 and abs(found["scale"] - 1.0) < 0.05, found
+    assert found["occlusion_aware"] is False, found  # the plain search takes the unoccluded sample
     assert result.report["landmarks_used"] == 0
     # every template landmark is reported on the fitted face, and lies near the tool's detected ones
     tool_landmarks = mlw.load_landmarks(tmp_path / "tool" / "fit.landmarks.txt", mapping="none")

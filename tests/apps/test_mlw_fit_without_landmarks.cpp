@@ -87,6 +87,8 @@ TEST (MlwFitWithoutLandmarks, FitsATurnedCentimetreScanAndWritesTheDetectedLandm
   EXPECT_GT (close_residual, 0.0);
   EXPECT_LT (close_residual, 4.0);
   EXPECT_NE (report.find (", close_residual_mm2: ", close), std::string::npos) << "per hypothesis too";
+  // The plain search takes the unoccluded sample: no occlusion-aware search ran.
+  EXPECT_NE (report.find ("\n  occlusion_aware: false\n"), std::string::npos) << report;
 }
 
 /** \a n points drawn by \a draw, as a cloud file. */

@@ -141,9 +141,9 @@ TEST (AutomaticInitialisation, RefusesScansThatHoldNoFace)
 
 /** The sample scan with a hand-sized occluder over \a landmark: the scan points within \a radius of it across the
   * viewing direction are hidden, and a palm with a forearm to the side (a slightly curved sheet, 1.5 mm spacing)
-  * stands 20 mm in front of it, as mlw_synth's hands do. */
+  * stands \a distance mm in front of it, as mlw_synth's hands do (their palms' fronts: 20 to 40 mm). */
 Mesh
-occludedSample (const std::string& landmark, double radius)
+occludedSample (const std::string& landmark, double radius, double distance = 20.0)
 {
   const MultilinearWaveletModel& model = defaultModel ();
   const SimilarityTransform pose = landmarkPose ();
@@ -163,7 +163,7 @@ occludedSample (const std::string& landmark, double radius)
       if (u >= radius && std::abs (v) > 0.7 * radius)
         continue;
       const double bulge = -0.004 * (u * u + v * v) / (1.0 + 0.004 * std::abs (u));
-      kept.push_back (centre + (20.0 + bulge) * view + u * across + v * up);
+      kept.push_back (centre + (distance + bulge) * view + u * across + v * up);
     }
   Mesh occluded;
   occluded.vertices.resize (3, static_cast<Eigen::Index> (kept.size ()));
@@ -176,13 +176,53 @@ TEST (AutomaticInitialisation, AcceptsTheRightPoseUnderAHandOverTheMouth)
 {
   // The hand's points cost the robust residual its truncation each (about 22 mm^2 here, over max_residual), but the
   // uncovered face fits closely: accepted by the close residual, at the pose of the unoccluded scan.
+  // The limit it is over is set here: the default (22) takes it by the robust residual alone.
+  AutomaticInitialisationOptions options;
+  options.max_residual = 18.0;
+  options.occlusion_retry = false;
   const AutomaticInitialisation reference = initialisePoseAutomatically (defaultModel (), FittingTarget::fromMesh (sampleScan ()));
   const FittingTarget target = FittingTarget::fromMesh (occludedSample ("upper_lip_outer_middle", 40.0));
-  const AutomaticInitialisation found = initialisePoseAutomatically (defaultModel (), target);
+  const AutomaticInitialisation found = initialisePoseAutomatically (defaultModel (), target, options);
   EXPECT_LT (rotationAngleDeg (found.similarity.rotation, reference.similarity.rotation), 3.0) << found.method;
   EXPECT_NEAR (found.similarity.scale / reference.similarity.scale, 1.0, 0.02);
-  EXPECT_GT (found.robust_residual, AutomaticInitialisationOptions ().max_residual);
-  EXPECT_LT (found.close_residual, AutomaticInitialisationOptions ().max_close_residual);
+  EXPECT_GT (found.robust_residual, options.max_residual);
+  EXPECT_LT (found.close_residual, options.max_close_residual);
+  EXPECT_FALSE (found.occlusion_aware);
+}
+
+TEST (AutomaticInitialisation, FindsTheFaceUnderAHandOverAnEyeOrTheNoseBySearchingOcclusionAware)
+{
+  // A hand over an eye or the nose: the plain search refuses the scan (pulled onto the hand, it fits too badly). The
+  // occlusion-aware search lets the face hide behind the hand (its points there cost hidden_cost and pair with
+  // nothing) and finds the unoccluded scan's pose. Measured: 1.7 and 1.2 degrees.
+  const AutomaticInitialisation reference = initialisePoseAutomatically (defaultModel (), FittingTarget::fromMesh (sampleScan ()));
+  AutomaticInitialisationOptions plain;
+  plain.occlusion_retry = false;
+  struct Hand { const char* over; double radius, distance; };
+  for (const Hand& hand : {Hand {"eye_left_inner_corner", 35.0, 35.0}, Hand {"nose_tip", 45.0, 25.0}}) {
+    const FittingTarget target = FittingTarget::fromMesh (occludedSample (hand.over, hand.radius, hand.distance));
+    EXPECT_THROW (initialisePoseAutomatically (defaultModel (), target, plain), NoFaceError) << hand.over;
+    const AutomaticInitialisation found = initialisePoseAutomatically (defaultModel (), target);
+    EXPECT_TRUE (found.occlusion_aware) << hand.over;
+    EXPECT_NE (found.method.find ("occlusion-aware"), std::string::npos) << found.method;
+    EXPECT_LT (rotationAngleDeg (found.similarity.rotation, reference.similarity.rotation), 3.0) << hand.over << ": " << found.method;
+    EXPECT_NEAR (found.similarity.scale / reference.similarity.scale, 1.0, 0.02) << hand.over;
+  }
+}
+
+TEST (AutomaticInitialisation, RefusesAHandOverBothEyesRatherThanGuess)
+{
+  // A hand of 45 mm radius over both eyes and the brows leaves too little to tell the face from its upside-down twin:
+  // both searches refuse it, naming both reasons. (A robust residual limit of 22 instead of 18 lets the plain search
+  // accept a pose 19 degrees off here.)
+  const FittingTarget target = FittingTarget::fromMesh (occludedSample ("nose_saddle_left", 45.0, 25.0));
+  try {
+    const AutomaticInitialisation found = initialisePoseAutomatically (defaultModel (), target);
+    ADD_FAILURE () << "accepted: " << found.method;
+  }
+  catch (const NoFaceError& error) {
+    EXPECT_NE (std::string (error.what ()).find ("; occlusion-aware: no face found"), std::string::npos) << error.what ();
+  }
 }
 
 } // namespace

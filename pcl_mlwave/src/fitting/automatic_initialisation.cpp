@@ -1,4 +1,5 @@
 #include <pcl/mlwave/fitting/automatic_initialisation.h>
+#include "scan_view.h"
 #include <pcl/mlwave/fitting/similarity_refinement.h>
 #include <pcl/mlwave/common/statistics.h>
 
@@ -18,6 +19,8 @@ namespace mlwave {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+/** Cell of the scan's depth buffers (mm): a few scan points each at the 0.5 to 1 mm spacing of face scans. */
+constexpr double kDepthCell = 2.0;
 
 void
 require (bool condition, const std::string& field, const std::string& range)
@@ -85,31 +88,67 @@ struct Score
   double close_residual = 0.0;  ///< posed core to the scan only, truncated at close_truncation (mm^2)
 };
 
-/** Truncated mean squared distance and the share within the inlier distance, of \a queries to \a surface. */
+/** What occlusion-aware scoring needs: the scan seen along its viewing axis from both sides (the sensor's side is
+  * taken to be the one the posed face looks towards), the model's viewing axis, and the options' gap and cost. */
+struct SensorView
+{
+  std::vector<fitting_detail::DepthBuffer> sides;  ///< along +axis and -axis
+  Eigen::Vector3d model_depth = Eigen::Vector3d::UnitZ ();
+  double gap = 0.0;          ///< AutomaticInitialisationOptions::occluder_gap
+  double hidden_cost = 0.0;  ///< AutomaticInitialisationOptions::hidden_cost
+
+  const fitting_detail::DepthBuffer& facing (const SimilarityTransform& transform) const
+  {
+    return (transform.rotation * model_depth).dot (sides.front ().view ()) >= 0.0 ? sides.front () : sides.back ();
+  }
+};
+
+/** Per column of \a posed: 1 where the scan passes more than the gap in front of it. */
+std::vector<std::uint8_t>
+hiddenPoints (const SensorView* view, const SimilarityTransform& transform, const Eigen::Matrix3Xd& posed)
+{
+  std::vector<std::uint8_t> hidden (static_cast<std::size_t> (posed.cols ()), 0);
+  if (!view)
+    return hidden;
+  const fitting_detail::DepthBuffer& buffer = view->facing (transform);
+  for (Eigen::Index i = 0; i < posed.cols (); ++i)
+    hidden[static_cast<std::size_t> (i)] = buffer.inFront (posed.col (i)) > view->gap;
+  return hidden;
+}
+
+/** Truncated mean squared distance and the share within the inlier distance, of \a queries to \a surface. Queries
+  * flagged in \a hidden (empty: none) cost \a hidden_cost instead, where that is less, and are left out of the
+  * coverage. */
 void
 oneWay (const FittingTarget& surface, const Eigen::Matrix3Xd& queries, const AutomaticInitialisationOptions& options,
-        double& residual, double& coverage, double* median, double* close)
+        double& residual, double& coverage, double* median, double* close,
+        const std::vector<std::uint8_t>& hidden = {}, double hidden_cost = 0.0)
 {
   const std::vector<NearestTargetPoint> nearest = surface.nearest (queries, options.threads);
   const double cap = options.residual_truncation * options.residual_truncation;
+  const double close_cap = options.close_truncation * options.close_truncation;
   const double inlier = options.inlier_distance * options.inlier_distance;
   residual = 0.0;
+  double close_sum = 0.0, visible = 0.0;
   std::vector<double> covered;
-  for (const NearestTargetPoint& n : nearest) {
-    residual += std::min (n.squared_distance, cap);
-    if (n.squared_distance < inlier)
-      covered.push_back (std::sqrt (n.squared_distance));
+  for (std::size_t i = 0; i < nearest.size (); ++i) {
+    const double d2 = nearest[i].squared_distance;
+    if (!hidden.empty () && hidden[i]) {
+      residual += std::min ({d2, cap, hidden_cost});
+      close_sum += std::min ({d2, close_cap, hidden_cost});
+      continue;
+    }
+    visible += 1.0;
+    residual += std::min (d2, cap);
+    close_sum += std::min (d2, close_cap);
+    if (d2 < inlier)
+      covered.push_back (std::sqrt (d2));
   }
   const double count = static_cast<double> (std::max<std::size_t> (1, nearest.size ()));
   residual /= count;
-  coverage = static_cast<double> (covered.size ()) / count;
-  if (close) {
-    const double close_cap = options.close_truncation * options.close_truncation;
-    *close = 0.0;
-    for (const NearestTargetPoint& n : nearest)
-      *close += std::min (n.squared_distance, close_cap);
-    *close /= count;
-  }
+  coverage = static_cast<double> (covered.size ()) / std::max (1.0, visible);
+  if (close)
+    *close = close_sum / count;
   if (median && !covered.empty ())
     *median = pcl::mlwave::median (std::move (covered));
 }
@@ -117,15 +156,19 @@ oneWay (const FittingTarget& surface, const Eigen::Matrix3Xd& queries, const Aut
 /** Both ways: the posed core of the mean face to the scan, and the scan points near the posed core (within the core
   * radius of its centre, in the model frame through the inverse pose) back to the whole mean face, so that a pose
   * leaving the scan's face outside the model scores as badly as one leaving the model off the scan. The residual is
-  * the mean of both (mm^2, scan frame). */
+  * the mean of both (mm^2, scan frame). With a \a view, hidden model points and scan points in front of the posed face
+  * (an occluder's) cost its hidden_cost. */
 Score
 score (const FittingTarget& target, const FittingTarget& mean_face, const Eigen::Matrix3Xd& model_points,
        const Eigen::Vector3d& core_centre, double core_radius, const Eigen::Matrix3Xd& scan_sample,
-       const SimilarityTransform& transform, const AutomaticInitialisationOptions& options)
+       const SimilarityTransform& transform, const AutomaticInitialisationOptions& options,
+       const SensorView* view = nullptr)
 {
   Score result;
   double forward = 0.0, backward = 0.0;
-  oneWay (target, transform.apply (model_points), options, forward, result.coverage, &result.median, &result.close_residual);
+  const Eigen::Matrix3Xd posed = transform.apply (model_points);
+  oneWay (target, posed, options, forward, result.coverage, &result.median, &result.close_residual,
+          hiddenPoints (view, transform, posed), view ? view->hidden_cost : 0.0);
   const Eigen::Matrix3Xd back_points = transform.inverse ().apply (scan_sample);
   Eigen::Matrix3Xd near (3, back_points.cols ());
   Eigen::Index kept = 0;
@@ -137,9 +180,20 @@ score (const FittingTarget& target, const FittingTarget& mean_face, const Eigen:
   AutomaticInitialisationOptions back = options;
   back.residual_truncation /= transform.scale;
   back.inlier_distance /= transform.scale;
-  if (kept > 0)
-    oneWay (mean_face, near, back, backward, result.scan_coverage, nullptr, nullptr);
-  else
+  if (kept > 0) {
+    std::vector<std::uint8_t> occluding;
+    if (view) {
+      // A scan point in front of the mean face's nearest point, along the face's viewing axis, is an occluder's.
+      const std::vector<NearestTargetPoint> nearest = mean_face.nearest (near, options.threads);
+      occluding.resize (nearest.size (), 0);
+      for (std::size_t i = 0; i < nearest.size (); ++i)
+        occluding[i] = nearest[i].index >= 0 &&
+                       view->model_depth.dot (near.col (static_cast<Eigen::Index> (i)) -
+                                              mean_face.points ().col (nearest[i].index)) * transform.scale > view->gap;
+    }
+    oneWay (mean_face, near, back, backward, result.scan_coverage, nullptr, nullptr, occluding,
+            view ? view->hidden_cost / (transform.scale * transform.scale) : 0.0);
+  } else
     backward = back.residual_truncation * back.residual_truncation;
   result.residual = 0.5 * (forward + backward * transform.scale * transform.scale);
   return result;
@@ -185,13 +239,16 @@ trimmedSquaredDistance (const std::vector<NearestTargetPoint>& nearest, double g
   * the scan has normals). The scale is refined from round \a scale_from on (never when negative). */
 SimilarityTransform
 robustIcp (const FittingTarget& target, const Eigen::Matrix3Xd& model_points, SimilarityTransform transform, int rounds,
-           double first_gate, double last_gate, int scale_from, const AutomaticInitialisationOptions& options)
+           double first_gate, double last_gate, int scale_from, const AutomaticInitialisationOptions& options,
+           const SensorView* view = nullptr)
 {
   const bool has_normals = target.normals ().cols () > 0;
   for (int round = 0; round < rounds; ++round) {
     const double t = rounds > 1 ? static_cast<double> (round) / (rounds - 1) : 1.0;
     const double gate = first_gate * std::pow (last_gate / first_gate, t);
-    const std::vector<NearestTargetPoint> nearest = target.nearest (transform.apply (model_points), options.threads);
+    const Eigen::Matrix3Xd posed = transform.apply (model_points);
+    const std::vector<NearestTargetPoint> nearest = target.nearest (posed, options.threads);
+    const std::vector<std::uint8_t> hidden = hiddenPoints (view, transform, posed);
     SimilarityRefinementProblem problem;
     problem.model_points.resize (3, model_points.cols ());
     problem.targets.resize (3, model_points.cols ());
@@ -201,7 +258,8 @@ robustIcp (const FittingTarget& target, const Eigen::Matrix3Xd& model_points, Si
     Eigen::Index pairs = 0;
     for (Eigen::Index i = 0; i < model_points.cols (); ++i) {
       const NearestTargetPoint& n = nearest[static_cast<std::size_t> (i)];
-      if (n.index < 0 || n.squared_distance > gate * gate || n.squared_distance > keep_below)
+      if (n.index < 0 || n.squared_distance > gate * gate || n.squared_distance > keep_below ||
+          hidden[static_cast<std::size_t> (i)])
         continue;
       problem.model_points.col (pairs) = model_points.col (i);
       problem.targets.col (pairs) = target.points ().col (n.index);
@@ -275,6 +333,7 @@ AutomaticInitialisationOptions::validate () const
   require (scale_prior_sigma >= 0.0, "scale_prior_sigma", ">= 0");
   require (trim_min_fraction > 0.0 && trim_min_fraction <= 1.0, "trim_min_fraction", "in (0, 1]");
   require (close_truncation > 0.0, "close_truncation", "> 0");
+  require (occluder_gap > 0.0 && hidden_cost >= 0.0, "occluder_gap and hidden_cost", "> 0 and >= 0");
 }
 
 double
@@ -299,11 +358,12 @@ estimateScanUnit (const MultilinearWaveletModel& model, const Eigen::Matrix3Xd& 
   return std::nullopt;
 }
 
+namespace {
+
+/** One search with \a options as they are (initialisePoseAutomatically adds the occlusion-aware retry). */
 AutomaticInitialisation
-initialisePoseAutomatically (const MultilinearWaveletModel& model, const FittingTarget& target,
-                             const AutomaticInitialisationOptions& options)
+searchPose (const MultilinearWaveletModel& model, const FittingTarget& target, const AutomaticInitialisationOptions& options)
 {
-  options.validate ();
   if (target.size () < 30)
     throw NoFaceError ("the scan has " + std::to_string (target.size ()) + " points: too few to hold a face");
   const Eigen::Matrix3Xd face_points = meanFacePoints (model);
@@ -340,6 +400,17 @@ initialisePoseAutomatically (const MultilinearWaveletModel& model, const Fitting
   model_basis.col (0) = model_frame.axes.col (0);
   model_basis.col (1) = model_depth.cross (model_basis.col (0)).normalized ();
   model_basis.col (2) = model_depth;
+  std::optional<SensorView> sensor_view;
+  if (options.occlusion_aware) {
+    sensor_view.emplace ();
+    const Eigen::Vector3d axis = fitting_detail::viewingAxis (target, scan_frame.axes.col (2));
+    for (double way : {1.0, -1.0})
+      sensor_view->sides.emplace_back (target.points (), way * axis, kDepthCell);
+    sensor_view->model_depth = model_depth;
+    sensor_view->gap = options.occluder_gap;
+    sensor_view->hidden_cost = options.hidden_cost;
+  }
+  const SensorView* view = sensor_view ? &*sensor_view : nullptr;
 
   // Coarse search: viewing axes (the scan's thinnest axis both ways, and tilted), rolls about each.
   std::vector<std::pair<Eigen::Matrix3d, std::string>> tilts = {{Eigen::Matrix3d::Identity (), "0"}};
@@ -371,8 +442,8 @@ initialisePoseAutomatically (const MultilinearWaveletModel& model, const Fitting
           Candidate candidate;
           candidate.transform.rotation = scan_basis * axisRotation (Eigen::Vector3d::UnitZ (), roll) * model_basis.transpose ();
           candidate.transform.translation = scan_frame.centroid + offsets[o] - candidate.transform.rotation * model_frame.centroid;
-          candidate.transform = robustIcp (target, coarse, candidate.transform, options.coarse_rounds, 40.0, 12.0, -1, options);
-          candidate.score = score (target, mean_face, coarse, core_centre, core_radius, scan_coarse, candidate.transform, options);
+          candidate.transform = robustIcp (target, coarse, candidate.transform, options.coarse_rounds, 40.0, 12.0, -1, options, view);
+          candidate.score = score (target, mean_face, coarse, core_centre, core_radius, scan_coarse, candidate.transform, options, view);
           candidate.start = std::string ("axis ") + (way > 0 ? "+" : "-") + tilt_name + " roll " + formatNumber (roll, 0) +
                             (o == 0 ? std::string () : " shift " + std::to_string (o));
           candidates.push_back (std::move (candidate));
@@ -396,8 +467,8 @@ initialisePoseAutomatically (const MultilinearWaveletModel& model, const Fitting
   for (const Candidate& candidate : given) {
     Candidate result = candidate;
     result.transform = robustIcp (target, fine, candidate.transform, options.fine_rounds, 20.0, 4.0,
-                                  options.fine_rounds / 5, options);
-    result.score = score (target, mean_face, fine, core_centre, core_radius, scan_fine, result.transform, options);
+                                  options.fine_rounds / 5, options, view);
+    result.score = score (target, mean_face, fine, core_centre, core_radius, scan_fine, result.transform, options, view);
     refined.push_back (std::move (result));
   }
   for (const Candidate& candidate : candidates) {
@@ -411,8 +482,8 @@ initialisePoseAutomatically (const MultilinearWaveletModel& model, const Fitting
     chosen.push_back (candidate.transform.rotation);
     Candidate result = candidate;
     result.transform = robustIcp (target, fine, candidate.transform, options.fine_rounds, 20.0, 4.0,
-                                  options.fine_rounds / 5, options);
-    result.score = score (target, mean_face, fine, core_centre, core_radius, scan_fine, result.transform, options);
+                                  options.fine_rounds / 5, options, view);
+    result.score = score (target, mean_face, fine, core_centre, core_radius, scan_fine, result.transform, options, view);
     refined.push_back (std::move (result));
   }
   std::sort (refined.begin (), refined.end (), byResidual);
@@ -469,6 +540,33 @@ initialisePoseAutomatically (const MultilinearWaveletModel& model, const Fitting
     outcome.landmarks.add (landmark.name, position);
   }
   return outcome;
+}
+
+} // namespace
+
+AutomaticInitialisation
+initialisePoseAutomatically (const MultilinearWaveletModel& model, const FittingTarget& target,
+                             const AutomaticInitialisationOptions& options)
+{
+  options.validate ();
+  try {
+    return searchPose (model, target, options);
+  }
+  catch (const NoFaceError& refused) {
+    if (!options.occlusion_retry || options.occlusion_aware || target.size () < 30)
+      throw;
+    AutomaticInitialisationOptions occlusion_aware = options;
+    occlusion_aware.occlusion_aware = true;
+    try {
+      AutomaticInitialisation found = searchPose (model, target, occlusion_aware);
+      found.occlusion_aware = true;
+      found.method += " (occlusion-aware, after " + std::string (refused.what ()) + ")";
+      return found;
+    }
+    catch (const NoFaceError& again) {
+      throw NoFaceError (std::string (refused.what ()) + "; occlusion-aware: " + again.what ());
+    }
+  }
 }
 
 } // namespace mlwave

@@ -58,6 +58,21 @@ struct AutomaticInitialisationOptions
     * only. A face under a hand fits its uncovered part closely, and the hand costs each of its points no more than
     * this; a wrong pose fits nowhere closely. */
   double close_truncation = 3.0;
+  /** Occlusion-aware search, for scans taken from one side (range scans): a posed model point that the scan passes
+    * in front of by more than occluder_gap (mm, along the scan's viewing axis, fitting_detail::viewingAxis) is hidden
+    * behind something (a hand). It pairs with nothing in the ICP and costs hidden_cost (mm^2) in the residuals
+    * instead of its distance; a scan point more than occluder_gap in front of the posed mean face is an occluder's and
+    * costs the same. Off for the first search: on clean faces it trades a few accepted scans for others. */
+  bool occlusion_aware = false;
+  /** When the search refuses the scan, search again occlusion-aware (a scan the plain search accepts keeps its pose;
+    * a scan both refuse gets both reasons). */
+  bool occlusion_retry = true;
+  /** Chosen on the seen occluded set and the validation sets (docs/fitting/automatic_initialisation.md): a hand's
+    * front lies 20 to 40 mm before the face, a face's own depth differs from the mean face's by under 10 mm; a gap
+    * of 5 mm let expression differences hide and took poses 20 to 35 degrees off on clean validation scans. A hidden
+    * point costs a quarter of a far one (residual_truncation^2 = 100); at 4 upside-down poses won. */
+  double occluder_gap = 10.0;
+  double hidden_cost = 25.0;
   /** Hypotheses ranked (and the ambiguity measured) by the close residual instead of the robust one. */
   bool rank_by_close_residual = false;
   /** A model point within this of the scan (mm) counts as covered. */
@@ -67,7 +82,9 @@ struct AutomaticInitialisationOptions
   double min_coverage = 0.45;
   double min_scan_coverage = 0.4;
   /** Acceptance: the best robust residual (mm^2). Faces of the validation set: 5 to 14; a half sphere 35, a head-sized
-    * half ellipsoid 25, and a hand over the mouth or an eye (where the pose found is wrong) 25 to 26. */
+    * half ellipsoid 25, and a hand over the mouth or an eye (where the pose found is wrong) 21 to 26. Identities beyond
+    * 2 sigma with strong expressions come to 18 to 19.5 and are refused: a limit of 22 would take them, but also a pose
+    * 19 degrees off under a hand over the eyes (21.3). */
   double max_residual = 18.0;
   /** Acceptance, for a best pose over max_residual: its close residual (mm^2, truncation close_truncation) at most
     * this. Faces of the validation and seen occluded sets at the right pose: 2.4 to 4.9 (glasses 3.4 to 3.8, under a
@@ -122,6 +139,8 @@ struct AutomaticInitialisation
   double runner_up_ratio = 0.0;
   /** One line: how the pose was found, e.g. "automatic: 120 starts, 5 refined, best from axis -0 roll 30". */
   std::string method;
+  /** The pose came from the occlusion-aware search (the plain one refused the scan). */
+  bool occlusion_aware = false;
   std::vector<PoseHypothesis> hypotheses;  ///< the refined ones, best first
 };
 
