@@ -338,8 +338,8 @@ main (int argc, char** argv)
   mlw_app::addModelOption (*init_command, init.model, "MLW model (default " + mlw_app::dataFile ("models/default.mlw.gz") + ")");
   init_command->add_option ("--config", init.config, "launch config of both fits")->capture_default_str ();
   init_command->add_option ("--count", init.count, "scans per set (0: all)")->check (mlw_app::atLeast (0));
-  init_command->add_flag ("!--no-occlusion-retry", init.occlusion_retry,
-                          "the plain pose search alone: no occlusion-aware search when it refuses a scan");
+  init_command->add_flag ("--occluded", init.occlusion_retry,
+                          "as mlw_fit --occluded: search again occlusion-aware where the plain pose search refuses a scan");
   mlw_app::addThreadsOption (*init_command, init.threads);
 
   if (const auto done = mlw_app::parse (app, argc, argv))

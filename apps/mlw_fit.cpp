@@ -39,6 +39,7 @@ main (int argc, char** argv)
   std::string output, model_path = mlw_app::dataFile ("models/default.mlw.gz"), config_path, frame = "scan";
   mlw_app::FitFlags fit_flags;
   bool quiet = false;
+  bool occluded = false;
   std::string landmarks_out;
   int stop_after_files = 0;  // testing: SIGKILL after this many output files were moved into place
   mlw_app::addOutputOption (app, output,
@@ -55,6 +56,9 @@ main (int argc, char** argv)
   mlw_app::addFitFlags (app, fit_flags);
   app.add_option ("--landmarks-out", landmarks_out,
                   "also write the landmarks of the fitted face here: Bosphorus .lm3 or text (.txt); BU .bnd is refused");
+  app.add_flag ("--occluded", occluded,
+                "without --landmarks: the scan may hold an occluder (a hand); when the pose search refuses it, search "
+                "again letting the face hide behind what lies more than 10 mm in front of it");
   mlw_app::addQuietFlag (app, quiet);
   app.add_option ("--stop-after-files", stop_after_files, "testing: die by SIGKILL after N outputs are in place")
     ->group ("");
@@ -84,7 +88,9 @@ main (int argc, char** argv)
     const bool automatic = scan_flags.landmarks.empty ();
     ScanFit fit;
     try {
-      fit = fitScan (fitter, target, automatic ? std::nullopt : std::optional<LandmarkSet> (input.landmarks));
+      AutomaticInitialisationOptions search;
+      search.occlusion_retry = occluded;
+      fit = fitScan (fitter, target, automatic ? std::nullopt : std::optional<LandmarkSet> (input.landmarks), search);
     }
     catch (const NoFaceError& error) {
       std::cerr << "mlw_fit: error: " << scan_flags.scan << ": " << error.what () << "\n";

@@ -152,8 +152,8 @@ runInitialisationEvaluation (const InitialisationEvaluationArguments& arguments,
   landmarks_csv << std::setprecision (9) << "set,scan,method,landmark,error_mm\n";
   markdown << "Methods: `landmarks`: mlw_fit with the set's (noisy) landmarks and the set's unit; `automatic`: mlw_fit "
               "without landmarks and with --unit auto (pose, unit and landmarks found from the scan"
-           << (arguments.occlusion_retry ? "; searched again occlusion-aware where the plain search refuses"
-                                          : "; the plain search alone (--no-occlusion-retry)")
+           << (arguments.occlusion_retry ? "; --occluded: searched again occlusion-aware where the plain search refuses"
+                                          : "; the plain search alone, without --occluded")
            << "). Config: "
            << fs::path (config).filename ().string ()
            << ". % < 1 mm: ground-truth error of evaluated vertices pooled over the set (occluded scans: unoccluded region). "

@@ -17,9 +17,9 @@ struct InitialisationEvaluationArguments
   std::string config = "fit_static.yaml";  ///< under launch_configs/ unless a path
   int count = 0;                  ///< scans per set (0: all)
   unsigned threads = 0;
-  /** The automatic fits search again occlusion-aware when the plain search refuses a scan (the default); false gives
-    * the plain search alone, for comparison. */
-  bool occlusion_retry = true;
+  /** The automatic fits search again occlusion-aware when the plain search refuses a scan (mlw_fit --occluded);
+    * false (the default): the plain search alone, as mlw_fit without the flag. */
+  bool occlusion_retry = false;
 };
 
 /** Fits every scan twice with MLW (the set's landmarks; none, unit not given: --unit auto) and writes the tables,

@@ -3,7 +3,9 @@
 #include "test_support.h"
 
 #include <pcl/mlwave/io/fit_result_io.h>
+#include <pcl/mlwave/fitting/similarity_estimation.h>
 #include <pcl/mlwave/io/mesh_io.h>
+#include <pcl/mlwave/io/model_io.h>
 #include <pcl/mlwave/template/landmark_mapping.h>
 
 #include <Eigen/Geometry>
@@ -131,6 +133,52 @@ TEST (MlwFitWithoutLandmarks, AScanWithoutAFaceExitsWithCodeFiveAndWritesNothing
   const std::string help = dir.file ("help.txt");
   std::system ((std::string (MLW_APPS_DIR) + "/mlw_fit --help > " + help + " 2>&1").c_str ());
   EXPECT_NE (readAll (help).find ("no face exits with code 5"), std::string::npos) << readAll (help);
+}
+
+TEST (MlwFitWithoutLandmarks, UnderAHandTheFaceIsFoundWithOccludedAndRefusedWithout)
+{
+  // The sample with a hand over its left eye: the face points within 35 mm of the inner eye corner (across the
+  // sensor's z axis) hidden, and a palm-and-forearm sheet 35 mm in front of the corner (1.5 mm spacing).
+  ScratchDir dir;
+  const Mesh& sample = loadMesh (kSample + ".bnt.gz");
+  const LandmarkMapping mapping = loadLandmarkMapping (MLW_SOURCE_DIR "/launch_configs/landmarks/bosphorus.yaml");
+  const LandmarkSet annotated = mapping.apply (loadLandmarks (kSample + ".lm3"), UnmappedLandmarks::Skip);
+  const Eigen::Vector3d corner = annotated.find ("eye_left_inner_corner")->position;
+  const double radius = 35.0;
+  std::vector<Eigen::Vector3d> kept;
+  for (Eigen::Index i = 0; i < sample.vertices.cols (); ++i)
+    if ((sample.vertices.col (i) - corner).head<2> ().norm () > radius)
+      kept.push_back (sample.vertices.col (i));
+  for (double u = -radius; u <= radius + 110.0; u += 1.5)
+    for (double v = -radius; v <= radius; v += 1.5)
+      if ((u < radius && u * u + v * v <= radius * radius) || (u >= radius && std::abs (v) <= 0.7 * radius))
+        kept.push_back (corner + Eigen::Vector3d (u, v, 35.0 - 0.004 * (u * u + v * v) / (1.0 + 0.004 * std::abs (u))));
+  Mesh occluded;
+  occluded.vertices.resize (3, static_cast<Eigen::Index> (kept.size ()));
+  for (std::size_t i = 0; i < kept.size (); ++i)
+    occluded.vertices.col (static_cast<Eigen::Index> (i)) = kept[i];
+  saveMesh (dir.file ("hand.ply"), occluded);
+  const std::string quick = dir.write ("quick.yaml", "fit:\n  surface_passes: [1, 1, 1, 1, 1, 1]\n");
+  const std::string err = dir.file ("err.txt");
+  const std::string command = fitCommand (dir.file ("hand.ply"), dir.file ("fit.obj")) + " --config " + quick;
+  // The plain search is pulled onto the hand and refuses the scan (exit 5, nothing written) ...
+  EXPECT_EQ (runTool (command, err), 5) << readAll (err);
+  EXPECT_NE (readAll (err).find ("no face found"), std::string::npos) << readAll (err);
+  EXPECT_FALSE (std::filesystem::exists (dir.file ("fit.obj")));
+  // ... --occluded searches again with the face allowed to hide behind the hand, and finds it.
+  ASSERT_EQ (runTool (command + " --occluded", err), 0) << readAll (err);
+  const std::string report = readAll (dir.file ("fit.report.yaml"));
+  EXPECT_NE (report.find ("\n  occlusion_aware: true\n"), std::string::npos) << report;
+  EXPECT_NE (report.find ("(occlusion-aware, after no face found"), std::string::npos) << report;
+  // The pose is the unoccluded face's: the fit's similarity within 4 degrees of the one the annotated landmarks give
+  // the mean face (measured: 3.1; the unoccluded sample's own is a few degrees off it too), its scale within 3 % (0.98).
+  const MultilinearWaveletModel model = loadModel (MLW_SOURCE_DIR "/models/default.mlw.gz");
+  const SimilarityTransform truth =
+    SimilarityEstimation::estimate (model.getFaceTemplate ().landmarkPositions (model.meanShape ()), annotated).transform;
+  const SimilarityTransform found = loadSimilarity (dir.file ("fit.transform.txt"));
+  const Eigen::AngleAxisd apart (truth.rotation.transpose () * found.rotation);
+  EXPECT_LT (apart.angle () * 180.0 / M_PI, 4.0);
+  EXPECT_NEAR (found.scale / truth.scale, 1.0, 0.03);
 }
 
 } // namespace

@@ -176,10 +176,8 @@ TEST (AutomaticInitialisation, AcceptsTheRightPoseUnderAHandOverTheMouth)
 {
   // The hand's points cost the robust residual its truncation each (about 22 mm^2 here, over max_residual), but the
   // uncovered face fits closely: accepted by the close residual, at the pose of the unoccluded scan.
-  // The limit it is over is set here: the default (22) takes it by the robust residual alone.
   AutomaticInitialisationOptions options;
   options.max_residual = 18.0;
-  options.occlusion_retry = false;
   const AutomaticInitialisation reference = initialisePoseAutomatically (defaultModel (), FittingTarget::fromMesh (sampleScan ()));
   const FittingTarget target = FittingTarget::fromMesh (occludedSample ("upper_lip_outer_middle", 40.0));
   const AutomaticInitialisation found = initialisePoseAutomatically (defaultModel (), target, options);
@@ -196,13 +194,13 @@ TEST (AutomaticInitialisation, FindsTheFaceUnderAHandOverAnEyeOrTheNoseBySearchi
   // occlusion-aware search lets the face hide behind the hand (its points there cost hidden_cost and pair with
   // nothing) and finds the unoccluded scan's pose. Measured: 1.7 and 1.2 degrees.
   const AutomaticInitialisation reference = initialisePoseAutomatically (defaultModel (), FittingTarget::fromMesh (sampleScan ()));
-  AutomaticInitialisationOptions plain;
-  plain.occlusion_retry = false;
+  AutomaticInitialisationOptions plain, retry;
+  retry.occlusion_retry = true;
   struct Hand { const char* over; double radius, distance; };
   for (const Hand& hand : {Hand {"eye_left_inner_corner", 35.0, 35.0}, Hand {"nose_tip", 45.0, 25.0}}) {
     const FittingTarget target = FittingTarget::fromMesh (occludedSample (hand.over, hand.radius, hand.distance));
     EXPECT_THROW (initialisePoseAutomatically (defaultModel (), target, plain), NoFaceError) << hand.over;
-    const AutomaticInitialisation found = initialisePoseAutomatically (defaultModel (), target);
+    const AutomaticInitialisation found = initialisePoseAutomatically (defaultModel (), target, retry);
     EXPECT_TRUE (found.occlusion_aware) << hand.over;
     EXPECT_NE (found.method.find ("occlusion-aware"), std::string::npos) << found.method;
     EXPECT_LT (rotationAngleDeg (found.similarity.rotation, reference.similarity.rotation), 3.0) << hand.over << ": " << found.method;
@@ -216,8 +214,10 @@ TEST (AutomaticInitialisation, RefusesAHandOverBothEyesRatherThanGuess)
   // both searches refuse it, naming both reasons. (A robust residual limit of 22 instead of 18 lets the plain search
   // accept a pose 19 degrees off here.)
   const FittingTarget target = FittingTarget::fromMesh (occludedSample ("nose_saddle_left", 45.0, 25.0));
+  AutomaticInitialisationOptions retry;
+  retry.occlusion_retry = true;
   try {
-    const AutomaticInitialisation found = initialisePoseAutomatically (defaultModel (), target);
+    const AutomaticInitialisation found = initialisePoseAutomatically (defaultModel (), target, retry);
     ADD_FAILURE () << "accepted: " << found.method;
   }
   catch (const NoFaceError& error) {

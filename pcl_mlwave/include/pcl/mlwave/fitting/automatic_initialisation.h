@@ -65,8 +65,10 @@ struct AutomaticInitialisationOptions
     * costs the same. Off for the first search: on clean faces it trades a few accepted scans for others. */
   bool occlusion_aware = false;
   /** When the search refuses the scan, search again occlusion-aware (a scan the plain search accepts keeps its pose;
-    * a scan both refuse gets both reasons). */
-  bool occlusion_retry = true;
+    * a scan both refuse gets both reasons). Off by default (mlw_fit --occluded turns it on): it finds faces under a
+    * hand, but on 1 of 22 unoccluded unseen scans it accepted a pose 38 degrees off that the plain search had refused,
+    * and a silent bad fit is worse than a refusal. */
+  bool occlusion_retry = false;
   /** Chosen on the seen occluded set and the validation sets (docs/fitting/automatic_initialisation.md): a hand's
     * front lies 20 to 40 mm before the face, a face's own depth differs from the mean face's by under 10 mm; a gap
     * of 5 mm let expression differences hide and took poses 20 to 35 degrees off on clean validation scans. A hidden
