@@ -85,7 +85,7 @@ public:
   }
 
   PythonFitResult
-  fit (py::object points, py::object normals, py::object faces, py::object landmarks) const
+  fit (py::object points, py::object normals, py::object faces, py::object landmarks, bool occluded) const
   {
     Mesh scan = scanFromPython (points, normals, faces, "fit");
     const LandmarkSet data_landmarks = landmarksFromPython (landmarks, "fit: landmarks");
@@ -97,7 +97,10 @@ public:
       const FittingTarget target = FittingTarget::fromMesh (scan);
       // No landmarks: as mlw_fit, the mean face's pose is found on the scan (NoFaceError without a face), the fit
       // runs its surface stage from it, and every template landmark is reported on the fitted face.
-      ScanFit fit = fitScan (*fitter_, target, data_landmarks.empty () ? std::nullopt : std::optional<LandmarkSet> (data_landmarks));
+      AutomaticInitialisationOptions search;
+      search.occlusion_retry = occluded;  // as mlw_fit --occluded
+      ScanFit fit = fitScan (*fitter_, target, data_landmarks.empty () ? std::nullopt : std::optional<LandmarkSet> (data_landmarks),
+                             search);
       out.result = std::move (fit.result);
       out.initialisation = std::move (fit.initialisation);
       out.fitted_landmarks = fitter_->modelLandmarks (out.result.fitted_vertices, fit.reported_landmarks);
@@ -258,11 +261,12 @@ bindFitting (py::module_& m)
                             "key of the launch config's fit section is accepted; unknown keys raise InvalidInputError.")
     .def (py::init<ModelPtr, py::object> (), py::arg ("model"), py::arg ("config") = py::none ())
     .def ("fit", &PythonFitter::fit, py::arg ("points"), py::arg ("normals") = py::none (), py::arg ("faces") = py::none (),
-          py::arg ("landmarks") = py::none (),
+          py::arg ("landmarks") = py::none (), py::arg ("occluded") = false,
           "Fits the model to a scan: points (N, 3) in mm with optional normals (N, 3) and faces (F, k), or a Mesh\n"
           "(converted to mm by its unit); landmarks {template name: (x, y, z)} in the scan frame (names the template\n"
           "lacks are ignored). Without landmarks (None or {}) the face and its pose are found on the scan, as mlw_fit\n"
-          "without --landmarks does (FitResult.initialisation says how; NoFaceError when the scan holds no face).\n"
+          "without --landmarks does (FitResult.initialisation says how; NoFaceError when the scan holds no face);\n"
+          "occluded=True searches again occlusion-aware when that search refuses the scan, as mlw_fit --occluded.\n"
           "Returns a FitResult. Raises InvalidInputError for too few landmarks, landmarks off the surface, an empty\n"
           "scan or arrays of the wrong shape; TypeError for arrays of the wrong dtype.")
     .def_property_readonly ("model", &PythonFitter::model)
@@ -270,12 +274,12 @@ bindFitting (py::module_& m)
                             "Worker threads of a fit (0: all cores); results depend on the count.");
 
   m.def ("fit",
-         [] (ModelPtr model, py::object points, py::object normals, py::object faces, py::object landmarks, py::object config) {
-           return PythonFitter (std::move (model), config).fit (points, normals, faces, landmarks);
-         },
+         [] (ModelPtr model, py::object points, py::object normals, py::object faces, py::object landmarks, py::object config,
+             bool occluded) { return PythonFitter (std::move (model), config).fit (points, normals, faces, landmarks, occluded); },
          py::arg ("model"), py::arg ("points"), py::arg ("normals") = py::none (), py::arg ("faces") = py::none (),
-         py::arg ("landmarks") = py::none (), py::arg ("config") = py::none (),
-         "fit(model, points, normals=None, faces=None, landmarks=None, config=None): Fitter(model, config).fit(...).");
+         py::arg ("landmarks") = py::none (), py::arg ("config") = py::none (), py::arg ("occluded") = false,
+         "fit(model, points, normals=None, faces=None, landmarks=None, config=None, occluded=False):\n"
+         "Fitter(model, config).fit(...).");
 }
 
 } // namespace mlw_python

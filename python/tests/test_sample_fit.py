@@ -77,6 +77,30 @@ def test_a_scan_without_a_face_raises_no_face_error():
         mlw.fit(model, plane, landmarks={"nose_tip": (0.0, 0.0, 0.0)}, config={"threads": 1})
 
 
+def test_a_hand_over_an_eye_is_refused_unless_the_scan_is_declared_occluded(source_dir):
+    # As mlw_fit --occluded: the sample with the face points within 35 mm of the left inner eye corner hidden and a
+    # palm-and-forearm sheet 35 mm in front of it
+    sample = os.path.join(source_dir, "data", "sample", "bs000_E_HAPPY_0")
+    model = mlw.load_model()
+    scan = mlw.load_mesh(sample + ".bnt.gz")
+    corner = mlw.load_landmarks(sample + ".lm3")["eye_left_inner_corner"]
+    face = scan.vertices[np.linalg.norm(scan.vertices[:, :2] - corner[:2], axis=1) > 35.0]
+    u, v = np.meshgrid(np.arange(-35.0, 145.0, 1.5), np.arange(-35.0, 35.0, 1.5))
+    u, v = u.ravel(), v.ravel()
+    keep = ((u < 35.0) & (u * u + v * v <= 35.0 * 35.0)) | ((u >= 35.0) & (np.abs(v) <= 24.5))
+    u, v = u[keep], v[keep]
+    hand = corner + np.column_stack([u, v, 35.0 - 0.004 * (u * u + v * v) / (1.0 + 0.004 * np.abs(u))])
+    points = np.vstack([face, hand])
+    quick = {"threads": 1, "surface_passes": [1, 1, 1, 1, 1, 1]}
+    with pytest.raises(mlw.NoFaceError):
+        mlw.fit(model, points, config=quick)
+    result = mlw.fit(model, points, config=quick, occluded=True)
+    assert result.initialisation["occlusion_aware"] is True, result.initialisation
+    assert "occlusion-aware" in result.initialisation["method"]
+    # uncovered, the nose tip is found where the annotation has it (measured: under 2 mm)
+    assert np.linalg.norm(result.landmarks["nose_tip"] - mlw.load_landmarks(sample + ".lm3")["nose_tip"]) < 6.0
+
+
 def test_a_sequence_starts_without_landmarks_from_the_face_found_on_its_first_frame(source_dir):
     # As mlw_track does for a sequence with no landmark file (BU-4DFE): frame 0's pose from the scan's geometry,
     # the next frame tracked from it
