@@ -56,7 +56,7 @@ main (int argc, char** argv)
   std::string input, manifest, batch, layout = "auto", kind, unit = "mm", landmark_mapping, config_path;
   std::string model_path = dataFile ("models/default.mlw.gz");
   std::optional<unsigned> plan_threads;
-  bool replace = false;
+  bool replace = false, occluded = false;
   auto* input_option = plan->add_option ("--input,-i", input,
                                          "data-set root in its native layout: BU-3DFE F0001/F0001_HA03WH_F3D.wrl, "
                                          "Bosphorus bs000/bs000_E_HAPPY_0.bnt, BU-4DFE F001/Happy/000.wrl");
@@ -78,6 +78,8 @@ main (int argc, char** argv)
   addLandmarkMappingOption (*plan, landmark_mapping);
   plan->add_option ("--unit", unit, "unit of the scans and landmarks (fit): mm (default), cm, m or auto")
     ->check (CLI::IsMember ({"mm", "cm", "m", "auto"}));
+  plan->add_flag ("--occluded", occluded,
+                  "fit items without landmarks: the scans may hold occluders (as mlw_fit --occluded)");
   plan->add_flag ("--replace", replace, "overwrite another plan in BATCH (its item records no longer match)");
 
   // run
@@ -145,6 +147,9 @@ main (int argc, char** argv)
       settings.threads = plan_threads;
       settings.landmark_mapping = landmark_mapping;
       settings.unit = unit;
+      if (occluded && settings.kind != BatchKind::Fit)
+        throw InvalidInputError ("--occluded is for fit batches (static scans), not track");
+      settings.occluded = occluded;
       writePlan (batch, settings, items, replace);
       int without_landmarks = 0, absent = 0;
       std::string first_absent;

@@ -218,8 +218,10 @@ runFitItem (const BatchContext& context, const BatchItem& item, const fs::path& 
   const FittingTarget target = FittingTarget::fromMesh (input.scan);
   // An item without a landmark file is fitted as mlw_fit without --landmarks: the face found on the scan (a scan
   // without one fails the item with NoFaceError's reason), every template landmark reported on the fit.
-  const ScanFit fit =
-    fitScan (*context.fitter, target, item.landmarks.empty () ? std::nullopt : std::optional<LandmarkSet> (input.landmarks));
+  AutomaticInitialisationOptions search;
+  search.occlusion_retry = context.settings.occluded;
+  const ScanFit fit = fitScan (*context.fitter, target,
+                               item.landmarks.empty () ? std::nullopt : std::optional<LandmarkSet> (input.landmarks), search);
   const FitResult& result = fit.result;
   for (const std::string& warning : result.report.warnings)
     log ("warning: " + item.id + ": " + warning);
@@ -327,8 +329,10 @@ formatBatchSettings (const BatchSettings& s)
       << "\nconfig: " << yamlString (s.config_path) << "\n";
   if (s.threads)
     out << "threads: " << *s.threads << "\n";
-  out << "landmark_mapping: " << yamlString (s.landmark_mapping) << "\nunit: " << s.unit
-      << "\nsource: " << yamlString (s.source) << "\nlayout: " << s.layout << "\n";
+  out << "landmark_mapping: " << yamlString (s.landmark_mapping) << "\nunit: " << s.unit << "\n";
+  if (s.occluded)
+    out << "occluded: true\n";
+  out << "source: " << yamlString (s.source) << "\nlayout: " << s.layout << "\n";
   return out.str ();
 }
 
@@ -351,6 +355,7 @@ loadBatchSettings (const std::string& path)
   }
   s.landmark_mapping = config.getString ("landmark_mapping").value_or ("");
   s.unit = config.getString ("unit").value_or ("mm");
+  s.occluded = config.getBool ("occluded").value_or (false);
   s.source = config.getString ("source").value_or ("");
   s.layout = config.getString ("layout").value_or ("");
   const std::vector<std::string> unused = config.unusedKeys ();

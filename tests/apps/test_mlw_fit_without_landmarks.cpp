@@ -1,5 +1,6 @@
 // mlw_fit without --landmarks: the shipped sample turned and in cm is fitted with its pose, unit and landmarks found
 // from the geometry; scans without a face exit with code 5 and write nothing.
+#include "sample_under_a_hand.h"
 #include "test_support.h"
 
 #include <pcl/mlwave/io/fit_result_io.h>
@@ -137,26 +138,10 @@ TEST (MlwFitWithoutLandmarks, AScanWithoutAFaceExitsWithCodeFiveAndWritesNothing
 
 TEST (MlwFitWithoutLandmarks, UnderAHandTheFaceIsFoundWithOccludedAndRefusedWithout)
 {
-  // The sample with a hand over its left eye: the face points within 35 mm of the inner eye corner (across the
-  // sensor's z axis) hidden, and a palm-and-forearm sheet 35 mm in front of the corner (1.5 mm spacing).
+  // The sample with a hand over its left eye (tests/sample_under_a_hand.h).
   ScratchDir dir;
-  const Mesh& sample = loadMesh (kSample + ".bnt.gz");
-  const LandmarkMapping mapping = loadLandmarkMapping (MLW_SOURCE_DIR "/launch_configs/landmarks/bosphorus.yaml");
-  const LandmarkSet annotated = mapping.apply (loadLandmarks (kSample + ".lm3"), UnmappedLandmarks::Skip);
-  const Eigen::Vector3d corner = annotated.find ("eye_left_inner_corner")->position;
-  const double radius = 35.0;
-  std::vector<Eigen::Vector3d> kept;
-  for (Eigen::Index i = 0; i < sample.vertices.cols (); ++i)
-    if ((sample.vertices.col (i) - corner).head<2> ().norm () > radius)
-      kept.push_back (sample.vertices.col (i));
-  for (double u = -radius; u <= radius + 110.0; u += 1.5)
-    for (double v = -radius; v <= radius; v += 1.5)
-      if ((u < radius && u * u + v * v <= radius * radius) || (u >= radius && std::abs (v) <= 0.7 * radius))
-        kept.push_back (corner + Eigen::Vector3d (u, v, 35.0 - 0.004 * (u * u + v * v) / (1.0 + 0.004 * std::abs (u))));
-  Mesh occluded;
-  occluded.vertices.resize (3, static_cast<Eigen::Index> (kept.size ()));
-  for (std::size_t i = 0; i < kept.size (); ++i)
-    occluded.vertices.col (static_cast<Eigen::Index> (i)) = kept[i];
+  const LandmarkSet annotated = pcl::mlwave::test::sampleLandmarks ();
+  const Mesh occluded = pcl::mlwave::test::sampleUnderAHand ();
   saveMesh (dir.file ("hand.ply"), occluded);
   const std::string quick = dir.write ("quick.yaml", "fit:\n  surface_passes: [1, 1, 1, 1, 1, 1]\n");
   const std::string err = dir.file ("err.txt");

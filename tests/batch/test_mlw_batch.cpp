@@ -4,6 +4,7 @@
 // so each fit costs milliseconds; one test fits the shipped sample with the default model, without landmarks.
 #include "batch/batch_test_data.h"
 #include "batch/batch_test_support.h"
+#include "sample_under_a_hand.h"
 #include "test_support.h"
 
 #include <pcl/mlwave/io/fit_result_io.h>
@@ -372,6 +373,50 @@ TEST (MlwBatchDefaultModel, ABosphorusScanWithoutLandmarksIsFittedFromTheFaceFou
   EXPECT_NE (report.find ("  close_residual_mm2: "), std::string::npos) << report;
   // Every template landmark of the fitted face, as mlw_fit writes them without --landmarks.
   EXPECT_GE (pcl::mlwave::loadLandmarks ((item / "fit.landmarks.txt").string ()).size (), 22u);
+}
+
+// The sample under a hand (tests/sample_under_a_hand.h) in a user manifest without landmarks: the plain pose search
+// refuses it and the item fails with its reason; planned with --occluded, the item is fitted, found occlusion-aware.
+TEST (MlwBatchDefaultModel, AScanUnderAHandIsFittedWhenThePlanSaysOccluded)
+{
+  ScratchDir dir;
+  fs::create_directories (dir.path () / "scans");
+  pcl::mlwave::saveMesh ((dir.path () / "scans/hand.ply").string (), pcl::mlwave::test::sampleUnderAHand ());
+  writeText (dir.path () / "manifest.csv", "input,landmarks\nscans/hand.ply,\n");
+  const std::string quick = (dir.path () / "quick.yaml").string ();
+  writeText (quick, "fit:\n  surface_passes: [1, 1, 1, 1, 1, 1]\n  threads: 2\n");
+  for (const bool occluded : {false, true}) {
+    const fs::path batch = dir.path () / (occluded ? "occluded" : "plain");
+    ASSERT_EQ (runBatchTool ("plan --manifest " + quoted (dir.path () / "manifest.csv") + " --batch " + quoted (batch) +
+                               " --config " + quick + (occluded ? " --occluded" : ""),
+                             dir.path () / "plan.log"),
+               0)
+      << readText (dir.path () / "plan.log");
+    EXPECT_EQ (readText (batch / "batch.yaml").find ("\noccluded: true\n") != std::string::npos, occluded);
+    runBatchTool ("run --batch " + quoted (batch), dir.path () / "run.log");
+    // collect exits 3 when an item failed
+    EXPECT_EQ (runBatchTool ("collect --batch " + quoted (batch) + " --no-plots", dir.path () / "collect.log"), occluded ? 0 : 3)
+      << readText (dir.path () / "collect.log");
+    const auto rows = readCsv (batch / "results.csv");
+    ASSERT_EQ (rows.size (), 1u);
+    if (!occluded) {
+      EXPECT_EQ (rows[0].at ("status"), "failed");
+      EXPECT_NE (rows[0].at ("reason").find ("no face found"), std::string::npos) << rows[0].at ("reason");
+      continue;
+    }
+    EXPECT_EQ (rows[0].at ("status"), "ok") << rows[0].at ("reason");
+    EXPECT_NEAR (std::stod (rows[0].at ("scale")), 1.0, 0.05);
+    const std::string report = readText (batch / "items/scans/hand/fit.report.yaml");
+    EXPECT_NE (report.find ("\n  occlusion_aware: true\n"), std::string::npos) << report;
+  }
+  // A track batch has no use for it.
+  writeText (dir.path () / "seq/F001/Happy/000.wrl", "x");
+  EXPECT_EQ (runBatchTool ("plan --input " + quoted (dir.path () / "seq") + " --batch " + quoted (dir.path () / "b_seq") +
+                             " --occluded",
+                           dir.path () / "seq.log"),
+             3);
+  EXPECT_NE (readText (dir.path () / "seq.log").find ("--occluded is for fit batches"), std::string::npos)
+    << readText (dir.path () / "seq.log");
 }
 
 } // namespace
