@@ -67,9 +67,22 @@ TEST (ScanView, ADepthBufferMeasuresHowFarTheFrontmostPointLiesInFront)
   EXPECT_NEAR (seen.inFront (Eigen::Vector3d (-10.0, 5.0, 6.0)), -6.0, 1e-12);   // floating in front of the plane
   EXPECT_TRUE (std::isnan (seen.inFront (Eigen::Vector3d (50.0, 0.0, 0.0))));     // beside the points: no cell
   EXPECT_FALSE (seen.inFront (Eigen::Vector3d (50.0, 0.0, 0.0)) > 0.0);
+  EXPECT_EQ (seen.cell (), 2.0);
+  EXPECT_EQ (seen.cellCount (), 21u * 21u);  // 40 mm across in 2 mm cells
   // Seen from the other side the plane is in front of the hand.
   const DepthBuffer behind (points, Eigen::Vector3d (0.0, 0.0, -1.0), 2.0);
   EXPECT_NEAR (behind.inFront (Eigen::Vector3d (10.0, 5.0, 40.0)), 40.0, 1e-12);
+}
+
+TEST (ScanView, ADepthBufferOfAHugeSceneKeepsItsCellsBounded)
+{
+  // Two points 100 m apart (a room scan in mm): 2 mm cells would be 2.5e9; the cells grow instead.
+  Eigen::Matrix3Xd points (3, 3);
+  points << 0.0, 1e5, 5e4, 0.0, 1e5, 5e4, 0.0, 0.0, 10.0;
+  const DepthBuffer seen (points, Eigen::Vector3d::UnitZ (), 2.0);
+  EXPECT_LE (seen.cellCount (), 4'000'000u);
+  EXPECT_GT (seen.cell (), 40.0);
+  EXPECT_NEAR (seen.inFront (Eigen::Vector3d (5e4, 5e4, 4.0)), 6.0, 1e-9);
 }
 
 } // namespace

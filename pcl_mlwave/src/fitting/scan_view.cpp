@@ -10,6 +10,11 @@ namespace pcl {
 namespace mlwave {
 namespace fitting_detail {
 
+namespace {
+/** The most cells a depth buffer holds (8 bytes each): a face scan at 2 mm needs about 20 000. */
+constexpr std::ptrdiff_t kMaxCells = 4'000'000;
+} // namespace
+
 
 Eigen::Vector3d
 viewingAxis (const FittingTarget& target, const Eigen::Vector3d& fallback)
@@ -41,6 +46,11 @@ DepthBuffer::DepthBuffer (const Eigen::Matrix3Xd& points, const Eigen::Vector3d&
     high = high.cwiseMax (c);
   }
   origin_ = low;
+  // A scene far larger than a face (metres of room in mm) would need billions of cells: coarser cells keep the
+  // buffer bounded.
+  const Eigen::Vector2d extent = high - low;
+  cell_ = std::max (cell_, std::sqrt (extent.x () * extent.y () / static_cast<double> (kMaxCells)) + 1e-9);
+  cell_ = std::max ({cell_, extent.x () / (kMaxCells / 2.0), extent.y () / (kMaxCells / 2.0)});
   columns_ = static_cast<std::ptrdiff_t> ((high.x () - low.x ()) / cell_) + 1;
   rows_ = static_cast<std::ptrdiff_t> ((high.y () - low.y ()) / cell_) + 1;
   front_.assign (static_cast<std::size_t> (columns_ * rows_), std::numeric_limits<double>::quiet_NaN ());

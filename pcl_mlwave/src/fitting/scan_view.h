@@ -19,7 +19,8 @@ namespace fitting_detail {
 Eigen::Vector3d
 viewingAxis (const FittingTarget& target, const Eigen::Vector3d& fallback);
 
-/** \brief Points seen along one direction: per square cell across it, the depth of the frontmost point. */
+/** \brief Points seen along one direction: per square cell across it, the depth of the frontmost point. The cells
+  * grow where the points spread so far that there would be more than 4 million of them. */
 class DepthBuffer
 {
 public:
@@ -30,6 +31,10 @@ public:
   double inFront (const Eigen::Vector3d& p) const;
 
   const Eigen::Vector3d& view () const { return view_; }
+  /** \brief The cell size (mm): the one asked for, or coarser where the points spread so far that the buffer would
+    * exceed its bound (4 million cells). */
+  double cell () const { return cell_; }
+  std::size_t cellCount () const { return front_.size (); }
 
 private:
   Eigen::Vector2d across (const Eigen::Vector3d& p) const { return {across_.dot (p), up_.dot (p)}; }
