@@ -103,28 +103,27 @@ struct SensorView
   }
 };
 
-/** Per column of \a posed: 1 where the scan passes more than the gap in front of it. */
+/** Per column of \a posed: 1 where the scan passes more than the gap in front of it; empty without a \a view. */
 std::vector<std::uint8_t>
 hiddenPoints (const SensorView* view, const SimilarityTransform& transform, const Eigen::Matrix3Xd& posed)
 {
-  std::vector<std::uint8_t> hidden (static_cast<std::size_t> (posed.cols ()), 0);
   if (!view)
-    return hidden;
+    return {};
+  std::vector<std::uint8_t> hidden (static_cast<std::size_t> (posed.cols ()), 0);
   const fitting_detail::DepthBuffer& buffer = view->facing (transform);
   for (Eigen::Index i = 0; i < posed.cols (); ++i)
     hidden[static_cast<std::size_t> (i)] = buffer.inFront (posed.col (i)) > view->gap;
   return hidden;
 }
 
-/** Truncated mean squared distance and the share within the inlier distance, of \a queries to \a surface. Queries
-  * flagged in \a hidden (empty: none) cost \a hidden_cost instead, where that is less, and are left out of the
-  * coverage. */
+/** Truncated mean squared distance and the share within the inlier distance, of queries whose nearest surface
+  * points are \a nearest. Queries flagged in \a hidden (empty: none) cost \a hidden_cost instead, where that is
+  * less, and are left out of the coverage. */
 void
-oneWay (const FittingTarget& surface, const Eigen::Matrix3Xd& queries, const AutomaticInitialisationOptions& options,
+oneWay (const std::vector<NearestTargetPoint>& nearest, const AutomaticInitialisationOptions& options,
         double& residual, double& coverage, double* median, double* close,
         const std::vector<std::uint8_t>& hidden = {}, double hidden_cost = 0.0)
 {
-  const std::vector<NearestTargetPoint> nearest = surface.nearest (queries, options.threads);
   const double cap = options.residual_truncation * options.residual_truncation;
   const double close_cap = options.close_truncation * options.close_truncation;
   const double inlier = options.inlier_distance * options.inlier_distance;
@@ -167,8 +166,8 @@ score (const FittingTarget& target, const FittingTarget& mean_face, const Eigen:
   Score result;
   double forward = 0.0, backward = 0.0;
   const Eigen::Matrix3Xd posed = transform.apply (model_points);
-  oneWay (target, posed, options, forward, result.coverage, &result.median, &result.close_residual,
-          hiddenPoints (view, transform, posed), view ? view->hidden_cost : 0.0);
+  oneWay (target.nearest (posed, options.threads), options, forward, result.coverage, &result.median,
+          &result.close_residual, hiddenPoints (view, transform, posed), view ? view->hidden_cost : 0.0);
   const Eigen::Matrix3Xd back_points = transform.inverse ().apply (scan_sample);
   Eigen::Matrix3Xd near (3, back_points.cols ());
   Eigen::Index kept = 0;
@@ -181,17 +180,17 @@ score (const FittingTarget& target, const FittingTarget& mean_face, const Eigen:
   back.residual_truncation /= transform.scale;
   back.inlier_distance /= transform.scale;
   if (kept > 0) {
+    const std::vector<NearestTargetPoint> nearest = mean_face.nearest (near, options.threads);
     std::vector<std::uint8_t> occluding;
     if (view) {
       // A scan point in front of the mean face's nearest point, along the face's viewing axis, is an occluder's.
-      const std::vector<NearestTargetPoint> nearest = mean_face.nearest (near, options.threads);
       occluding.resize (nearest.size (), 0);
       for (std::size_t i = 0; i < nearest.size (); ++i)
         occluding[i] = nearest[i].index >= 0 &&
                        view->model_depth.dot (near.col (static_cast<Eigen::Index> (i)) -
                                               mean_face.points ().col (nearest[i].index)) * transform.scale > view->gap;
     }
-    oneWay (mean_face, near, back, backward, result.scan_coverage, nullptr, nullptr, occluding,
+    oneWay (nearest, back, backward, result.scan_coverage, nullptr, nullptr, occluding,
             view ? view->hidden_cost / (transform.scale * transform.scale) : 0.0);
   } else
     backward = back.residual_truncation * back.residual_truncation;
@@ -259,7 +258,7 @@ robustIcp (const FittingTarget& target, const Eigen::Matrix3Xd& model_points, Si
     for (Eigen::Index i = 0; i < model_points.cols (); ++i) {
       const NearestTargetPoint& n = nearest[static_cast<std::size_t> (i)];
       if (n.index < 0 || n.squared_distance > gate * gate || n.squared_distance > keep_below ||
-          hidden[static_cast<std::size_t> (i)])
+          (!hidden.empty () && hidden[static_cast<std::size_t> (i)]))
         continue;
       problem.model_points.col (pairs) = model_points.col (i);
       problem.targets.col (pairs) = target.points ().col (n.index);

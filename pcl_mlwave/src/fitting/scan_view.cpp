@@ -49,10 +49,13 @@ DepthBuffer::DepthBuffer (const Eigen::Matrix3Xd& points, const Eigen::Vector3d&
   // A scene far larger than a face (metres of room in mm) would need billions of cells: coarser cells keep the
   // buffer bounded.
   const Eigen::Vector2d extent = high - low;
-  cell_ = std::max (cell_, std::sqrt (extent.x () * extent.y () / static_cast<double> (kMaxCells)) + 1e-9);
-  cell_ = std::max ({cell_, extent.x () / (kMaxCells / 2.0), extent.y () / (kMaxCells / 2.0)});
-  columns_ = static_cast<std::ptrdiff_t> ((high.x () - low.x ()) / cell_) + 1;
-  rows_ = static_cast<std::ptrdiff_t> ((high.y () - low.y ()) / cell_) + 1;
+  const auto cellsAt = [&] (double cell) {
+    return (std::floor (extent.x () / cell) + 1.0) * (std::floor (extent.y () / cell) + 1.0);
+  };
+  while (cellsAt (cell_) > static_cast<double> (kMaxCells))
+    cell_ *= 1.25;
+  columns_ = static_cast<std::ptrdiff_t> (extent.x () / cell_) + 1;
+  rows_ = static_cast<std::ptrdiff_t> (extent.y () / cell_) + 1;
   front_.assign (static_cast<std::size_t> (columns_ * rows_), std::numeric_limits<double>::quiet_NaN ());
   for (Eigen::Index i = 0; i < points.cols (); ++i) {
     double& front = front_[static_cast<std::size_t> (cellOf (points.col (i)))];
