@@ -66,7 +66,7 @@ struct AutomaticInitialisationOptions
   bool occlusion_aware = false;
   /** When the search refuses the scan, search again occlusion-aware (a scan the plain search accepts keeps its pose;
     * a scan both refuse gets both reasons). Off by default (mlw_fit --occluded turns it on): it finds faces under a
-    * hand, but on 1 of 22 unoccluded unseen scans it accepted a pose 38 degrees off that the plain search had refused,
+    * hand, but on 1 of the 14 unoccluded unseen scans it accepted a pose 38 degrees off that the plain search refused,
     * and a silent bad fit is worse than a refusal. */
   bool occlusion_retry = false;
   /** Chosen on the seen occluded set and the validation sets (docs/fitting/automatic_initialisation.md): a hand's
