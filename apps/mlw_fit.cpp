@@ -73,7 +73,10 @@ main (int argc, char** argv)
       mlw_app::checkDetectedLandmarksPath (landmarks_out);
     const auto model = std::make_shared<const MultilinearWaveletModel> (loadModel (model_path));
     const std::string config_file = config_path.empty () ? mlw_app::dataFile ("launch_configs/fit_static.yaml") : config_path;
-    const FittingOptions options = mlw_app::applyFitFlags (loadFittingOptions (LaunchConfig::load (config_file)), fit_flags);
+    const LaunchConfig config = LaunchConfig::load (config_file);
+    const FittingOptions options = mlw_app::applyFitFlags (loadFittingOptions (config), fit_flags);
+    AutomaticInitialisationOptions search = loadAutomaticInitialisationOptions (config);
+    search.occlusion_retry = search.occlusion_retry || occluded;
     MultilinearWaveletFitter fitter (model);
     fitter.setOptions (options);
 
@@ -88,8 +91,6 @@ main (int argc, char** argv)
     const bool automatic = scan_flags.landmarks.empty ();
     ScanFit fit;
     try {
-      AutomaticInitialisationOptions search;
-      search.occlusion_retry = occluded;
       fit = fitScan (fitter, target, automatic ? std::nullopt : std::optional<LandmarkSet> (input.landmarks), search);
     }
     catch (const NoFaceError& error) {

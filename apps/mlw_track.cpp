@@ -65,6 +65,9 @@ main (int argc, char** argv)
   app.add_flag ("--resume,!--no-resume", settings.resume, "continue after the frames in frames.csv (default)");
   app.add_flag ("--force", settings.force,
                 "when a sequence's tracking.yaml records other settings, refit all its frames (default: refuse to resume)");
+  app.add_flag ("--occluded", settings.initialisation.occlusion_retry,
+                "a sequence without landmarks: its first frame may hold an occluder (a hand); when the pose search "
+                "refuses it, search again as mlw_fit --occluded (config initialisation.occluded)");
   mlw_app::addQuietFlag (app, settings.quiet);
   app.add_option ("--stop-after", settings.stop_after, "testing: die by SIGKILL after N frames")->group ("");
   if (const auto done = mlw_app::parse (app, argc, argv))

@@ -155,6 +155,8 @@ struct BatchContext
   std::shared_ptr<const MultilinearWaveletModel> model;
   std::unique_ptr<MultilinearWaveletFitter> fitter;
   FittingOptions fit_options;
+  /** The pose search of items without landmarks: the config's `initialisation:` section, --occluded over it. */
+  AutomaticInitialisationOptions initialisation;
   TrackSettings track;
   bool quiet = false;
 };
@@ -167,7 +169,10 @@ makeContext (const BatchSettings& settings, const RunOptions& options)
   context.quiet = options.quiet;
   const std::optional<unsigned> threads = options.threads ? options.threads : settings.threads;
   if (settings.kind == BatchKind::Fit) {
-    context.fit_options = loadFittingOptions (LaunchConfig::load (settings.config_path));
+    const LaunchConfig config = LaunchConfig::load (settings.config_path);
+    context.fit_options = loadFittingOptions (config);
+    context.initialisation = loadAutomaticInitialisationOptions (config);
+    context.initialisation.occlusion_retry = context.initialisation.occlusion_retry || settings.occluded;
     if (threads)
       context.fit_options.threads = *threads;
     context.fit_options.validate ();
@@ -218,10 +223,9 @@ runFitItem (const BatchContext& context, const BatchItem& item, const fs::path& 
   const FittingTarget target = FittingTarget::fromMesh (input.scan);
   // An item without a landmark file is fitted as mlw_fit without --landmarks: the face found on the scan (a scan
   // without one fails the item with NoFaceError's reason), every template landmark reported on the fit.
-  AutomaticInitialisationOptions search;
-  search.occlusion_retry = context.settings.occluded;
   const ScanFit fit = fitScan (*context.fitter, target,
-                               item.landmarks.empty () ? std::nullopt : std::optional<LandmarkSet> (input.landmarks), search);
+                               item.landmarks.empty () ? std::nullopt : std::optional<LandmarkSet> (input.landmarks),
+                               context.initialisation);
   const FitResult& result = fit.result;
   for (const std::string& warning : result.report.warnings)
     log ("warning: " + item.id + ": " + warning);

@@ -135,15 +135,16 @@ runInitialisationEvaluation (const InitialisationEvaluationArguments& arguments,
   const auto model = std::make_shared<const MultilinearWaveletModel> (loadModel (model_path));
   const std::string config = fs::exists (arguments.config) ? arguments.config
                                                            : dataFile ("launch_configs/" + arguments.config);
-  FittingOptions options = loadFittingOptions (LaunchConfig::load (config));
+  const LaunchConfig launch_config = LaunchConfig::load (config);
+  FittingOptions options = loadFittingOptions (launch_config);
   options.threads = arguments.threads;
   MultilinearWaveletFitter fitter (model);
   fitter.setOptions (options);
   const FaceTemplate& face = model->getFaceTemplate ();
   const LandmarkMapping bosphorus = loadLandmarkMapping (dataFile ("launch_configs/landmarks/bosphorus.yaml"));
-  AutomaticInitialisationOptions initialisation;
+  AutomaticInitialisationOptions initialisation = loadAutomaticInitialisationOptions (launch_config);
   initialisation.threads = arguments.threads;
-  initialisation.occlusion_retry = arguments.occlusion_retry;
+  initialisation.occlusion_retry = initialisation.occlusion_retry || arguments.occlusion_retry;
 
   std::ostringstream scans_csv, landmarks_csv, markdown;
   scans_csv << std::setprecision (9)
@@ -152,7 +153,7 @@ runInitialisationEvaluation (const InitialisationEvaluationArguments& arguments,
   landmarks_csv << std::setprecision (9) << "set,scan,method,landmark,error_mm\n";
   markdown << "Methods: `landmarks`: mlw_fit with the set's (noisy) landmarks and the set's unit; `automatic`: mlw_fit "
               "without landmarks and with --unit auto (pose, unit and landmarks found from the scan"
-           << (arguments.occlusion_retry ? "; --occluded: searched again occlusion-aware where the plain search refuses"
+           << (initialisation.occlusion_retry ? "; --occluded: searched again occlusion-aware where the plain search refuses"
                                           : "; the plain search alone, without --occluded")
            << "). Config: "
            << fs::path (config).filename ().string ()

@@ -297,6 +297,8 @@ trackingSettingsText (const TrackSettings& settings)
        << "\ndegraded_median_jump_mm: " << settings.track.degraded_median_jump_mm
        << "\ndegraded_coverage_drop: " << settings.track.degraded_coverage_drop
        << "\nreinitialise_degraded: " << (settings.track.reinitialise_degraded ? "true" : "false") << "\n";
+  if (settings.initialisation.occlusion_retry)  // only when set: earlier tracking.yaml files stay valid
+    text << "occluded: true\n";
   return text.str ();
 }
 
@@ -439,7 +441,7 @@ trackSequence (const SequenceInput& sequence, const fs::path& out_dir, const Mul
         const FittingTarget target = FittingTarget::fromMesh (scan);
         std::optional<SimilarityTransform> first_pose;
         // NoFaceError: the frame fails like any bad frame.
-        if (const std::optional<AutomaticInitialisation> found = tracker.firstFramePose (target, landmarks)) {
+        if (const std::optional<AutomaticInitialisation> found = tracker.firstFramePose (target, landmarks, settings.initialisation)) {
           if (!settings.quiet)
             std::cout << kTool << ": " << frame.path.string () << ": pose found without landmarks (" << found->method
                       << ")\n";
@@ -571,6 +573,9 @@ loadTrackConfig (TrackSettings& settings)
   defaults.temporal_weight = 1.0;
   settings.fit = loadFittingOptions (config, defaults);
   settings.track = loadTrackingOptions (config, settings.track);
+  const bool occluded = settings.initialisation.occlusion_retry;
+  settings.initialisation = loadAutomaticInitialisationOptions (config, settings.initialisation);
+  settings.initialisation.occlusion_retry = settings.initialisation.occlusion_retry || occluded;
   if (const auto mapping = config.getString ("track.landmark_mapping"))
     settings.landmark_mapping = *mapping == "auto" ? std::string () : *mapping;
   const std::vector<std::string> unused = config.unusedKeys ();

@@ -2,6 +2,7 @@
 // The sequence tracking of mlw_track, shared with mlw_batch: motion sequences found in a BU-4DFE-style tree, each
 // tracked frame by frame (SequenceTracker) into one output folder, resumably, and summarised.
 
+#include <pcl/mlwave/fitting/automatic_initialisation.h>
 #include <pcl/mlwave/fitting/fitting_options.h>
 #include <pcl/mlwave/tracking/sequence_metrics.h>
 #include <pcl/mlwave/tracking/sequence_tracker.h>
@@ -71,6 +72,9 @@ struct TrackSettings
   pcl::mlwave::FittingOptions fit;
   pcl::mlwave::TrackingOptions track;
   std::string landmark_mapping;  ///< empty: by landmark format (fit_support's defaultLandmarkMapping)
+  /** The pose search of a first frame without landmarks: the config's `initialisation:` section (mlw_track
+    * --occluded turns its occlusion-aware retry on). */
+  pcl::mlwave::AutomaticInitialisationOptions initialisation;
   bool resume = true;
   /** Resuming where the folder's tracking.yaml records other settings: refit every frame (true) instead of refusing. */
   bool force = false;
@@ -78,8 +82,9 @@ struct TrackSettings
   int stop_after = 0;  ///< testing: SIGKILL itself after this many frames of this process (0: never)
 };
 
-/** settings.fit and settings.track from the launch config settings.config_path (`fit:` with temporal_weight 1 by
-  * default, `track:` identity_frames and landmark_mapping); unknown keys are errors. */
+/** settings.fit, settings.track and settings.initialisation from the launch config settings.config_path (`fit:` with
+  * temporal_weight 1 by default, `track:` identity_frames and landmark_mapping, `initialisation:`); unknown keys are
+  * errors. A retry already turned on in settings.initialisation (--occluded) stays on. */
 void
 loadTrackConfig (TrackSettings& settings);
 

@@ -82,6 +82,7 @@ public:
     const FitConfig options = loadFitConfig (config, "launch_configs/fit_static.yaml", FittingOptions (), false);
     fitter_ = std::make_unique<MultilinearWaveletFitter> (model_);
     fitter_->setOptions (options.fit);
+    initialisation_ = options.initialisation;
   }
 
   PythonFitResult
@@ -97,8 +98,8 @@ public:
       const FittingTarget target = FittingTarget::fromMesh (scan);
       // No landmarks: as mlw_fit, the mean face's pose is found on the scan (NoFaceError without a face), the fit
       // runs its surface stage from it, and every template landmark is reported on the fitted face.
-      AutomaticInitialisationOptions search;
-      search.occlusion_retry = occluded;  // as mlw_fit --occluded
+      AutomaticInitialisationOptions search = initialisation_;
+      search.occlusion_retry = search.occlusion_retry || occluded;  // as mlw_fit --occluded
       ScanFit fit = fitScan (*fitter_, target, data_landmarks.empty () ? std::nullopt : std::optional<LandmarkSet> (data_landmarks),
                              search);
       out.result = std::move (fit.result);
@@ -115,6 +116,7 @@ public:
 private:
   ModelPtr model_;
   std::unique_ptr<MultilinearWaveletFitter> fitter_;
+  AutomaticInitialisationOptions initialisation_;  ///< the config's `initialisation:` section
 };
 
 py::dict

@@ -36,6 +36,7 @@ public:
     fitter_ = std::make_unique<MultilinearWaveletFitter> (model_);
     fitter_->setOptions (options.fit);
     tracker_ = std::make_unique<SequenceTracker> (*fitter_, options.track);
+    initialisation_ = options.initialisation;
   }
 
   PythonFitResult
@@ -53,7 +54,7 @@ public:
       const FittingTarget target = FittingTarget::fromMesh (scan);
       // A first frame without landmarks starts, as in mlw_track, from the face found on the scan (NoFaceError
       // without one); every template landmark is then reported on it.
-      out.initialisation = tracker_->firstFramePose (target, data_landmarks);
+      out.initialisation = tracker_->firstFramePose (target, data_landmarks, initialisation_);
       const LandmarkSet& reported = out.initialisation ? out.initialisation->landmarks : data_landmarks;
       out.result = tracker_->track (target, data_landmarks,
                                     out.initialisation ? std::optional<SimilarityTransform> (out.initialisation->similarity)
@@ -73,6 +74,7 @@ private:
   ModelPtr model_;
   std::unique_ptr<MultilinearWaveletFitter> fitter_;  // before tracker_, which refers to it
   std::unique_ptr<SequenceTracker> tracker_;
+  AutomaticInitialisationOptions initialisation_;  ///< the config's `initialisation:` section
   std::mutex mutex_;
 };
 

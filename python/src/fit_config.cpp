@@ -35,7 +35,7 @@ dictToYaml (py::handle dict)
 {
   const py::dict given = py::reinterpret_borrow<py::dict> (dict);
   py::dict document;
-  if (given.contains ("fit") || given.contains ("track"))
+  if (given.contains ("fit") || given.contains ("track") || given.contains ("initialisation"))
     document = given;
   else
     document["fit"] = given;
@@ -67,6 +67,7 @@ loadFitConfig (py::handle config, const std::string& default_file, const Fitting
   py::gil_scoped_release release;
   const LaunchConfig base = LaunchConfig::load (file);
   result.fit = loadFittingOptions (base, defaults);
+  result.initialisation = loadAutomaticInitialisationOptions (base);
   if (tracking) {
     applyTrackSection (base, result.track);
     rejectUnusedKeys (base);  // as mlw_track does for its config
@@ -77,6 +78,7 @@ loadFitConfig (py::handle config, const std::string& default_file, const Fitting
     try {
       const LaunchConfig overrides = LaunchConfig::parse (yaml, "config dict");
       result.fit = loadFittingOptions (overrides, result.fit);
+      result.initialisation = loadAutomaticInitialisationOptions (overrides, result.initialisation);
       if (tracking)
         applyTrackSection (overrides, result.track);
       rejectUnusedKeys (overrides);

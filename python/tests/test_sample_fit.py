@@ -77,6 +77,20 @@ def test_a_scan_without_a_face_raises_no_face_error():
         mlw.fit(model, plane, landmarks={"nose_tip": (0.0, 0.0, 0.0)}, config={"threads": 1})
 
 
+def test_the_configs_initialisation_section_sets_what_the_pose_search_accepts(source_dir):
+    # the sample is found with 88.7 % of the mean face within 3 mm; demanding 99 % refuses it, in fit() and in a
+    # tracker's first frame, as in mlw_fit and mlw_track
+    model = mlw.load_model()
+    scan = mlw.load_mesh(os.path.join(source_dir, "data", "sample", "bs000_E_HAPPY_0.bnt.gz"))
+    strict = {"fit": {"threads": 1}, "initialisation": {"min_coverage": 0.99}}
+    with pytest.raises(mlw.NoFaceError, match="at least 99 %"):
+        mlw.fit(model, scan, config=strict)
+    with pytest.raises(mlw.NoFaceError, match="at least 99 %"):
+        mlw.SequenceTracker(model, strict).track(scan)
+    with pytest.raises(mlw.InvalidInputError, match="unknown initialisation parameter 'initialisation.min_coverag'"):
+        mlw.fit(model, scan, config={"initialisation": {"min_coverag": 0.9}})
+
+
 def test_a_hand_over_an_eye_is_refused_unless_the_scan_is_declared_occluded(source_dir):
     # As mlw_fit --occluded: the sample with the face points within 35 mm of the left inner eye corner hidden and a
     # palm-and-forearm sheet 35 mm in front of it

@@ -136,6 +136,20 @@ TEST (MlwFitWithoutLandmarks, AScanWithoutAFaceExitsWithCodeFiveAndWritesNothing
   EXPECT_NE (readAll (help).find ("no face exits with code 5"), std::string::npos) << readAll (help);
 }
 
+TEST (MlwFitWithoutLandmarks, TheConfigsInitialisationSectionSetsWhatTheSearchAccepts)
+{
+  // The shipped sample is found with 88.7 % of the mean face within 3 mm; a config demanding 99 % refuses it (exit 5,
+  // the limit named, nothing written), so the section reaches mlw_fit's search.
+  ScratchDir dir;
+  const std::string strict = dir.write ("strict.yaml", "initialisation:\n  min_coverage: 0.99\n");
+  const std::string err = dir.file ("err.txt");
+  EXPECT_EQ (runTool (fitCommand (kSample + ".bnt.gz", dir.file ("fit.obj")) + " --config " + strict, err), 5) << readAll (err);
+  EXPECT_NE (readAll (err).find ("no face found: mean face at its best pose: 88.7 % within 3.0 mm"), std::string::npos)
+    << readAll (err);
+  EXPECT_NE (readAll (err).find ("(a face: at least 99 %"), std::string::npos) << readAll (err);
+  EXPECT_FALSE (std::filesystem::exists (dir.file ("fit.obj")));
+}
+
 TEST (MlwFitWithoutLandmarks, UnderAHandTheFaceIsFoundWithOccludedAndRefusedWithout)
 {
   // The sample with a hand over its left eye (tests/sample_under_a_hand.h).

@@ -2,6 +2,8 @@
 // found without landmarks agrees with the landmarks' pose, in a turned frame and in cm too, and scans that hold no
 // face are refused with NoFaceError.
 #include <pcl/mlwave/fitting/automatic_initialisation.h>
+#include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/common/launch_config.h>
 #include <pcl/mlwave/fitting/similarity_estimation.h>
 #include <pcl/mlwave/io/mesh_io.h>
 #include <pcl/mlwave/io/model_io.h>
@@ -222,6 +224,59 @@ TEST (AutomaticInitialisation, RefusesAHandOverBothEyesRatherThanGuess)
   }
   catch (const NoFaceError& error) {
     EXPECT_NE (std::string (error.what ()).find ("; occlusion-aware: no face found"), std::string::npos) << error.what ();
+  }
+}
+
+} // namespace
+
+namespace {
+
+TEST (AutomaticInitialisation, TheLaunchConfigsInitialisationSectionSetsTheSearchAndRejectsUnknownKeys)
+{
+  const LaunchConfig config = LaunchConfig::parse ("initialisation:\n  occluded: true\n  min_coverage: 0.6\n"
+                                                   "  max_residual: 12.5\n  roll_steps: 8\n  occluder_gap: 7\n",
+                                                   "test.yaml");
+  const AutomaticInitialisationOptions options = loadAutomaticInitialisationOptions (config);
+  EXPECT_TRUE (options.occlusion_retry);
+  EXPECT_EQ (options.min_coverage, 0.6);
+  EXPECT_EQ (options.max_residual, 12.5);
+  EXPECT_EQ (options.roll_steps, 8);
+  EXPECT_EQ (options.occluder_gap, 7.0);
+  EXPECT_EQ (options.min_scan_coverage, AutomaticInitialisationOptions ().min_scan_coverage);  // untouched
+  const auto message = [] (const std::string& yaml) {
+    try {
+      loadAutomaticInitialisationOptions (LaunchConfig::parse (yaml, "bad.yaml"));
+    }
+    catch (const FileError& error) {
+      return std::string (error.what ());
+    }
+    return std::string ("no error");
+  };
+  EXPECT_NE (message ("initialisation:\n  min_coverag: 0.6\n").find ("bad.yaml: unknown initialisation parameter 'initialisation.min_coverag'"),
+             std::string::npos);
+  EXPECT_NE (message ("initialisation:\n  min_coverage: 1.5\n").find ("min_coverage must be in [0, 1]"), std::string::npos);
+  EXPECT_NE (message ("initialisation:\n  occluded: maybe\n").find ("bad.yaml"), std::string::npos);
+  // A config without the section leaves every default.
+  EXPECT_FALSE (loadAutomaticInitialisationOptions (LaunchConfig::parse ("fit:\n  threads: 1\n", "f.yaml")).occlusion_retry);
+}
+
+TEST (AutomaticInitialisation, TheShippedConfigsSayTheLibraryDefaults)
+{
+  // The section in fit_static / fit_smooth / track_bu4dfe documents the defaults; a change to either must be made in
+  // both, or a user reading the config is told a limit the search does not use.
+  const AutomaticInitialisationOptions defaults;
+  for (const char* name : {"fit_static.yaml", "fit_smooth.yaml", "track_bu4dfe.yaml"}) {
+    const LaunchConfig config = LaunchConfig::load (std::string (MLW_SOURCE_DIR "/launch_configs/") + name);
+    ASSERT_TRUE (config.has ("initialisation.min_coverage")) << name;
+    const AutomaticInitialisationOptions shipped = loadAutomaticInitialisationOptions (config);
+    EXPECT_EQ (shipped.occlusion_retry, defaults.occlusion_retry) << name;
+    EXPECT_EQ (shipped.min_coverage, defaults.min_coverage) << name;
+    EXPECT_EQ (shipped.min_scan_coverage, defaults.min_scan_coverage) << name;
+    EXPECT_EQ (shipped.max_residual, defaults.max_residual) << name;
+    EXPECT_EQ (shipped.max_close_residual, defaults.max_close_residual) << name;
+    EXPECT_EQ (shipped.min_scale, defaults.min_scale) << name;
+    EXPECT_EQ (shipped.max_scale, defaults.max_scale) << name;
+    EXPECT_EQ (shipped.ambiguity_ratio, defaults.ambiguity_ratio) << name;
   }
 }
 

@@ -428,6 +428,42 @@ TEST_F (MlwTrackTest, SequenceWithoutAnyLandmarksStartsFromTheAutomaticPoseAndFo
   EXPECT_EQ (stderr_text.find ("error"), std::string::npos) << stderr_text;
 }
 
+TEST_F (MlwTrackTest, TheFirstFramesPoseSearchFollowsTheConfigsInitialisationSectionAndOccluded)
+{
+  // The config's `initialisation:` section reaches the first frame's pose search: demanding 99 % of the mean face
+  // within 3 mm of the scan (a face covers 60 to 90 %), no frame of the sequence without landmarks is accepted, each
+  // is listed with the search's reason, and the run exits 3. With --occluded both searches run and both reasons are
+  // given; tracking.yaml records the flag.
+  ensureData ();
+  if (IsSkipped () || HasFatalFailure ())
+    return;
+  const fs::path copy = scratch_->path () / "strict_input";
+  fs::copy (data_, copy, fs::copy_options::recursive);
+  fs::remove_all (copy / "landmarks");
+  const std::string strict =
+    scratch_->write ("strict.yaml", test::readAll (surface_pose_config_) + "initialisation:\n  min_coverage: 0.99\n");
+  const fs::path output = scratch_->path () / "strict_output";
+  ASSERT_EQ (track (copy, output, "--occluded", strict), 3) << test::readAll (output.string () + ".stderr");
+  const fs::path folder = output / "F001" / "Happy";
+  const std::vector<std::string> rows = lines (test::readAll ((folder / "frames.csv").string ()));
+  ASSERT_EQ (rows.size (), kFrames + 1u);
+  for (int f = 0; f < kFrames; ++f) {
+    const std::string& row = rows[static_cast<std::size_t> (f + 1)];
+    EXPECT_TRUE (isSkipped (row)) << row;
+    EXPECT_NE (row.find ("(a face: at least 99 %"), std::string::npos) << row;
+    EXPECT_NE (row.find ("; occlusion-aware: no face found"), std::string::npos) << row;
+  }
+  EXPECT_NE (test::readAll ((folder / "tracking.yaml").string ()).find ("\noccluded: true\n"), std::string::npos);
+  // An unknown key of the section is an error naming the file and the key, before any frame.
+  const std::string typo = scratch_->write ("typo.yaml", test::readAll (surface_pose_config_) + "initialisation:\n  min_coverag: 0.9\n");
+  const fs::path typo_output = scratch_->path () / "typo_output";
+  EXPECT_EQ (track (copy, typo_output, "", typo), 2);
+  EXPECT_NE (test::readAll (typo_output.string () + ".stderr").find (typo + ": unknown initialisation parameter 'initialisation.min_coverag'"),
+             std::string::npos)
+    << test::readAll (typo_output.string () + ".stderr");
+  EXPECT_FALSE (fs::exists (typo_output / "F001"));
+}
+
 TEST_F (MlwTrackTest, SequenceWithoutAFittedFrameExitsWithThree)
 {
   const fs::path copy = scratch_->path () / "empty_input" / "S1";
