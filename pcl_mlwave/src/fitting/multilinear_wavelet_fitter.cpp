@@ -362,10 +362,31 @@ private:
     values_.col (c) = value;
   }
 
+  /** The fitted shape (model frame, grid order). Gathered per vertex from the vertex-coefficient map on the fit's
+    * threads: the same products summed in the same (ascending coefficient) order as the model's scatter synthesis,
+    * so the shape is bit for bit the one synthesiseCoefficients gives, without its transposed and permuted copies. */
   Eigen::Matrix3Xd
   shape () const
   {
-    return model_.synthesiseCoefficients (values_.transpose ());
+    const VertexCoefficientMap& map = *fitter_.map_;
+    const int vertices = map.numVertices ();
+    Eigen::Matrix3Xd result (3, vertices);
+    constexpr int kBlock = 2048;
+    detail::parallelFor<int> ((vertices + kBlock - 1) / kBlock, options_.threads, [&] (int block) {
+      for (int g = block * kBlock; g < std::min (vertices, (block + 1) * kBlock); ++g) {
+        const IndexSpan coefficients = map.coefficients (g);
+        const double* weights = map.weights (g);
+        double x = 0.0, y = 0.0, z = 0.0;
+        for (std::size_t k = 0; k < coefficients.size (); ++k) {
+          const double* value = values_.col (coefficients[k]).data ();
+          x += weights[k] * value[0];
+          y += weights[k] * value[1];
+          z += weights[k] * value[2];
+        }
+        result.col (g) << x, y, z;
+      }
+    });
+    return result;
   }
 
   void
