@@ -238,6 +238,36 @@ TEST (ProjectedSynthesisPatch, StacksItsMembersResidualsAndJacobiansExactly)
   ASSERT_TRUE (patch.Evaluate (blocks.data (), values_only.data (), nullptr));
   EXPECT_LT ((values_only - residuals).cwiseAbs ().maxCoeff (), 1e-14 * (1.0 + residuals.norm ()));
   expectJacobiansMatchNumericDifferences (patch, points[0], f);
+  {
+    // Reading the coefficients' values and derivatives from a CoefficientTable (refreshed once per evaluation, as
+    // the level problems do) gives the same residuals and Jacobians bit for bit; a stale table gives others, so the
+    // patch does read it; a coefficient the table does not hold is refused.
+    fitting_detail::CoefficientTable table (f.model, joint, 0, f.model.numCoefficients (), 2);
+    table.update ();
+    const fitting_detail::ProjectedSynthesisPatch tabled (f.model, members, &table);
+    Eigen::VectorXd tabled_residuals (7);
+    std::vector<Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>> tabled_jacobians (
+      k_count, Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> (7, 6));
+    std::vector<double*> tabled_pointers;
+    for (auto& j : tabled_jacobians)
+      tabled_pointers.push_back (j.data ());
+    ASSERT_TRUE (tabled.Evaluate (blocks.data (), tabled_residuals.data (), tabled_pointers.data ()));
+    EXPECT_EQ (tabled_residuals, residuals);
+    for (int k = 0; k < k_count; ++k)
+      EXPECT_EQ (tabled_jacobians[k], jacobians[k]) << k;
+    joint.col (shared.front ().coefficient) *= 1.1;
+    Eigen::VectorXd stale (7), fresh (7), direct (7);
+    ASSERT_TRUE (tabled.Evaluate (blocks.data (), stale.data (), nullptr));
+    EXPECT_EQ (stale, residuals);
+    table.PrepareForEvaluation (false, true);
+    ASSERT_TRUE (tabled.Evaluate (blocks.data (), fresh.data (), nullptr));
+    ASSERT_TRUE (patch.Evaluate (blocks.data (), direct.data (), nullptr));
+    EXPECT_EQ (fresh, direct);
+    EXPECT_GT ((fresh - residuals).norm (), 1e-6);
+    joint.col (shared.front ().coefficient) /= 1.1;
+    fitting_detail::CoefficientTable partial (f.model, joint, shared.front ().coefficient + 1, f.model.numCoefficients (), 1);
+    EXPECT_THROW ((fitting_detail::ProjectedSynthesisPatch {f.model, members, &partial}), InvalidInputError);
+  }
   // Members whose points are descriptions (no copies of the model's data, as the level solver builds them) make
   // the same patch; a description alone cannot be evaluated.
   std::vector<std::unique_ptr<fitting_detail::ProjectedSynthesisCost>> described;

@@ -5,6 +5,7 @@
 #include "fit_schedule.h"
 #include "fitting_support.h"
 #include "bi_laplacian_smoothing_residual.h"
+#include "coefficient_table.h"
 #include "landmark_residual.h"
 #include "point_to_plane_residual.h"
 #include "projected_synthesis_patch.h"
@@ -60,9 +61,11 @@ struct BlockListHash
 
 /** \a terms with the same parameter blocks and no loss merged into one ProjectedSynthesisPatch each (a loss
   * acts per residual block, so terms under one stay alone); the energy is unchanged. Lone terms become patches
-  * of one too: the patchable terms' points are descriptions, and only patches read the model's data. */
+  * of one too: the patchable terms' points are descriptions, and only patches read the model's data. The patches
+  * read their coefficients' values and derivatives from \a table, the problem's evaluation callback. */
 std::vector<BuiltTerm>
-mergeIntoPatches (const MultilinearWaveletModel& model, std::vector<BuiltTerm> terms)
+mergeIntoPatches (const MultilinearWaveletModel& model, std::vector<BuiltTerm> terms,
+                  const fitting_detail::CoefficientTable& table)
 {
   // Groups in the order of their first term (not the map's, which follows heap addresses), so that a fit is
   // reproducible bit for bit from run to run (sharded batch runs and resumed sequences rely on it).
@@ -75,7 +78,7 @@ mergeIntoPatches (const MultilinearWaveletModel& model, std::vector<BuiltTerm> t
     for (std::size_t i : indices)
       members.emplace_back (static_cast<fitting_detail::ProjectedSynthesisCost*> (terms[i].cost.release ()));
     BuiltTerm patch;
-    patch.cost = std::make_unique<fitting_detail::ProjectedSynthesisPatch> (model, members);
+    patch.cost = std::make_unique<fitting_detail::ProjectedSynthesisPatch> (model, members, &table);
     patch.blocks = std::move (terms[indices.front ()].blocks);
     patch.loss = terms[indices.front ()].loss;
     merged.push_back (std::move (patch));
@@ -624,12 +627,14 @@ private:
 
   /** Adds \a terms to a problem over the coefficients of \a range, bounds them by the box prior, solves. */
   SolveOutcome
-  solve (std::vector<BuiltTerm>& terms, const FreeRange& range, FittingStage stage, unsigned threads)
+  solve (std::vector<BuiltTerm>& terms, const FreeRange& range, FittingStage stage, unsigned threads,
+         ceres::EvaluationCallback* callback = nullptr)
   {
     if (terms.empty ())
       return SolveOutcome ();
     fitting_detail::BoxPrior box (true);  // before the problem: it owns the problem's manifolds
     ceres::Problem::Options problem_options;
+    problem_options.evaluation_callback = callback;
     problem_options.enable_fast_removal = false;
     problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -736,8 +741,10 @@ private:
       for (int c = range.begin; c < range.end; ++c)
         if (std::optional<BuiltTerm> term = temporalCoefficientTerm (c))
           terms.push_back (std::move (*term));
-    terms = mergeIntoPatches (model_, std::move (terms));
-    const SolveOutcome outcome = solve (terms, range, stage, detail::workerCount (options_.threads));
+    const unsigned threads = detail::workerCount (options_.threads);
+    fitting_detail::CoefficientTable table (model_, weights_, range.begin, range.end, threads);
+    terms = mergeIntoPatches (model_, std::move (terms), table);
+    const SolveOutcome outcome = solve (terms, range, stage, threads, &table);
     term_scale_ = 1.0;
     building_patches_ = false;
     surface_loss_ = makeSurfaceLoss (options_.surface_loss, options_.surface_loss_scale, 1.0);

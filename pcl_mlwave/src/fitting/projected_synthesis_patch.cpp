@@ -3,12 +3,21 @@
 #include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/model/multilinear_wavelet_model.h>
 
+#include <string>
+
 namespace pcl {
 namespace mlwave {
 namespace fitting_detail {
 
 ProjectedSynthesisPatch::ProjectedSynthesisPatch (const MultilinearWaveletModel& model,
                                                   const std::vector<std::unique_ptr<ProjectedSynthesisCost>>& members)
+: ProjectedSynthesisPatch (model, members, nullptr)
+{}
+
+ProjectedSynthesisPatch::ProjectedSynthesisPatch (const MultilinearWaveletModel& model,
+                                                  const std::vector<std::unique_ptr<ProjectedSynthesisCost>>& members,
+                                                  const CoefficientTable* table)
+: table_ (table)
 {
   if (members.empty ())
     throw InvalidInputError ("fitting patch: no member terms");
@@ -20,13 +29,22 @@ ProjectedSynthesisPatch::ProjectedSynthesisPatch (const MultilinearWaveletModel&
   if (m2_ != model.identityRank () || m3_ != model.expressionRank ())
     throw InvalidInputError ("fitting patch: members of another model");
   const auto k = static_cast<Eigen::Index> (first.coefficients ().size ());
-  const MultilinearWaveletModel::Coefficients& coefficients = model.getCoefficients ();
-  means_.resize (3, k);
-  cores_.resize (coefficients.core.rows (), k);
-  for (Eigen::Index i = 0; i < k; ++i) {
-    const int c = first.coefficients ()[static_cast<std::size_t> (i)];
-    means_.col (i) = coefficients.mean.col (c);
-    cores_.col (i) = coefficients.core.col (c);
+  coefficients_ = first.coefficients ();
+  if (table_) {
+    for (int c : coefficients_)
+      if (!table_->holds (c))
+        throw InvalidInputError ("fitting patch: coefficient " + std::to_string (c) + " is not in the table");
+  }
+  else {
+    // Without a table each patch evaluates its coefficients itself, from its own copy of their means and cores.
+    const MultilinearWaveletModel::Coefficients& coefficients = model.getCoefficients ();
+    means_.resize (3, k);
+    cores_.resize (coefficients.core.rows (), k);
+    for (Eigen::Index i = 0; i < k; ++i) {
+      const int c = coefficients_[static_cast<std::size_t> (i)];
+      means_.col (i) = coefficients.mean.col (c);
+      cores_.col (i) = coefficients.core.col (c);
+    }
   }
   alphas_.resize (k, static_cast<Eigen::Index> (members.size ()));
   int rows = 0;
@@ -62,22 +80,27 @@ ProjectedSynthesisPatch::evaluateFixed (double const* const* parameters, double*
   const int m2 = M2 == Eigen::Dynamic ? m2_ : M2;
   const int m3 = M3 == Eigen::Dynamic ? m3_ : M3;
   const int block = m2 + m3;
-  const Eigen::Index k_count = means_.cols ();
-  // s_k and ds_k/d[w2; w3] (3 x block) of every coefficient, once for all members.
-  Eigen::Matrix3Xd values (3, k_count);
-  Eigen::Matrix<double, 3, Eigen::Dynamic> derivatives (3, k_count * block);
-  for (Eigen::Index k = 0; k < k_count; ++k) {
-    const Eigen::Map<const Eigen::Matrix<double, M2, 1>> w2 (parameters[k], m2);
-    const Eigen::Map<const Eigen::Matrix<double, M3, 1>> w3 (parameters[k] + m2, m3);
-    const double* core = cores_.col (k).data ();
-    Eigen::Map<Derivative> d (derivatives.data () + 3 * block * k, 3, block);
-    for (int a = 0; a < m2; ++a)
-      d.col (a).noalias () = Eigen::Map<const Eigen::Matrix<double, 3, M3>> (core + 3 * m3 * a, 3, m3) * w3;
-    d.rightCols (m3).noalias () = w2[0] * Eigen::Map<const Eigen::Matrix<double, 3, M3>> (core, 3, m3);
-    for (int a = 1; a < m2; ++a)
-      d.rightCols (m3).noalias () += w2[a] * Eigen::Map<const Eigen::Matrix<double, 3, M3>> (core + 3 * m3 * a, 3, m3);
-    values.col (k).noalias () = means_.col (k) + d.leftCols (m2) * w2;
+  const auto k_count = static_cast<Eigen::Index> (coefficients_.size ());
+  // s_k and ds_k/d[w2; w3] (3 x block) of every coefficient, once for all members: from the table when the
+  // problem keeps one (refreshed once per evaluation for all blocks), else computed here.
+  Eigen::Matrix3Xd values;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> derivatives;
+  if (!table_) {
+    values.resize (3, k_count);
+    derivatives.resize (3, k_count * block);
+    for (Eigen::Index k = 0; k < k_count; ++k)
+      evaluateCoefficient<M2, M3> (means_.col (k).data (), cores_.col (k).data (), parameters[k], parameters[k] + m2, m2,
+                                   m3, values.col (k).data (), derivatives.data () + 3 * block * k);
   }
+  const auto value = [&] (Eigen::Index k) {
+    return Eigen::Map<const Eigen::Vector3d> (table_ ? table_->value (coefficients_[static_cast<std::size_t> (k)])
+                                                     : values.col (k).data ());
+  };
+  const auto derivative = [&] (Eigen::Index k) {
+    return Eigen::Map<const Derivative> (table_ ? table_->derivative (coefficients_[static_cast<std::size_t> (k)])
+                                                : derivatives.data () + 3 * block * k,
+                                         3, block);
+  };
   const int members = numMembers ();
   for (int m = 0; m < members; ++m) {
     const int begin = row_offsets_[static_cast<std::size_t> (m)];
@@ -85,7 +108,7 @@ ProjectedSynthesisPatch::evaluateFixed (double const* const* parameters, double*
     const double* alpha = alphas_.col (m).data ();
     Eigen::Vector3d x = Eigen::Vector3d::Zero ();
     for (Eigen::Index k = 0; k < k_count; ++k)
-      x += alpha[k] * values.col (k);
+      x += alpha[k] * value (k);
     if (rows == 1) {
       // A point-to-plane row: r = q x + o, dr/dw_k = alpha_k q D_k.
       const Eigen::RowVector3d q = projections_.row (begin);
@@ -95,7 +118,7 @@ ProjectedSynthesisPatch::evaluateFixed (double const* const* parameters, double*
       for (Eigen::Index k = 0; k < k_count; ++k)
         if (jacobians[k])
           Eigen::Map<Eigen::Matrix<double, 1, B>> (jacobians[k] + static_cast<std::ptrdiff_t> (begin) * block, 1, block)
-            .noalias () = alpha[k] * (q * Eigen::Map<const Derivative> (derivatives.data () + 3 * block * k, 3, block));
+            .noalias () = alpha[k] * (q * derivative (k));
       continue;
     }
     if (rows == 3) {
@@ -108,7 +131,7 @@ ProjectedSynthesisPatch::evaluateFixed (double const* const* parameters, double*
         if (jacobians[k])
           Eigen::Map<Eigen::Matrix<double, 3, B, Eigen::RowMajor>> (jacobians[k] + static_cast<std::ptrdiff_t> (begin) * block,
                                                                    3, block)
-            .noalias () = alpha[k] * (projection * Eigen::Map<const Derivative> (derivatives.data () + 3 * block * k, 3, block));
+            .noalias () = alpha[k] * (projection * derivative (k));
       continue;
     }
     using Rows = Eigen::Matrix<double, Eigen::Dynamic, 3>;
@@ -120,7 +143,7 @@ ProjectedSynthesisPatch::evaluateFixed (double const* const* parameters, double*
       if (jacobians[k]) {
         Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, B, Eigen::RowMajor>> jacobian (
           jacobians[k] + static_cast<std::ptrdiff_t> (begin) * block, rows, block);
-        jacobian.noalias () = alpha[k] * (projection * Eigen::Map<const Derivative> (derivatives.data () + 3 * block * k, 3, block));
+        jacobian.noalias () = alpha[k] * (projection * derivative (k));
       }
   }
   return true;

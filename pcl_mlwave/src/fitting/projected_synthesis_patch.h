@@ -1,6 +1,7 @@
 #pragma once
 // Internal: many fitting terms over the same coefficients as one Ceres residual block.
 
+#include "coefficient_table.h"
 #include "projected_synthesis_cost.h"
 
 #include <memory>
@@ -26,6 +27,10 @@ public:
     * points may be descriptions (SynthesisedPoint::description): the means and cores come from \a model. */
   ProjectedSynthesisPatch (const MultilinearWaveletModel& model,
                            const std::vector<std::unique_ptr<ProjectedSynthesisCost>>& members);
+  /** \brief The same, reading every coefficient's value and derivative from \a table (which must hold them all, be
+    * the problem's evaluation callback and outlive the patch) instead of computing them. */
+  ProjectedSynthesisPatch (const MultilinearWaveletModel& model,
+                           const std::vector<std::unique_ptr<ProjectedSynthesisCost>>& members, const CoefficientTable* table);
 
   bool
   Evaluate (double const* const* parameters, double* residuals, double** jacobians) const override;
@@ -38,6 +43,8 @@ private:
 
   int m2_ = 0;
   int m3_ = 0;
+  const CoefficientTable* table_ = nullptr;
+  std::vector<int> coefficients_;    ///< the K coefficients, in the members' block order
   Eigen::Matrix3Xd means_;           ///< 3 x K
   Eigen::MatrixXd cores_;            ///< (3 m2 m3) x K
   Eigen::MatrixXd alphas_;           ///< K x members: column m holds member m's weights of the K coefficients
