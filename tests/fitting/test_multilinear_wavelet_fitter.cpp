@@ -134,6 +134,43 @@ TEST (MultilinearWaveletFitter, WeightsStayInsideTheBoxWhenTheScanLiesOutsideIt)
   EXPECT_GT (largest, 0.99);
 }
 
+TEST (MultilinearWaveletFitter, SmoothingStencilsComputedOnFirstUseGiveTheFitsOfAFreshFitter)
+{
+  // The fitter computes the smoothing stencils of a level's vertices when a problem first needs them: a fit that
+  // smooths only while initialising (coarse vertices) leaves the fine ones for a later smoothed fit. That later
+  // fit, level solver or paper solver, must equal the same fit on a fresh fitter bit for bit.
+  const auto model = landmarkedModel ();
+  const Truth truth = truthOf (*model, 0.5, 21);
+  const SimilarityTransform similarity = knownSimilarity ();
+  const FittingTarget target = cleanScan (model->getFaceTemplate (), truth.shape, similarity);
+  const LandmarkSet landmarks = landmarksOn (model->getFaceTemplate (), truth.shape, similarity);
+  FittingOptions coarse = smallModelOptions ();
+  coarse.landmark_smoothing_weight = 100.0;
+  coarse.landmark_last_level = 0;
+  coarse.vertex_sampling_levels = 0;  // the initialisation smooths at the base vertices only
+  FittingOptions smoothed = smallModelOptions ();
+  smoothed.smoothing_weight = 10.0;
+  for (const FittingSolver solver : {FittingSolver::LevelProblem, FittingSolver::PerCoefficient}) {
+    smoothed.solver = solver;
+    MultilinearWaveletFitter reused (model);
+    reused.setOptions (coarse);
+    const FitResult first = reused.fit (target, landmarks);
+    reused.setOptions (smoothed);
+    const FitResult later = reused.fit (target, landmarks);
+    MultilinearWaveletFitter fresh (model);
+    fresh.setOptions (smoothed);
+    const FitResult alone = fresh.fit (target, landmarks);
+    EXPECT_EQ (later.fitted_vertices, alone.fitted_vertices) << toString (solver);
+    EXPECT_EQ (later.identity_weights, alone.identity_weights) << toString (solver);
+    // The smoothing acts: the smoothed fit is not the unsmoothed one.
+    FittingOptions plain = smoothed;
+    plain.smoothing_weight = 0.0;
+    fresh.setOptions (plain);
+    EXPECT_GT (maxVertexError (fresh.fit (target, landmarks).fitted_vertices, alone.fitted_vertices), 1e-6) << toString (solver);
+    EXPECT_GT (maxVertexError (first.fitted_vertices, alone.fitted_vertices), 1e-6);
+  }
+}
+
 TEST (MultilinearWaveletFitter, CorrectsAMirroredLabellingWithAWarning)
 {
   const auto model = landmarkedModel ();

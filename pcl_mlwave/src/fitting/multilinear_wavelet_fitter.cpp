@@ -126,12 +126,16 @@ combination (const std::vector<CoefficientContribution>& contributions, const Ei
 
 } // namespace
 
-/** Stencil contributions of the smoothing term at every grid vertex (empty where the reference skips it),
-  * and for each coefficient the vertices whose stencil it enters (the per-coefficient scheme's index). */
+/** Stencil contributions of the smoothing term at every grid vertex (empty where the reference skips it, or until its
+  * level is computed), and for each coefficient the vertices whose stencil it enters (the per-coefficient scheme's
+  * index). */
 struct MultilinearWaveletFitter::Precomputed
 {
   std::vector<std::vector<CoefficientContribution>> stencils;
   std::vector<std::vector<int>> stencils_of_coefficient;
+  std::vector<std::vector<int>> vertices_of_level;      ///< grid vertices by the level that introduces them
+  std::unique_ptr<std::once_flag[]> level_once;         ///< one per level: its vertices' stencils computed
+  std::once_flag index_once;
 };
 
 MultilinearWaveletFitter::MultilinearWaveletFitter (MultilinearWaveletModel::ConstPtr model)
@@ -140,6 +144,15 @@ MultilinearWaveletFitter::MultilinearWaveletFitter (MultilinearWaveletModel::Con
   if (!model_)
     throw InvalidInputError ("multilinear wavelet fitter: no model");
   map_ = std::make_unique<const VertexCoefficientMap> (*model_);
+  smoothing_ = std::make_unique<Precomputed> ();
+  const SubdivisionHierarchy& hierarchy = model_->getHierarchy ();
+  const std::vector<int>& to_hierarchy = model_->gridToHierarchy ();
+  smoothing_->stencils.resize (to_hierarchy.size ());
+  smoothing_->vertices_of_level.resize (static_cast<std::size_t> (hierarchy.numLevels ()));
+  for (std::size_t g = 0; g < to_hierarchy.size (); ++g)
+    smoothing_->vertices_of_level[static_cast<std::size_t> (hierarchy.coefficientLevel (to_hierarchy[g]))].push_back (
+      static_cast<int> (g));
+  smoothing_->level_once = std::make_unique<std::once_flag[]> (smoothing_->vertices_of_level.size ());
 }
 
 MultilinearWaveletFitter::~MultilinearWaveletFitter () = default;
@@ -152,59 +165,65 @@ MultilinearWaveletFitter::setOptions (const FittingOptions& options)
 }
 
 const MultilinearWaveletFitter::Precomputed&
-MultilinearWaveletFitter::smoothingTerms () const
+MultilinearWaveletFitter::smoothingTerms (int up_to_level, bool coefficient_index) const
 {
-  std::call_once (smoothing_once_, [this] {
-    auto pre = std::make_unique<Precomputed> ();
-    const FaceTemplate& face = model_->getFaceTemplate ();
-    const int vertices = static_cast<int> (face.numVertices ());
-    const int n = model_->numCoefficients ();
-    pre->stencils.resize (static_cast<std::size_t> (vertices));
-    // Dense accumulation per block of vertices: merging ~25 rows of ~90 contributions by sorting would
-    // dominate; a scratch array indexed by coefficient touches each entry once.
-    constexpr int kBlock = 512;
-    detail::parallelFor<int> ((vertices + kBlock - 1) / kBlock, options_.threads, [&] (int block) {
-      std::vector<double> sums (static_cast<std::size_t> (n), 0.0);
-      std::vector<std::uint8_t> seen (static_cast<std::size_t> (n), 0);
-      std::vector<int> touched;
-      for (int g = block * kBlock; g < std::min (vertices, (block + 1) * kBlock); ++g) {
-        const std::vector<GridWeight> stencil = biLaplacianStencil (face, g);
-        if (stencil.empty ())
-          continue;
-        touched.clear ();
-        for (const GridWeight& gw : stencil) {
-          const IndexSpan coefficients = map_->coefficients (gw.vertex);
-          const double* weights = map_->weights (gw.vertex);
-          for (std::size_t k = 0; k < coefficients.size (); ++k) {
-            const auto c = static_cast<std::size_t> (coefficients[k]);
-            if (!seen[c]) {
-              seen[c] = 1;
-              touched.push_back (coefficients[k]);
+  Precomputed& pre = *smoothing_;
+  const int levels = static_cast<int> (pre.vertices_of_level.size ());
+  const int last = coefficient_index ? levels - 1 : std::min (up_to_level, levels - 1);
+  const FaceTemplate& face = model_->getFaceTemplate ();
+  const int n = model_->numCoefficients ();
+  for (int level = 0; level <= last; ++level)
+    std::call_once (pre.level_once[static_cast<std::size_t> (level)], [&] {
+      const std::vector<int>& vertices = pre.vertices_of_level[static_cast<std::size_t> (level)];
+      const int count = static_cast<int> (vertices.size ());
+      // Dense accumulation per block of vertices: merging ~25 rows of ~90 contributions by sorting would
+      // dominate; a scratch array indexed by coefficient touches each entry once.
+      constexpr int kBlock = 512;
+      detail::parallelFor<int> ((count + kBlock - 1) / kBlock, options_.threads, [&] (int block) {
+        std::vector<double> sums (static_cast<std::size_t> (n), 0.0);
+        std::vector<std::uint8_t> seen (static_cast<std::size_t> (n), 0);
+        std::vector<int> touched;
+        for (int i = block * kBlock; i < std::min (count, (block + 1) * kBlock); ++i) {
+          const int g = vertices[static_cast<std::size_t> (i)];
+          const std::vector<GridWeight> stencil = biLaplacianStencil (face, g);
+          if (stencil.empty ())
+            continue;
+          touched.clear ();
+          for (const GridWeight& gw : stencil) {
+            const IndexSpan coefficients = map_->coefficients (gw.vertex);
+            const double* weights = map_->weights (gw.vertex);
+            for (std::size_t k = 0; k < coefficients.size (); ++k) {
+              const auto c = static_cast<std::size_t> (coefficients[k]);
+              if (!seen[c]) {
+                seen[c] = 1;
+                touched.push_back (coefficients[k]);
+              }
+              sums[c] += gw.weight * weights[k];
             }
-            sums[c] += gw.weight * weights[k];
+          }
+          std::sort (touched.begin (), touched.end ());
+          double largest = 0.0;
+          for (int c : touched)
+            largest = std::max (largest, std::abs (sums[static_cast<std::size_t> (c)]));
+          std::vector<CoefficientContribution>& out = pre.stencils[static_cast<std::size_t> (g)];
+          for (int c : touched) {
+            const double w = sums[static_cast<std::size_t> (c)];
+            if (std::abs (w) > 1e-12 * largest)  // affine parts cancel to rounding
+              out.push_back ({c, w});
+            sums[static_cast<std::size_t> (c)] = 0.0;
+            seen[static_cast<std::size_t> (c)] = 0;
           }
         }
-        std::sort (touched.begin (), touched.end ());
-        double largest = 0.0;
-        for (int c : touched)
-          largest = std::max (largest, std::abs (sums[static_cast<std::size_t> (c)]));
-        std::vector<CoefficientContribution>& out = pre->stencils[static_cast<std::size_t> (g)];
-        for (int c : touched) {
-          const double w = sums[static_cast<std::size_t> (c)];
-          if (std::abs (w) > 1e-12 * largest)  // affine parts cancel to rounding
-            out.push_back ({c, w});
-          sums[static_cast<std::size_t> (c)] = 0.0;
-          seen[static_cast<std::size_t> (c)] = 0;
-        }
-      }
+      });
     });
-    pre->stencils_of_coefficient.resize (static_cast<std::size_t> (n));
-    for (int g = 0; g < vertices; ++g)
-      for (const CoefficientContribution& entry : pre->stencils[static_cast<std::size_t> (g)])
-        pre->stencils_of_coefficient[static_cast<std::size_t> (entry.coefficient)].push_back (g);
-    smoothing_ = std::move (pre);
-  });
-  return *smoothing_;
+  if (coefficient_index)
+    std::call_once (pre.index_once, [&] {
+      pre.stencils_of_coefficient.resize (static_cast<std::size_t> (n));
+      for (std::size_t g = 0; g < pre.stencils.size (); ++g)
+        for (const CoefficientContribution& entry : pre.stencils[g])
+          pre.stencils_of_coefficient[static_cast<std::size_t> (entry.coefficient)].push_back (static_cast<int> (g));
+    });
+  return pre;
 }
 
 LandmarkSet
@@ -695,13 +714,13 @@ private:
   {
     const int vertices = static_cast<int> (face_.numVertices ());
     const double smoothing = smoothingWeight (stage);
-    const Precomputed* stencils = smoothing > 0.0 ? &fitter_.smoothingTerms () : nullptr;
     bool temporal = false, temporal_at_coefficients = false;
     temporalForms (stage, temporal, temporal_at_coefficients);
     // Vertex terms at the vertices of level + vertex_sampling_levels only, weighted up by the sampling ratio.
     const int finest = model_.getHierarchy ().finestLevel ();
     const int sample_level = options_.vertex_sampling_levels < 0 ? finest
                                                                    : std::min (finest, level_ + options_.vertex_sampling_levels);
+    const Precomputed* stencils = smoothing > 0.0 ? &fitter_.smoothingTerms (sample_level) : nullptr;
     const auto sampled = [&] (int g) { return vertex_level_[static_cast<std::size_t> (g)] <= sample_level; };
     int sampled_unmasked = 0;
     for (int g = 0; g < vertices; ++g)
@@ -759,7 +778,7 @@ private:
   solveEachCoefficient (FittingStage stage, const FreeRange& range)
   {
     const double smoothing = smoothingWeight (stage);
-    const Precomputed* stencils = smoothing > 0.0 ? &fitter_.smoothingTerms () : nullptr;
+    const Precomputed* stencils = smoothing > 0.0 ? &fitter_.smoothingTerms (0, true) : nullptr;
     bool temporal = false, temporal_at_coefficients = false;
     temporalForms (stage, temporal, temporal_at_coefficients);
     const SynthesisBasis& basis = model_.getSynthesisBasis ();

@@ -87,14 +87,16 @@ private:
   struct Precomputed;
   class Run;
 
-  const Precomputed& smoothingTerms () const;
+  /** The smoothing stencils of every grid vertex of levels 0 to \a up_to_level, computed on first use, one level at a
+    * time (a static fit smooths only in its initialisation, at the vertices of levels 0-4); with \a coefficient_index
+    * every level and the per-coefficient index too. Safe to call from concurrent fits. */
+  const Precomputed& smoothingTerms (int up_to_level, bool coefficient_index = false) const;
 
   MultilinearWaveletModel::ConstPtr model_;
   FittingOptions options_;
   /** The synthesis basis transposed (grid vertex -> coefficients); internal (src/fitting). */
   std::unique_ptr<const VertexCoefficientMap> map_;
-  mutable std::once_flag smoothing_once_;
-  mutable std::unique_ptr<Precomputed> smoothing_;
+  std::unique_ptr<Precomputed> smoothing_;  ///< filled lazily by smoothingTerms (its parts are once-guarded)
 };
 
 } // namespace mlwave
