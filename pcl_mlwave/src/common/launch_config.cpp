@@ -133,5 +133,13 @@ LaunchConfig::unusedKeys () const
   return unused;
 }
 
+void
+LaunchConfig::rejectUnknownKeys (const std::string& section, const std::string& what) const
+{
+  for (const std::string& key : unusedKeys ())
+    if (key.rfind (section, 0) == 0)
+      throw FileError (source (), "unknown " + what + " '" + key + "'");
+}
+
 } // namespace mlwave
 } // namespace pcl

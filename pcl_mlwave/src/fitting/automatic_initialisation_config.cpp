@@ -46,9 +46,7 @@ loadAutomaticInitialisationOptions (const LaunchConfig& config, AutomaticInitial
   number ("max_scale", options.max_scale);
   number ("ambiguity_ratio", options.ambiguity_ratio);
   number ("ambiguity_rotation_deg", options.ambiguity_rotation_deg);
-  for (const std::string& key : config.unusedKeys ())
-    if (key.rfind (section, 0) == 0)
-      throw FileError (config.source (), "unknown initialisation parameter '" + key + "'");
+  config.rejectUnknownKeys (section, "initialisation parameter");
   try {
     options.validate ();
   }

@@ -191,9 +191,7 @@ loadFittingOptions (const LaunchConfig& config, FittingOptions options)
   number ("max_landmark_surface_distance", options.max_landmark_surface_distance);
   if (const auto value = config.getBool ("fit.correct_mirrored_landmarks"))
     options.correct_mirrored_landmarks = *value;
-  for (const std::string& key : config.unusedKeys ())
-    if (key.rfind ("fit.", 0) == 0)
-      throw FileError (config.source (), "unknown fitting parameter '" + key + "'");
+  config.rejectUnknownKeys ("fit.", "fitting parameter");
   try {
     options.validate ();
   }

@@ -32,6 +32,9 @@ public:
 
   /** \brief Scalar keys (dotted) that no get* call asked for. */
   std::vector<std::string> unusedKeys () const;
+  /** \brief Throws FileError naming the file for the first key under \a section (e.g. "fit.") that no get* call
+    * asked for: "unknown <what> '<key>'". A loader of a section calls it after reading every key it knows. */
+  void rejectUnknownKeys (const std::string& section, const std::string& what) const;
   const std::string& source () const;
 
 private:
