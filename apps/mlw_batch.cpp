@@ -79,7 +79,7 @@ main (int argc, char** argv)
   plan->add_option ("--unit", unit, "unit of the scans and landmarks (fit): mm (default), cm, m or auto")
     ->check (CLI::IsMember ({"mm", "cm", "m", "auto"}));
   plan->add_flag ("--occluded", occluded,
-                  "fit items without landmarks: the scans may hold occluders (as mlw_fit --occluded)");
+                  "items without landmarks (a scan, or a sequence's first frame): they may hold occluders (as mlw_fit --occluded)");
   plan->add_flag ("--replace", replace, "overwrite another plan in BATCH (its item records no longer match)");
 
   // run
@@ -147,8 +147,6 @@ main (int argc, char** argv)
       settings.threads = plan_threads;
       settings.landmark_mapping = landmark_mapping;
       settings.unit = unit;
-      if (occluded && settings.kind != BatchKind::Fit)
-        throw InvalidInputError ("--occluded is for fit batches (static scans), not track");
       settings.occluded = occluded;
       writePlan (batch, settings, items, replace);
       int without_landmarks = 0, absent = 0;

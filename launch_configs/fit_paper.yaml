@@ -28,3 +28,16 @@ fit:
   min_landmarks: 4
   max_landmark_surface_distance: 15
   correct_mirrored_landmarks: true
+# Without landmarks (mlw_fit without --landmarks, mlw_batch items without a landmark file, a sequence's first frame
+# in mlw_track, Python fit/track): the pose search of the mean face and when it refuses the scan
+# (docs/fitting/automatic_initialisation.md; every field of AutomaticInitialisationOptions but threads is settable by
+# its name, as loadAutomaticInitialisationOptions lists them).
+initialisation:
+  occluded: false                 # true: where the plain search refuses, search again occlusion-aware (--occluded)
+  min_coverage: 0.45              # share of the mean-face core within 3 mm of the scan at the pose found
+  min_scan_coverage: 0.4          # share of the nearby scan within 3 mm of the posed mean face
+  max_residual: 18                # mm^2, robust two-way residual (faces 5-14; a hand at a wrong pose 21-26)
+  max_close_residual: 4           # mm^2, the second acceptance route for occluded faces
+  min_scale: 0.75                 # similarity scale of a scan in mm
+  max_scale: 1.35
+  ambiguity_ratio: 1.25           # a pose > 30 degrees off with a residual within this factor: ambiguous, refused

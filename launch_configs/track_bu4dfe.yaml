@@ -68,7 +68,8 @@ track:
   landmark_mapping: auto
 # Without landmarks (mlw_fit without --landmarks, mlw_batch items without a landmark file, a sequence's first frame
 # in mlw_track, Python fit/track): the pose search of the mean face and when it refuses the scan
-# (docs/fitting/automatic_initialisation.md; every field of AutomaticInitialisationOptions is settable by its name).
+# (docs/fitting/automatic_initialisation.md; every field of AutomaticInitialisationOptions but threads is settable by
+# its name, as loadAutomaticInitialisationOptions lists them).
 initialisation:
   occluded: false                 # true: where the plain search refuses, search again occlusion-aware (--occluded)
   min_coverage: 0.45              # share of the mean-face core within 3 mm of the scan at the pose found

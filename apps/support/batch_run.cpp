@@ -181,6 +181,7 @@ makeContext (const BatchSettings& settings, const RunOptions& options)
     context.track.tool = "mlw_batch";
     context.track.model_path = settings.model_path;
     context.track.config_path = settings.config_path;
+    context.track.initialisation.occlusion_retry = settings.occluded;  // loadTrackConfig keeps it on
     loadTrackConfig (context.track);
     if (threads)
       context.track.fit.threads = *threads;

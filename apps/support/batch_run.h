@@ -26,8 +26,8 @@ struct BatchSettings
   std::optional<unsigned> threads;
   std::string landmark_mapping;  ///< empty: by landmark format
   std::string unit = "mm";       ///< of scans and landmarks (fit): mm, cm, m or auto
-  /** Fit items without landmarks: search again occlusion-aware when the pose search refuses a scan (mlw_fit
-    * --occluded). batch.yaml says "occluded: true" only when set. */
+  /** Items without landmarks (a fit item's scan, a track item's first frame): search again occlusion-aware when the
+    * pose search refuses it (mlw_fit / mlw_track --occluded). batch.yaml says "occluded: true" only when set. */
   bool occluded = false;
   std::string source;            ///< the data root or manifest planned from (for the record)
   std::string layout;            ///< bu3dfe, bosphorus, bu4dfe or manifest

@@ -409,13 +409,14 @@ TEST (MlwBatchDefaultModel, AScanUnderAHandIsFittedWhenThePlanSaysOccluded)
     const std::string report = readText (batch / "items/scans/hand/fit.report.yaml");
     EXPECT_NE (report.find ("\n  occlusion_aware: true\n"), std::string::npos) << report;
   }
-  // A track batch has no use for it.
+  // A track batch takes it too, for a sequence's first frame (as mlw_track --occluded), and records it.
   writeText (dir.path () / "seq/F001/Happy/000.wrl", "x");
   EXPECT_EQ (runBatchTool ("plan --input " + quoted (dir.path () / "seq") + " --batch " + quoted (dir.path () / "b_seq") +
                              " --occluded",
                            dir.path () / "seq.log"),
-             3);
-  EXPECT_NE (readText (dir.path () / "seq.log").find ("--occluded is for fit batches"), std::string::npos)
+             0)
+    << readText (dir.path () / "seq.log");
+  EXPECT_NE (readText (dir.path () / "b_seq" / "batch.yaml").find ("\noccluded: true\n"), std::string::npos)
     << readText (dir.path () / "seq.log");
 }
 

@@ -16,6 +16,8 @@
 #include <cmath>
 #include <functional>
 #include <random>
+#include <utility>
+#include <vector>
 
 namespace {
 
@@ -256,27 +258,45 @@ TEST (AutomaticInitialisation, TheLaunchConfigsInitialisationSectionSetsTheSearc
              std::string::npos);
   EXPECT_NE (message ("initialisation:\n  min_coverage: 1.5\n").find ("min_coverage must be in [0, 1]"), std::string::npos);
   EXPECT_NE (message ("initialisation:\n  occluded: maybe\n").find ("bad.yaml"), std::string::npos);
+  // A section spelt the American way, or a scalar where the section belongs, is not silently ignored.
+  EXPECT_NE (message ("initialization:\n  min_coverage: 0.6\n").find ("unknown section 'initialization'"), std::string::npos);
+  EXPECT_NE (message ("initialisation: true\n").find ("unknown initialisation parameter 'initialisation'"), std::string::npos);
   // A config without the section leaves every default.
   EXPECT_FALSE (loadAutomaticInitialisationOptions (LaunchConfig::parse ("fit:\n  threads: 1\n", "f.yaml")).occlusion_retry);
 }
 
 TEST (AutomaticInitialisation, TheShippedConfigsSayTheLibraryDefaults)
 {
-  // The section in fit_static / fit_smooth / track_bu4dfe documents the defaults; a change to either must be made in
+  // The section in fit_static / fit_smooth / fit_paper / track_bu4dfe documents the defaults; a change to either must be made in
   // both, or a user reading the config is told a limit the search does not use.
   const AutomaticInitialisationOptions defaults;
-  for (const char* name : {"fit_static.yaml", "fit_smooth.yaml", "track_bu4dfe.yaml"}) {
+  for (const char* name : {"fit_static.yaml", "fit_smooth.yaml", "fit_paper.yaml", "track_bu4dfe.yaml"}) {
     const LaunchConfig config = LaunchConfig::load (std::string (MLW_SOURCE_DIR "/launch_configs/") + name);
     ASSERT_TRUE (config.has ("initialisation.min_coverage")) << name;
     const AutomaticInitialisationOptions shipped = loadAutomaticInitialisationOptions (config);
+    // Every field the section can set.
     EXPECT_EQ (shipped.occlusion_retry, defaults.occlusion_retry) << name;
-    EXPECT_EQ (shipped.min_coverage, defaults.min_coverage) << name;
-    EXPECT_EQ (shipped.min_scan_coverage, defaults.min_scan_coverage) << name;
-    EXPECT_EQ (shipped.max_residual, defaults.max_residual) << name;
-    EXPECT_EQ (shipped.max_close_residual, defaults.max_close_residual) << name;
-    EXPECT_EQ (shipped.min_scale, defaults.min_scale) << name;
-    EXPECT_EQ (shipped.max_scale, defaults.max_scale) << name;
-    EXPECT_EQ (shipped.ambiguity_ratio, defaults.ambiguity_ratio) << name;
+    EXPECT_EQ (shipped.occlusion_aware, defaults.occlusion_aware) << name;
+    EXPECT_EQ (shipped.rank_by_close_residual, defaults.rank_by_close_residual) << name;
+    const std::vector<std::pair<double, double>> numbers = {
+      {shipped.core_radius, defaults.core_radius}, {shipped.centre_shift, defaults.centre_shift},
+      {shipped.trim_min_fraction, defaults.trim_min_fraction}, {shipped.residual_truncation, defaults.residual_truncation},
+      {shipped.close_truncation, defaults.close_truncation}, {shipped.tilt_deg, defaults.tilt_deg},
+      {shipped.distinct_rotation_deg, defaults.distinct_rotation_deg}, {shipped.occluder_gap, defaults.occluder_gap},
+      {shipped.hidden_cost, defaults.hidden_cost}, {shipped.scale_prior_sigma, defaults.scale_prior_sigma},
+      {shipped.inlier_distance, defaults.inlier_distance}, {shipped.min_coverage, defaults.min_coverage},
+      {shipped.min_scan_coverage, defaults.min_scan_coverage}, {shipped.max_residual, defaults.max_residual},
+      {shipped.max_close_residual, defaults.max_close_residual}, {shipped.min_scale, defaults.min_scale},
+      {shipped.max_scale, defaults.max_scale}, {shipped.ambiguity_ratio, defaults.ambiguity_ratio},
+      {shipped.ambiguity_rotation_deg, defaults.ambiguity_rotation_deg},
+      {double (shipped.roll_steps), double (defaults.roll_steps)},
+      {double (shipped.refined_hypotheses), double (defaults.refined_hypotheses)},
+      {double (shipped.coarse_points), double (defaults.coarse_points)},
+      {double (shipped.fine_points), double (defaults.fine_points)},
+      {double (shipped.coarse_rounds), double (defaults.coarse_rounds)},
+      {double (shipped.fine_rounds), double (defaults.fine_rounds)}};
+    for (std::size_t i = 0; i < numbers.size (); ++i)
+      EXPECT_EQ (numbers[i].first, numbers[i].second) << name << ", field " << i;
   }
 }
 

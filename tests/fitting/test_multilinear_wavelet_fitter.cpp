@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <thread>
+
 #include <cmath>
 
 namespace {
@@ -162,6 +164,18 @@ TEST (MultilinearWaveletFitter, SmoothingStencilsComputedOnFirstUseGiveTheFitsOf
     const FitResult alone = fresh.fit (target, landmarks);
     EXPECT_EQ (later.fitted_vertices, alone.fitted_vertices) << toString (solver);
     EXPECT_EQ (later.identity_weights, alone.identity_weights) << toString (solver);
+    // The fitter gathers its shape per vertex: bit for bit the model's synthesis of the fitted weights (a resumed
+    // track rebuilds its state by the latter).
+    EXPECT_EQ (alone.model_shape, model->synthesise (alone.identity_weights, alone.expression_weights)) << toString (solver);
+    // Two fits at once on a fresh fitter fill the stencils once between them and give the sequential fit.
+    MultilinearWaveletFitter shared (model);
+    shared.setOptions (smoothed);
+    FitResult concurrent[2];
+    std::thread other ([&] { concurrent[1] = shared.fit (target, landmarks); });
+    concurrent[0] = shared.fit (target, landmarks);
+    other.join ();
+    EXPECT_EQ (concurrent[0].fitted_vertices, alone.fitted_vertices) << toString (solver);
+    EXPECT_EQ (concurrent[1].fitted_vertices, alone.fitted_vertices) << toString (solver);
     // The smoothing acts: the smoothed fit is not the unsmoothed one.
     FittingOptions plain = smoothed;
     plain.smoothing_weight = 0.0;

@@ -136,8 +136,10 @@ LaunchConfig::unusedKeys () const
 void
 LaunchConfig::rejectUnknownKeys (const std::string& section, const std::string& what) const
 {
+  // "fit." also catches a scalar "fit: 3", which would otherwise hide the whole section.
+  const std::string bare = !section.empty () && section.back () == '.' ? section.substr (0, section.size () - 1) : section;
   for (const std::string& key : unusedKeys ())
-    if (key.rfind (section, 0) == 0)
+    if (key.rfind (section, 0) == 0 || key == bare)
       throw FileError (source (), "unknown " + what + " '" + key + "'");
 }
 

@@ -23,9 +23,22 @@ loadAutomaticInitialisationOptions (const LaunchConfig& config, AutomaticInitial
       field = static_cast<int> (*value);
     }
   };
-  if (const auto occluded = config.getBool (section + "occluded"))
-    options.occlusion_retry = *occluded;
+  // The British spelling is the section's name; a config written with the American one would otherwise be ignored.
+  for (const std::string& key : config.unusedKeys ())
+    if (key == "initialization" || key.rfind ("initialization.", 0) == 0)
+      throw FileError (config.source (), "unknown section 'initialization' (the pose search's section is 'initialisation')");
+  const auto flag = [&] (const char* key, bool& field) {
+    if (const auto value = config.getBool (section + key))
+      field = *value;
+  };
+  flag ("occluded", options.occlusion_retry);
+  flag ("occlusion_aware", options.occlusion_aware);
+  flag ("rank_by_close_residual", options.rank_by_close_residual);
   number ("core_radius", options.core_radius);
+  number ("centre_shift", options.centre_shift);
+  number ("trim_min_fraction", options.trim_min_fraction);
+  number ("residual_truncation", options.residual_truncation);
+  number ("close_truncation", options.close_truncation);
   integer ("roll_steps", options.roll_steps);
   number ("tilt_deg", options.tilt_deg);
   integer ("refined_hypotheses", options.refined_hypotheses);

@@ -72,8 +72,8 @@ solveBounded (ceres::Problem& problem, int free_parameters, const FittingOptions
     solver_options.preconditioner_type = ceres::JACOBI;
     solver_options.max_linear_solver_iterations = options.max_linear_solver_iterations;
     // No column scaling: the block-Jacobi preconditioner already normalises every block, and Ceres' scaling pass
-    // (two sweeps over the Jacobian per iteration, on one thread in Ceres 2.1) bought nothing. Validation and test
-    // sets, % < 1 mm: the same to 3 digits (92.2 / 86.3 and 90.5 / 82.5), 3 to 6 % less time.
+    // (two sweeps over the Jacobian per iteration, on one thread in Ceres 2.1) changed no figure of the validation
+    // sets (docs/ARCHITECTURE.md, "Fitting speed").
     solver_options.jacobi_scaling = false;
   }
   solver_options.max_num_iterations = options.max_solver_iterations;

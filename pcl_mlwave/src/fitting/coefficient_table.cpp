@@ -22,11 +22,15 @@ CoefficientTable::CoefficientTable (const MultilinearWaveletModel& model, const 
 , threads_ (threads)
 , values_ (3, end - begin)
 , derivatives_ (3, static_cast<Eigen::Index> (end - begin) * block_)
-{}
+{
+  update ();  // valid before Ceres' first callback too
+}
 
 void
 CoefficientTable::PrepareForEvaluation (bool /*evaluate_jacobians*/, bool new_evaluation_point)
 {
+  // Derivatives are computed even for a residual-only evaluation: Ceres asks for the Jacobian of an accepted step with
+  // new_evaluation_point false, at the point it has just costed.
   if (new_evaluation_point)
     update ();
 }

@@ -16,11 +16,12 @@ namespace fitting_detail {
 /** \brief s_c (w) = mean_c + C_c x2 w2 x3 w3 and ds_c/d[w2; w3] (3 x (m2 + m3)) for the coefficients [begin, end) of a
   * level problem, read from the weight matrix the problem's parameter blocks live in.
   *
-  * Why: a level-5 problem has one residual block per vertex, each over 8 to 21 coefficients, so every coefficient's
-  * value and derivative were computed ~14 times per evaluation (once per block that holds it). As a Ceres
-  * EvaluationCallback the table is refreshed once before each evaluation (Ceres then has written the point to
-  * evaluate into the parameter blocks), on the fit's threads; the patches (ProjectedSynthesisPatch) read it. The
-  * arithmetic is the patches' own, so the residuals and Jacobians are the same bit for bit. */
+  * Why: a level-5 problem has one residual block per vertex over many coefficients, so every coefficient's value and
+  * derivative was computed once per block that holds it. As a Ceres EvaluationCallback the table is refreshed once
+  * before each evaluation (Ceres has then written the point to evaluate into the parameter blocks), on the fit's
+  * threads; the patches (ProjectedSynthesisPatch) read it and ignore their parameter pointers, so it is valid only
+  * inside the Solve of the problem it is the callback of. The arithmetic is the patches' own (evaluateCoefficient),
+  * so the residuals and Jacobians are the same bit for bit. */
 class CoefficientTable : public ceres::EvaluationCallback
 {
 public:

@@ -20,6 +20,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <unordered_map>
 
 namespace pcl {
@@ -206,6 +207,7 @@ MultilinearWaveletFitter::smoothingTerms (int up_to_level, bool coefficient_inde
           for (int c : touched)
             largest = std::max (largest, std::abs (sums[static_cast<std::size_t> (c)]));
           std::vector<CoefficientContribution>& out = pre.stencils[static_cast<std::size_t> (g)];
+          out.clear ();  // a fill that threw is run again by call_once
           for (int c : touched) {
             const double w = sums[static_cast<std::size_t> (c)];
             if (std::abs (w) > 1e-12 * largest)  // affine parts cancel to rounding

@@ -114,11 +114,10 @@ struct AutomaticInitialisationOptions
 class LaunchConfig;
 
 /** \brief \a defaults with every key of the `initialisation:` section of \a config applied: `occluded` (bool, sets
-  * occlusion_retry, as mlw_fit --occluded) and the fields below by their names (the search: core_radius, roll_steps,
-  * tilt_deg, refined_hypotheses, distinct_rotation_deg, coarse_points, fine_points, coarse_rounds, fine_rounds,
-  * occluder_gap, hidden_cost, scale_prior_sigma; the acceptance: inlier_distance, min_coverage, min_scan_coverage,
-  * max_residual, max_close_residual, min_scale, max_scale, ambiguity_ratio, ambiguity_rotation_deg). Throws FileError
-  * naming the file and key for a value of the wrong type or range and for any unknown key under `initialisation:`.
+  * occlusion_retry, as mlw_fit --occluded) and every other field of AutomaticInitialisationOptions by its name, but
+  * threads (the caller's) and additional_starts (poses, not settings). Throws FileError naming the file and key for a
+  * value of the wrong type or range, for any unknown key under `initialisation:`, and for a section spelt
+  * `initialization:`.
   * The tools that fit without landmarks (mlw_fit, mlw_batch, mlw_track's first frame, mlw_eval init, Python) read it
   * from their launch config; their --occluded flag turns the retry on over what the config says. */
 AutomaticInitialisationOptions

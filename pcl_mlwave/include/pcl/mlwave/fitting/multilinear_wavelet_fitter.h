@@ -9,7 +9,6 @@
 #include <Eigen/Core>
 
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <vector>
 
@@ -88,7 +87,7 @@ private:
   class Run;
 
   /** The smoothing stencils of every grid vertex of levels 0 to \a up_to_level, computed on first use, one level at a
-    * time (a static fit smooths only in its initialisation, at the vertices of levels 0-4); with \a coefficient_index
+    * time (fit_static.yaml smooths only in its initialisation, at the vertices of levels 0-4); with \a coefficient_index
     * every level and the per-coefficient index too. Safe to call from concurrent fits. */
   const Precomputed& smoothingTerms (int up_to_level, bool coefficient_index = false) const;
 
