@@ -100,6 +100,10 @@ TEST (VertexCoefficientMap, SynthesisedVerticesAndLandmarksMatchTheModelsSynthes
   }
   EXPECT_EQ (static_cast<int> (one.size ()), covering);
   EXPECT_THROW (f.map.contributions ({{117, 1.0}}), InvalidInputError);
+  // The whole shape gathered by vertex equals the model's scatter synthesis bit for bit, on any thread count.
+  const Eigen::Matrix3Xd values = f.model.coefficientsFor (f.identity, f.expression).transpose ();
+  EXPECT_EQ (f.map.synthesise (values, 1), face);
+  EXPECT_EQ (f.map.synthesise (values, 3), face);
 }
 
 TEST (BiLaplacianStencil, AnnihilatesAffineFunctionsAndMatchesTheDoubleUmbrella)

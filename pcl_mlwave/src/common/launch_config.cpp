@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -131,6 +132,36 @@ LaunchConfig::unusedKeys () const
     if (!impl_->used.count (entry.first))
       unused.push_back (entry.first);
   return unused;
+}
+
+bool
+LaunchConfig::assign (const std::string& key, double& field) const
+{
+  const std::optional<double> value = getDouble (key);
+  if (value)
+    field = *value;
+  return value.has_value ();
+}
+
+bool
+LaunchConfig::assign (const std::string& key, int& field) const
+{
+  const std::optional<long long> value = getInteger (key);
+  if (!value)
+    return false;
+  if (*value < std::numeric_limits<int>::min () || *value > std::numeric_limits<int>::max ())
+    throw FileError (source (), "'" + key + "' is out of range");
+  field = static_cast<int> (*value);
+  return true;
+}
+
+bool
+LaunchConfig::assign (const std::string& key, bool& field) const
+{
+  const std::optional<bool> value = getBool (key);
+  if (value)
+    field = *value;
+  return value.has_value ();
 }
 
 void

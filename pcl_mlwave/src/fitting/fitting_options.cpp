@@ -120,10 +120,7 @@ FittingOptions::surfaceBoxHalfWidth (int level) const
 FittingOptions
 loadFittingOptions (const LaunchConfig& config, FittingOptions options)
 {
-  const auto number = [&] (const char* key, double& field) {
-    if (const auto value = config.getDouble (std::string ("fit.") + key))
-      field = *value;
-  };
+  const auto number = [&] (const char* key, double& field) { config.assign (std::string ("fit.") + key, field); };
   const auto integer = [&] (const char* key, int& field) {
     if (const auto value = config.getInteger (std::string ("fit.") + key))
       field = static_cast<int> (*value);
@@ -164,8 +161,7 @@ loadFittingOptions (const LaunchConfig& config, FittingOptions options)
   integer ("similarity_refinement_last_level", options.similarity_refinement_last_level);
   integer ("similarity_refinement_iterations", options.similarity_refinement_iterations);
   number ("scale_prior_sigma", options.scale_prior_sigma);
-  if (const auto value = config.getBool ("fit.similarity_refinement_scale"))
-    options.similarity_refinement_scale = *value;
+  config.assign ("fit.similarity_refinement_scale", options.similarity_refinement_scale);
   list ("surface_box_half_width_per_level", options.surface_box_half_width_per_level);
   list ("surface_passes", options.surface_passes);
   number ("smoothing_weight", options.smoothing_weight);
@@ -189,16 +185,9 @@ loadFittingOptions (const LaunchConfig& config, FittingOptions options)
   }
   integer ("min_landmarks", options.min_landmarks);
   number ("max_landmark_surface_distance", options.max_landmark_surface_distance);
-  if (const auto value = config.getBool ("fit.correct_mirrored_landmarks"))
-    options.correct_mirrored_landmarks = *value;
+  config.assign ("fit.correct_mirrored_landmarks", options.correct_mirrored_landmarks);
   config.rejectUnknownKeys ("fit.", "fitting parameter");
-  try {
-    options.validate ();
-  }
-  catch (const InvalidInputError& error) {
-    throw FileError (config.source (), error.what ());
-  }
-  return options;
+  return config.validated (options);
 }
 
 } // namespace mlwave

@@ -166,11 +166,10 @@ MultilinearWaveletFitter::setOptions (const FittingOptions& options)
 }
 
 const MultilinearWaveletFitter::Precomputed&
-MultilinearWaveletFitter::smoothingTerms (int up_to_level, bool coefficient_index) const
+MultilinearWaveletFitter::smoothingTerms (int up_to_level) const
 {
   Precomputed& pre = *smoothing_;
-  const int levels = static_cast<int> (pre.vertices_of_level.size ());
-  const int last = coefficient_index ? levels - 1 : std::min (up_to_level, levels - 1);
+  const int last = std::min (up_to_level, static_cast<int> (pre.vertices_of_level.size ()) - 1);
   const FaceTemplate& face = model_->getFaceTemplate ();
   const int n = model_->numCoefficients ();
   for (int level = 0; level <= last; ++level)
@@ -218,13 +217,20 @@ MultilinearWaveletFitter::smoothingTerms (int up_to_level, bool coefficient_inde
         }
       });
     });
-  if (coefficient_index)
-    std::call_once (pre.index_once, [&] {
-      pre.stencils_of_coefficient.resize (static_cast<std::size_t> (n));
-      for (std::size_t g = 0; g < pre.stencils.size (); ++g)
-        for (const CoefficientContribution& entry : pre.stencils[g])
-          pre.stencils_of_coefficient[static_cast<std::size_t> (entry.coefficient)].push_back (static_cast<int> (g));
-    });
+  return pre;
+}
+
+const MultilinearWaveletFitter::Precomputed&
+MultilinearWaveletFitter::smoothingIndex () const
+{
+  Precomputed& pre = *smoothing_;
+  smoothingTerms (static_cast<int> (pre.vertices_of_level.size ()) - 1);
+  std::call_once (pre.index_once, [&] {
+    pre.stencils_of_coefficient.resize (static_cast<std::size_t> (model_->numCoefficients ()));
+    for (std::size_t g = 0; g < pre.stencils.size (); ++g)
+      for (const CoefficientContribution& entry : pre.stencils[g])
+        pre.stencils_of_coefficient[static_cast<std::size_t> (entry.coefficient)].push_back (static_cast<int> (g));
+  });
   return pre;
 }
 
@@ -386,31 +392,11 @@ private:
     values_.col (c) = value;
   }
 
-  /** The fitted shape (model frame, grid order). Gathered per vertex from the vertex-coefficient map on the fit's
-    * threads: the same products summed in the same (ascending coefficient) order as the model's scatter synthesis,
-    * so the shape is bit for bit the one synthesiseCoefficients gives, without its transposed and permuted copies. */
+  /** The fitted shape (model frame, grid order), gathered per vertex on the fit's threads. */
   Eigen::Matrix3Xd
   shape () const
   {
-    const VertexCoefficientMap& map = *fitter_.map_;
-    const int vertices = map.numVertices ();
-    Eigen::Matrix3Xd result (3, vertices);
-    constexpr int kBlock = 2048;
-    detail::parallelFor<int> ((vertices + kBlock - 1) / kBlock, options_.threads, [&] (int block) {
-      for (int g = block * kBlock; g < std::min (vertices, (block + 1) * kBlock); ++g) {
-        const IndexSpan coefficients = map.coefficients (g);
-        const double* weights = map.weights (g);
-        double x = 0.0, y = 0.0, z = 0.0;
-        for (std::size_t k = 0; k < coefficients.size (); ++k) {
-          const double* value = values_.col (coefficients[k]).data ();
-          x += weights[k] * value[0];
-          y += weights[k] * value[1];
-          z += weights[k] * value[2];
-        }
-        result.col (g) << x, y, z;
-      }
-    });
-    return result;
+    return fitter_.map_->synthesise (values_, options_.threads);
   }
 
   void
@@ -780,7 +766,7 @@ private:
   solveEachCoefficient (FittingStage stage, const FreeRange& range)
   {
     const double smoothing = smoothingWeight (stage);
-    const Precomputed* stencils = smoothing > 0.0 ? &fitter_.smoothingTerms (0, true) : nullptr;
+    const Precomputed* stencils = smoothing > 0.0 ? &fitter_.smoothingIndex () : nullptr;
     bool temporal = false, temporal_at_coefficients = false;
     temporalForms (stage, temporal, temporal_at_coefficients);
     const SynthesisBasis& basis = model_.getSynthesisBasis ();

@@ -1,3 +1,4 @@
+#include "../parallel_for.h"
 #include <pcl/mlwave/common/exceptions.h>
 #include "vertex_coefficient_map.h"
 #include <pcl/mlwave/model/multilinear_wavelet_model.h>
@@ -45,6 +46,28 @@ VertexCoefficientMap::VertexCoefficientMap (const SynthesisBasis& basis, const s
 VertexCoefficientMap::VertexCoefficientMap (const MultilinearWaveletModel& model)
 : VertexCoefficientMap (model.getSynthesisBasis (), model.gridToHierarchy ())
 {}
+
+Eigen::Matrix3Xd
+VertexCoefficientMap::synthesise (const Eigen::Matrix3Xd& values, unsigned threads) const
+{
+  const int vertices = numVertices ();
+  Eigen::Matrix3Xd result (3, vertices);
+  constexpr int kBlock = 2048;
+  detail::parallelFor<int> ((vertices + kBlock - 1) / kBlock, threads, [&] (int block) {
+    for (int g = block * kBlock; g < std::min (vertices, (block + 1) * kBlock); ++g) {
+      const std::size_t begin = offsets_[static_cast<std::size_t> (g)], end = offsets_[static_cast<std::size_t> (g) + 1];
+      double x = 0.0, y = 0.0, z = 0.0;
+      for (std::size_t k = begin; k < end; ++k) {
+        const double* value = values.col (coefficients_[k]).data ();
+        x += weights_[k] * value[0];
+        y += weights_[k] * value[1];
+        z += weights_[k] * value[2];
+      }
+      result.col (g) << x, y, z;
+    }
+  });
+  return result;
+}
 
 std::vector<CoefficientContribution>
 VertexCoefficientMap::contributions (const std::vector<GridWeight>& vertices, double relative_tolerance) const

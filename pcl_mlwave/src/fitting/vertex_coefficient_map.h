@@ -4,6 +4,8 @@
 #include <pcl/mlwave/hierarchy/index_span.h>
 #include <pcl/mlwave/wavelet/synthesis_basis.h>
 
+#include <Eigen/Core>
+
 #include <cstddef>
 #include <vector>
 
@@ -53,6 +55,12 @@ public:
   }
   /** \brief Weights parallel to coefficients (g). */
   const double* weights (int g) const { return weights_.data () + offsets_[static_cast<std::size_t> (g)]; }
+
+  /** \brief Every grid vertex x(g) from the coefficient values (3 x coefficients), gathered on \a threads threads
+    * (0: all cores): the same products summed in the same (ascending coefficient) order as the synthesis basis'
+    * scatter, so the shape is bit for bit MultilinearWaveletModel::synthesiseCoefficients's, without its transposed
+    * and permuted copies. */
+  Eigen::Matrix3Xd synthesise (const Eigen::Matrix3Xd& values, unsigned threads) const;
 
   /** \brief The coefficients of the combination sum_i w_i x(g_i), merged, ascending by coefficient; entries
     * whose merged weight is at most \a relative_tolerance times the largest are dropped (they cancel).

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <pcl/mlwave/common/exceptions.h>
+
 #include <memory>
 #include <optional>
 #include <string>
@@ -29,6 +31,27 @@ public:
   std::optional<long long> getInteger (const std::string& key) const;
   std::optional<bool> getBool (const std::string& key) const;
   std::optional<std::vector<std::string>> getStringList (const std::string& key) const;
+
+  /** \brief Sets \a field from \a key when the config has it (read as the field's type; an integer beyond int's range
+    * is a FileError); returns whether it did. What a section's loader calls for each field it knows. */
+  bool assign (const std::string& key, double& field) const;
+  bool assign (const std::string& key, int& field) const;
+  bool assign (const std::string& key, bool& field) const;
+
+  /** \brief \a options after options.validate (), whose InvalidInputError becomes a FileError naming this config: the
+    * last step of a section's loader. */
+  template <class Options>
+  const Options&
+  validated (const Options& options) const
+  {
+    try {
+      options.validate ();
+    }
+    catch (const InvalidInputError& error) {
+      throw FileError (source (), error.what ());
+    }
+    return options;
+  }
 
   /** \brief Scalar keys (dotted) that no get* call asked for. */
   std::vector<std::string> unusedKeys () const;

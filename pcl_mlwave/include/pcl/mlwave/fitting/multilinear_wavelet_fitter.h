@@ -87,9 +87,11 @@ private:
   class Run;
 
   /** The smoothing stencils of every grid vertex of levels 0 to \a up_to_level, computed on first use, one level at a
-    * time (fit_static.yaml smooths only in its initialisation, at the vertices of levels 0-4); with \a coefficient_index
-    * every level and the per-coefficient index too. Safe to call from concurrent fits. */
-  const Precomputed& smoothingTerms (int up_to_level, bool coefficient_index = false) const;
+    * time (fit_static.yaml smooths only in its initialisation, at the vertices of levels 0-4). Safe to call from
+    * concurrent fits. */
+  const Precomputed& smoothingTerms (int up_to_level) const;
+  /** Every level's stencils and, for each coefficient, the vertices whose stencil it enters (the paper solver's). */
+  const Precomputed& smoothingIndex () const;
 
   MultilinearWaveletModel::ConstPtr model_;
   FittingOptions options_;
