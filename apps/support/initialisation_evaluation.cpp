@@ -6,6 +6,7 @@
 #include <pcl/mlwave/fitting/automatic_initialisation.h>
 #include <pcl/mlwave/fitting/fit_evaluation.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
+#include <pcl/mlwave/fitting/surface_alignment.h>
 #include <pcl/mlwave/io/csv.h>
 #include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/io/mesh_io.h>
@@ -106,7 +107,7 @@ loadEntries (const fs::path& set, LengthUnit unit)
 struct Pool
 {
   std::vector<double> truth;  ///< ground-truth errors of evaluated vertices
-  std::vector<double> rotation_errors, scale_errors, initial_rotation_errors;
+  std::vector<double> face_rotation_errors, rotation_errors, scale_errors, initial_rotation_errors;
   std::map<std::string, std::vector<double>> landmark_errors;
   int scans = 0, failed = 0, no_face = 0;
 };
@@ -123,6 +124,35 @@ double
 maximum (const std::vector<double>& values)
 {
   return values.empty () ? std::nan ("") : *std::max_element (values.begin (), values.end ());
+}
+
+/** The mean face's core, as the pose search places it: unmasked vertices within \a radius of the nose tip. */
+Eigen::Matrix3Xd
+meanFaceCore (const MultilinearWaveletModel& model, double radius)
+{
+  const FaceTemplate& face = model.getFaceTemplate ();
+  const Eigen::Matrix3Xd mean = model.meanShape ();
+  const Eigen::Vector3d centre = face.landmarkPosition ("nose_tip", mean);
+  Eigen::Matrix3Xd core (3, mean.cols ());
+  Eigen::Index count = 0;
+  for (Eigen::Index g = 0; g < mean.cols (); ++g)
+    if (!face.isMasked (g) && (mean.col (g) - centre).norm () < radius)
+      core.col (count++) = mean.col (g);
+  core.conservativeResize (3, count);
+  return core;
+}
+
+/** The fitted vertices that are evaluated (unmasked, in the region, with a correspondence), scan frame. */
+Eigen::Matrix3Xd
+evaluatedVertices (const FitResult& fit, const FitErrors& errors)
+{
+  Eigen::Matrix3Xd points (3, fit.fitted_vertices.cols ());
+  Eigen::Index count = 0;
+  for (Eigen::Index g = 0; g < fit.fitted_vertices.cols (); ++g)
+    if (errors.evaluated[static_cast<std::size_t> (g)])
+      points.col (count++) = fit.fitted_vertices.col (g);
+  points.conservativeResize (3, count);
+  return points;
 }
 
 } // namespace
@@ -145,11 +175,13 @@ runInitialisationEvaluation (const InitialisationEvaluationArguments& arguments,
   AutomaticInitialisationOptions initialisation = loadAutomaticInitialisationOptions (launch_config);
   initialisation.threads = arguments.threads;
   initialisation.occlusion_retry = initialisation.occlusion_retry || arguments.occlusion_retry;
+  const Eigen::Matrix3Xd core = meanFaceCore (*model, initialisation.core_radius);
 
   std::ostringstream scans_csv, landmarks_csv, markdown;
   scans_csv << std::setprecision (9)
-            << "set,scan,method,status,below_1mm,median_mm,rotation_error_deg,scale_error,initial_rotation_error_deg,"
-               "initial_scale_error,mean_face_coverage,scan_coverage,runner_up_ratio,occlusion_aware,seconds\n";
+            << "set,scan,method,status,below_1mm,median_mm,face_rotation_error_deg,similarity_rotation_error_deg,scale_error,"
+               "initial_rotation_error_deg,initial_similarity_rotation_error_deg,initial_scale_error,mean_face_coverage,"
+               "scan_coverage,runner_up_ratio,occlusion_aware,seconds\n";
   landmarks_csv << std::setprecision (9) << "set,scan,method,landmark,error_mm\n";
   markdown << "Methods: `landmarks`: mlw_fit with the set's (noisy) landmarks and the set's unit; `automatic`: mlw_fit "
               "without landmarks and with --unit auto (pose, unit and landmarks found from the scan"
@@ -158,8 +190,11 @@ runInitialisationEvaluation (const InitialisationEvaluationArguments& arguments,
            << "). Config: "
            << fs::path (config).filename ().string ()
            << ". % < 1 mm: ground-truth error of evaluated vertices pooled over the set (occluded scans: unoccluded region). "
-              "Rotation and scale: the fit's similarity against the manifest's true pose (max over the set); "
-              "initial: the automatic initialisation alone. Landmarks: the fitted face's template landmarks against the "
+              "Face rotation error: the rotation that lays the fit's evaluated vertices onto the ground-truth surface "
+              "(point-to-plane ICP from where the fit put them); similarity: the fit's similarity rotation against the "
+              "manifest's pose, which holds the true face's own tilt against the mean face; scale: the fit's similarity "
+              "scale against the true one (max over the set); initial: the automatic initialisation alone, against the "
+              "reference pose (the mean face's core laid onto the ground truth by ICP from the manifest's pose). Landmarks: the fitted face's template landmarks against the "
               "exact ones (STEM_gt.lm3).\n\n";
 
   for (const std::string& set_dir : arguments.sets) {
@@ -174,6 +209,8 @@ runInitialisationEvaluation (const InitialisationEvaluationArguments& arguments,
       Mesh truth_mesh = loadMesh (entry.ground_truth, unit);
       truth_mesh.convertTo (LengthUnit::Millimetre);
       const TriangleMeshSearch truth_search (truth_mesh);
+      // Where the pose search should put the mean face: its core laid onto the true surface, from the true pose.
+      const SimilarityTransform reference = alignToSurface (core, truth_mesh, truth_search, entry.pose).transform;
       LandmarkSet exact;
       if (fs::exists (entry.true_landmarks)) {
         exact = bosphorus.apply (loadLandmarks (entry.true_landmarks, unit), UnmappedLandmarks::Skip);
@@ -210,19 +247,25 @@ runInitialisationEvaluation (const InitialisationEvaluationArguments& arguments,
           const std::vector<double> truth = selectErrors (errors.ground_truth_error, errors.evaluated);
           const ErrorSummary summary = summariseErrors (truth);
           pool.truth.insert (pool.truth.end (), truth.begin (), truth.end ());
+          const double face_rotation_error = rotationAngleDeg (
+            alignToSurface (evaluatedVertices (result, errors), truth_mesh, truth_search).transform.rotation,
+            Eigen::Matrix3d::Identity ());
           const double rotation_error = rotationAngleDeg (result.similarity.rotation, entry.pose.rotation);
           const double scale_error = result.similarity.scale / entry.pose.scale - 1.0;
+          pool.face_rotation_errors.push_back (face_rotation_error);
           pool.rotation_errors.push_back (rotation_error);
           pool.scale_errors.push_back (std::abs (scale_error));
-          scans_csv << "ok," << summary.below_1mm << ',' << summary.median << ',' << rotation_error << ',' << scale_error << ',';
+          scans_csv << "ok," << summary.below_1mm << ',' << summary.median << ',' << face_rotation_error << ','
+                    << rotation_error << ',' << scale_error << ',';
           if (found) {
-            const double initial = rotationAngleDeg (found->similarity.rotation, entry.pose.rotation);
+            const double initial = rotationAngleDeg (found->similarity.rotation, reference.rotation);
             pool.initial_rotation_errors.push_back (initial);
-            scans_csv << initial << ',' << found->similarity.scale / entry.pose.scale - 1.0 << ',' << found->coverage << ','
+            scans_csv << initial << ',' << rotationAngleDeg (found->similarity.rotation, entry.pose.rotation) << ','
+                      << found->similarity.scale / entry.pose.scale - 1.0 << ',' << found->coverage << ','
                       << found->scan_coverage << ',' << found->runner_up_ratio << ',' << int (found->occlusion_aware);
           }
           else
-            scans_csv << ",,,,,";
+            scans_csv << ",,,,,,";
           scans_csv << ',' << seconds << '\n';
           if (!exact.empty ())
             for (const Landmark& detected : fitter.modelLandmarks (result.fitted_vertices, exact)) {
@@ -230,8 +273,8 @@ runInitialisationEvaluation (const InitialisationEvaluationArguments& arguments,
               pool.landmark_errors[detected.name].push_back (error);
               landmarks_csv << set_name << ',' << scan_name << ',' << method << ',' << detected.name << ',' << error << '\n';
             }
-          log (set_name + "/" + scan_name + " " + method + ": " + fixed (100.0 * summary.below_1mm, 1) + " % < 1 mm, rotation " +
-               fixed (rotation_error, 2) + " deg, scale " + fixed (100.0 * scale_error, 2) + " %" +
+          log (set_name + "/" + scan_name + " " + method + ": " + fixed (100.0 * summary.below_1mm, 1) + " % < 1 mm, face rotation " +
+               fixed (face_rotation_error, 2) + " deg (similarity " + fixed (rotation_error, 2) + "), scale " + fixed (100.0 * scale_error, 2) + " %" +
                (found ? ", initial rotation " + fixed (pool.initial_rotation_errors.back (), 2) + " deg" +
                           (found->occlusion_aware ? " (occlusion-aware)" : "")
                       : std::string ()) +
@@ -239,25 +282,27 @@ runInitialisationEvaluation (const InitialisationEvaluationArguments& arguments,
         }
         catch (const NoFaceError& error) {
           ++pool.no_face;
-          scans_csv << "no_face,,,,,,,,,,,\n";
+          scans_csv << "no_face,,,,,,,,,,,,,\n";
           log (set_name + "/" + scan_name + " " + method + ": no face: " + error.what ());
         }
         catch (const MlwException& error) {
           ++pool.failed;
-          scans_csv << "failed,,,,,,,,,,,\n";
+          scans_csv << "failed,,,,,,,,,,,,,\n";
           log (set_name + "/" + scan_name + " " + method + ": failed: " + error.what ());
         }
       }
     }
 
     markdown << "## " << set_name << " (" << entries.size () << " scans, " << toString (unit) << ", " << set.string ()
-             << ")\n\n| method | % < 1 mm (ground truth) | median (mm) | rotation error: max (deg) | scale error: max (%) | "
-                "initial rotation error: max (deg) | no face / failed |\n|---|---|---|---|---|---|---|\n";
+             << ")\n\n| method | % < 1 mm (ground truth) | median (mm) | face rotation error: max (deg) | "
+                "similarity vs manifest: max (deg) | scale error: max (%) | initial rotation error: max (deg) | "
+                "no face / failed |\n|---|---|---|---|---|---|---|---|\n";
     for (const std::string method : {"landmarks", "automatic"}) {
       const Pool& pool = pools[method];
       const ErrorSummary summary = summariseErrors (pool.truth);
       markdown << "| " << method << " | " << fixed (100.0 * summary.below_1mm, 1) << " | " << fixed (summary.median, 3) << " | "
-               << fixed (maximum (pool.rotation_errors), 2) << " | " << fixed (100.0 * maximum (pool.scale_errors), 2) << " | "
+               << fixed (maximum (pool.face_rotation_errors), 2) << " | " << fixed (maximum (pool.rotation_errors), 2)
+               << " | " << fixed (100.0 * maximum (pool.scale_errors), 2) << " | "
                << (pool.initial_rotation_errors.empty () ? std::string ("-") : fixed (maximum (pool.initial_rotation_errors), 2))
                << " | " << pool.no_face << " / " << pool.failed << " |\n";
     }

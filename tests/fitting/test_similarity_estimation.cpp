@@ -70,6 +70,27 @@ TEST (SimilarityEstimation, RecoversAKnownSimilarityExactlyFromNoiseFreePoints)
   EXPECT_EQ (fit.num_pairs, 10u);
 }
 
+TEST (SimilarityEstimation, TheRigidEstimateKeepsScaleOneAndFindsTheRotationOfAScaledCopy)
+{
+  std::mt19937 rng (8);
+  std::uniform_real_distribution<double> uniform (-50.0, 50.0);
+  Eigen::Matrix3Xd source (3, 12);
+  for (Eigen::Index i = 0; i < source.size (); ++i)
+    source.data ()[i] = uniform (rng);
+  SimilarityTransform truth = knownSimilarity ();
+  truth.scale = 1.0;
+  const SimilarityFit rigid = SimilarityEstimation::estimateRigid (source, truth.apply (source));
+  EXPECT_EQ (rigid.transform.scale, 1.0);
+  EXPECT_LT ((rigid.transform.rotation - truth.rotation).cwiseAbs ().maxCoeff (), 1e-9);
+  EXPECT_LT (rigid.rms_error, 1e-9);
+  // A copy 20 % larger: the rotation is still found, the size difference stays in the error.
+  truth.scale = 1.2;
+  const SimilarityFit scaled = SimilarityEstimation::estimateRigid (source, truth.apply (source));
+  EXPECT_EQ (scaled.transform.scale, 1.0);
+  EXPECT_LT ((scaled.transform.rotation - truth.rotation).cwiseAbs ().maxCoeff (), 1e-9);
+  EXPECT_GT (scaled.rms_error, 1.0);
+}
+
 TEST (SimilarityEstimation, ThreeNonCollinearPairsAreEnough)
 {
   Eigen::Matrix3Xd source (3, 3);

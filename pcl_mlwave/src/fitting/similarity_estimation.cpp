@@ -19,11 +19,10 @@ planarity (const Eigen::Matrix3Xd& centred, const Eigen::VectorXd& weights)
   const Eigen::Vector3d singular = Eigen::JacobiSVD<Eigen::Matrix3d> (scatter).singularValues ();
   return singular[0] > 0.0 ? singular[1] / singular[0] : 0.0;
 }
-} // namespace
 
 SimilarityFit
-SimilarityEstimation::estimate (const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& target,
-                                const Eigen::VectorXd& weights)
+estimateTransform (const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& target, const Eigen::VectorXd& weights,
+                   bool with_scale)
 {
   const Eigen::Index n = source.cols ();
   if (target.cols () != n)
@@ -45,7 +44,8 @@ SimilarityEstimation::estimate (const Eigen::Matrix3Xd& source, const Eigen::Mat
   const double total = w.sum ();
   const Eigen::Vector3d source_centroid = source * w / total, target_centroid = target * w / total;
   const Eigen::Matrix3Xd x = source.colwise () - source_centroid, y = target.colwise () - target_centroid;
-  if (planarity (x, w) < kCollinearityTolerance || planarity (y, w) < kCollinearityTolerance)
+  if (planarity (x, w) < SimilarityEstimation::kCollinearityTolerance ||
+      planarity (y, w) < SimilarityEstimation::kCollinearityTolerance)
     throw InvalidInputError ("similarity estimation: the points are collinear, the rotation is undetermined");
 
   const Eigen::Matrix3d covariance = y * w.asDiagonal () * x.transpose () / total;
@@ -55,11 +55,26 @@ SimilarityEstimation::estimate (const Eigen::Matrix3Xd& source, const Eigen::Mat
   if (svd.matrixU ().determinant () * svd.matrixV ().determinant () < 0.0)
     s[2] = -1.0;  // the best orthogonal map is a reflection: take the best rotation instead
   fit.transform.rotation = svd.matrixU () * s.asDiagonal () * svd.matrixV ().transpose ();
-  fit.transform.scale = svd.singularValues ().dot (s) / source_variance;
+  fit.transform.scale = with_scale ? svd.singularValues ().dot (s) / source_variance : 1.0;
   fit.transform.translation = target_centroid - fit.transform.scale * (fit.transform.rotation * source_centroid);
   const Eigen::VectorXd squared = (fit.transform.apply (source) - target).colwise ().squaredNorm ().transpose ();
   fit.rms_error = std::sqrt (squared.dot (w) / total);
   return fit;
+}
+} // namespace
+
+SimilarityFit
+SimilarityEstimation::estimate (const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& target,
+                                const Eigen::VectorXd& weights)
+{
+  return estimateTransform (source, target, weights, true);
+}
+
+SimilarityFit
+SimilarityEstimation::estimateRigid (const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& target,
+                                     const Eigen::VectorXd& weights)
+{
+  return estimateTransform (source, target, weights, false);
 }
 
 SimilarityFit

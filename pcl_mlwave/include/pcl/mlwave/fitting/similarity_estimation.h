@@ -41,6 +41,11 @@ public:
   estimate (const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& target,
             const Eigen::VectorXd& weights = Eigen::VectorXd ());
 
+  /** \brief As estimate (), with the scale held at 1: the least-squares rigid motion (Kabsch). */
+  static SimilarityFit
+  estimateRigid (const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& target,
+                 const Eigen::VectorXd& weights = Eigen::VectorXd ());
+
   /** \brief The similarity mapping the landmarks of \a source onto the landmarks of \a target with the same
     * names (in \a source's order); names only one set holds are skipped. Throws as estimate () does. */
   static SimilarityFit
