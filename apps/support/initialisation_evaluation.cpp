@@ -6,7 +6,7 @@
 #include <pcl/mlwave/fitting/automatic_initialisation.h>
 #include <pcl/mlwave/fitting/fit_evaluation.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
-#include <pcl/mlwave/fitting/surface_alignment.h>
+#include <pcl/mlwave/fitting/similarity_estimation.h>
 #include <pcl/mlwave/io/csv.h>
 #include <pcl/mlwave/io/file_bytes.h>
 #include <pcl/mlwave/io/mesh_io.h>
@@ -107,7 +107,7 @@ loadEntries (const fs::path& set, LengthUnit unit)
 struct Pool
 {
   std::vector<double> truth;  ///< ground-truth errors of evaluated vertices
-  std::vector<double> face_rotation_errors, rotation_errors, scale_errors, initial_rotation_errors;
+  std::vector<double> head_rotation_errors, rotation_errors, scale_errors, initial_rotation_errors;
   std::map<std::string, std::vector<double>> landmark_errors;
   int scans = 0, failed = 0, no_face = 0;
 };
@@ -126,33 +126,43 @@ maximum (const std::vector<double>& values)
   return values.empty () ? std::nan ("") : *std::max_element (values.begin (), values.end ());
 }
 
-/** The mean face's core, as the pose search places it: unmasked vertices within \a radius of the nose tip. */
-Eigen::Matrix3Xd
-meanFaceCore (const MultilinearWaveletModel& model, double radius)
+/** Landmarks that move with the jaw and lips: left out of the head's rotation, as head-pose estimation does. */
+bool
+movesWithExpression (const std::string& name)
 {
-  const FaceTemplate& face = model.getFaceTemplate ();
-  const Eigen::Matrix3Xd mean = model.meanShape ();
-  const Eigen::Vector3d centre = face.landmarkPosition ("nose_tip", mean);
-  Eigen::Matrix3Xd core (3, mean.cols ());
-  Eigen::Index count = 0;
-  for (Eigen::Index g = 0; g < mean.cols (); ++g)
-    if (!face.isMasked (g) && (mean.col (g) - centre).norm () < radius)
-      core.col (count++) = mean.col (g);
-  core.conservativeResize (3, count);
-  return core;
+  return name.rfind ("mouth_", 0) == 0 || name.find ("_lip_") != std::string::npos || name.rfind ("chin", 0) == 0;
 }
 
-/** The fitted vertices that are evaluated (unmasked, in the region, with a correspondence), scan frame. */
-Eigen::Matrix3Xd
-evaluatedVertices (const FitResult& fit, const FitErrors& errors)
+/** The rotation (degrees) of the rigid motion that best lays \a placed onto \a exact over their common landmarks of
+  * the upper face (all common landmarks where fewer than 4 of those are visible): how far a placed face is turned from the true face, by anatomy. A fit splits its pose between its
+  * similarity and its shape (the coarse coefficients can tilt the face a few degrees), and the true face is itself
+  * tilted against the mean face, so neither the similarity nor the manifest's pose alone is the head's pose. NaN
+  * with fewer than 4 common landmarks. */
+double
+headRotationError (const LandmarkSet& placed, const LandmarkSet& exact)
 {
-  Eigen::Matrix3Xd points (3, fit.fitted_vertices.cols ());
-  Eigen::Index count = 0;
-  for (Eigen::Index g = 0; g < fit.fitted_vertices.cols (); ++g)
-    if (errors.evaluated[static_cast<std::size_t> (g)])
-      points.col (count++) = fit.fitted_vertices.col (g);
-  points.conservativeResize (3, count);
-  return points;
+  std::vector<Eigen::Vector3d> from, to;
+  // Where an occluder hides the upper face (a hand over an eye leaves 3 of its landmarks), the lower face joins.
+  for (const bool upper_face_only : {true, false}) {
+    from.clear ();
+    to.clear ();
+    for (const Landmark& landmark : placed)
+      if (const Landmark* truth = exact.find (landmark.name))
+        if (!upper_face_only || !movesWithExpression (landmark.name)) {
+          from.push_back (landmark.position);
+          to.push_back (truth->position);
+        }
+    if (from.size () >= 4)
+      break;
+  }
+  if (from.size () < 4)
+    return std::nan ("");
+  Eigen::Matrix3Xd x (3, static_cast<Eigen::Index> (from.size ())), y (3, x.cols ());
+  for (std::size_t i = 0; i < from.size (); ++i) {
+    x.col (static_cast<Eigen::Index> (i)) = from[i];
+    y.col (static_cast<Eigen::Index> (i)) = to[i];
+  }
+  return rotationAngleDeg (SimilarityEstimation::estimateRigid (x, y).transform.rotation, Eigen::Matrix3d::Identity ());
 }
 
 } // namespace
@@ -175,13 +185,13 @@ runInitialisationEvaluation (const InitialisationEvaluationArguments& arguments,
   AutomaticInitialisationOptions initialisation = loadAutomaticInitialisationOptions (launch_config);
   initialisation.threads = arguments.threads;
   initialisation.occlusion_retry = initialisation.occlusion_retry || arguments.occlusion_retry;
-  const Eigen::Matrix3Xd core = meanFaceCore (*model, initialisation.core_radius);
+  const LandmarkSet mean_landmarks = face.landmarkPositions (model->meanShape ());
 
   std::ostringstream scans_csv, landmarks_csv, markdown;
   scans_csv << std::setprecision (9)
-            << "set,scan,method,status,below_1mm,median_mm,face_rotation_error_deg,similarity_rotation_error_deg,scale_error,"
+            << "set,scan,method,status,below_1mm,median_mm,head_rotation_error_deg,similarity_rotation_error_deg,scale_error,"
                "initial_rotation_error_deg,initial_similarity_rotation_error_deg,initial_scale_error,mean_face_coverage,"
-               "scan_coverage,runner_up_ratio,occlusion_aware,seconds\n";
+               "scan_coverage,runner_up_ratio,occlusion_aware,seconds,true_face_tilt_deg\n";
   landmarks_csv << std::setprecision (9) << "set,scan,method,landmark,error_mm\n";
   markdown << "Methods: `landmarks`: mlw_fit with the set's (noisy) landmarks and the set's unit; `automatic`: mlw_fit "
               "without landmarks and with --unit auto (pose, unit and landmarks found from the scan"
@@ -190,11 +200,12 @@ runInitialisationEvaluation (const InitialisationEvaluationArguments& arguments,
            << "). Config: "
            << fs::path (config).filename ().string ()
            << ". % < 1 mm: ground-truth error of evaluated vertices pooled over the set (occluded scans: unoccluded region). "
-              "Face rotation error: the rotation that lays the fit's evaluated vertices onto the ground-truth surface "
-              "(point-to-plane ICP from where the fit put them); similarity: the fit's similarity rotation against the "
-              "manifest's pose, which holds the true face's own tilt against the mean face; scale: the fit's similarity "
-              "scale against the true one (max over the set); initial: the automatic initialisation alone, against the "
-              "reference pose (the mean face's core laid onto the ground truth by ICP from the manifest's pose). Landmarks: the fitted face's template landmarks against the "
+              "Head rotation error: the rotation of the rigid motion that lays the fitted face's landmarks of the upper face "
+              "(brows, eyes, nose; not mouth and chin, unless an occluder leaves fewer than 4 of those) onto the exact ones; similarity: the fit's similarity rotation "
+              "against the manifest's pose, which also holds the true face's own tilt against the mean face and the tilt "
+              "the fit's shape took; scale: the fit's similarity scale against the true one (max over the set); initial: "
+              "the head rotation error of the automatic initialisation alone (the mean face's landmarks under its pose). "
+              "Landmarks: the fitted face's template landmarks against the "
               "exact ones (STEM_gt.lm3).\n\n";
 
   for (const std::string& set_dir : arguments.sets) {
@@ -209,8 +220,6 @@ runInitialisationEvaluation (const InitialisationEvaluationArguments& arguments,
       Mesh truth_mesh = loadMesh (entry.ground_truth, unit);
       truth_mesh.convertTo (LengthUnit::Millimetre);
       const TriangleMeshSearch truth_search (truth_mesh);
-      // Where the pose search should put the mean face: its core laid onto the true surface, from the true pose.
-      const SimilarityTransform reference = alignToSurface (core, truth_mesh, truth_search, entry.pose).transform;
       LandmarkSet exact;
       if (fs::exists (entry.true_landmarks)) {
         exact = bosphorus.apply (loadLandmarks (entry.true_landmarks, unit), UnmappedLandmarks::Skip);
@@ -220,6 +229,12 @@ runInitialisationEvaluation (const InitialisationEvaluationArguments& arguments,
       if (!entry.occlusion.empty () && entry.occlusion != "none")
         region = face.regionMask (FaceTemplate::unoccludedRegionName (parseOcclusion (entry.occlusion)));
       const std::string scan_name = fs::path (entry.scan).stem ().string ();
+      // The head rotation error of the mean face at the manifest's pose: the true face's own tilt against the mean
+      // face, which a fit's similarity holds beside the head's pose.
+      LandmarkSet at_true_pose;
+      for (const Landmark& landmark : mean_landmarks)
+        at_true_pose.add (landmark.name, entry.pose.apply (landmark.position));
+      const double true_face_tilt = headRotationError (at_true_pose, exact);
       for (const std::string method : {"landmarks", "automatic"}) {
         Pool& pool = pools[method];
         ++pool.scans;
@@ -247,61 +262,65 @@ runInitialisationEvaluation (const InitialisationEvaluationArguments& arguments,
           const std::vector<double> truth = selectErrors (errors.ground_truth_error, errors.evaluated);
           const ErrorSummary summary = summariseErrors (truth);
           pool.truth.insert (pool.truth.end (), truth.begin (), truth.end ());
-          const double face_rotation_error = rotationAngleDeg (
-            alignToSurface (evaluatedVertices (result, errors), truth_mesh, truth_search).transform.rotation,
-            Eigen::Matrix3d::Identity ());
+          const LandmarkSet detected = exact.empty () ? LandmarkSet () : fitter.modelLandmarks (result.fitted_vertices, exact);
+          const double head_rotation_error = headRotationError (detected, exact);
           const double rotation_error = rotationAngleDeg (result.similarity.rotation, entry.pose.rotation);
           const double scale_error = result.similarity.scale / entry.pose.scale - 1.0;
-          pool.face_rotation_errors.push_back (face_rotation_error);
+          if (!std::isnan (head_rotation_error))
+            pool.head_rotation_errors.push_back (head_rotation_error);
           pool.rotation_errors.push_back (rotation_error);
           pool.scale_errors.push_back (std::abs (scale_error));
-          scans_csv << "ok," << summary.below_1mm << ',' << summary.median << ',' << face_rotation_error << ','
+          scans_csv << "ok," << summary.below_1mm << ',' << summary.median << ',' << head_rotation_error << ','
                     << rotation_error << ',' << scale_error << ',';
+          double initial = std::nan ("");
           if (found) {
-            const double initial = rotationAngleDeg (found->similarity.rotation, reference.rotation);
-            pool.initial_rotation_errors.push_back (initial);
+            LandmarkSet placed;
+            for (const Landmark& landmark : mean_landmarks)
+              placed.add (landmark.name, found->similarity.apply (landmark.position));
+            initial = headRotationError (placed, exact);
+            if (!std::isnan (initial))
+              pool.initial_rotation_errors.push_back (initial);
             scans_csv << initial << ',' << rotationAngleDeg (found->similarity.rotation, entry.pose.rotation) << ','
                       << found->similarity.scale / entry.pose.scale - 1.0 << ',' << found->coverage << ','
                       << found->scan_coverage << ',' << found->runner_up_ratio << ',' << int (found->occlusion_aware);
           }
           else
             scans_csv << ",,,,,,";
-          scans_csv << ',' << seconds << '\n';
-          if (!exact.empty ())
-            for (const Landmark& detected : fitter.modelLandmarks (result.fitted_vertices, exact)) {
-              const double error = (detected.position - exact.find (detected.name)->position).norm ();
-              pool.landmark_errors[detected.name].push_back (error);
-              landmarks_csv << set_name << ',' << scan_name << ',' << method << ',' << detected.name << ',' << error << '\n';
-            }
-          log (set_name + "/" + scan_name + " " + method + ": " + fixed (100.0 * summary.below_1mm, 1) + " % < 1 mm, face rotation " +
-               fixed (face_rotation_error, 2) + " deg (similarity " + fixed (rotation_error, 2) + "), scale " + fixed (100.0 * scale_error, 2) + " %" +
-               (found ? ", initial rotation " + fixed (pool.initial_rotation_errors.back (), 2) + " deg" +
+          scans_csv << ',' << seconds << ',' << true_face_tilt << '\n';
+          for (const Landmark& landmark : detected) {
+            const double error = (landmark.position - exact.find (landmark.name)->position).norm ();
+            pool.landmark_errors[landmark.name].push_back (error);
+            landmarks_csv << set_name << ',' << scan_name << ',' << method << ',' << landmark.name << ',' << error << '\n';
+          }
+          log (set_name + "/" + scan_name + " " + method + ": " + fixed (100.0 * summary.below_1mm, 1) + " % < 1 mm, head rotation " +
+               fixed (head_rotation_error, 2) + " deg (similarity " + fixed (rotation_error, 2) + "), scale " + fixed (100.0 * scale_error, 2) + " %" +
+               (found ? ", initial rotation " + fixed (initial, 2) + " deg" +
                           (found->occlusion_aware ? " (occlusion-aware)" : "")
                       : std::string ()) +
                ", " + fixed (seconds, 1) + " s");
         }
         catch (const NoFaceError& error) {
           ++pool.no_face;
-          scans_csv << "no_face,,,,,,,,,,,,,\n";
+          scans_csv << "no_face,,,,,,,,,,,,," << true_face_tilt << '\n';
           log (set_name + "/" + scan_name + " " + method + ": no face: " + error.what ());
         }
         catch (const MlwException& error) {
           ++pool.failed;
-          scans_csv << "failed,,,,,,,,,,,,,\n";
+          scans_csv << "failed,,,,,,,,,,,,," << true_face_tilt << '\n';
           log (set_name + "/" + scan_name + " " + method + ": failed: " + error.what ());
         }
       }
     }
 
     markdown << "## " << set_name << " (" << entries.size () << " scans, " << toString (unit) << ", " << set.string ()
-             << ")\n\n| method | % < 1 mm (ground truth) | median (mm) | face rotation error: max (deg) | "
+             << ")\n\n| method | % < 1 mm (ground truth) | median (mm) | head rotation error: max (deg) | "
                 "similarity vs manifest: max (deg) | scale error: max (%) | initial rotation error: max (deg) | "
                 "no face / failed |\n|---|---|---|---|---|---|---|---|\n";
     for (const std::string method : {"landmarks", "automatic"}) {
       const Pool& pool = pools[method];
       const ErrorSummary summary = summariseErrors (pool.truth);
       markdown << "| " << method << " | " << fixed (100.0 * summary.below_1mm, 1) << " | " << fixed (summary.median, 3) << " | "
-               << fixed (maximum (pool.face_rotation_errors), 2) << " | " << fixed (maximum (pool.rotation_errors), 2)
+               << fixed (maximum (pool.head_rotation_errors), 2) << " | " << fixed (maximum (pool.rotation_errors), 2)
                << " | " << fixed (100.0 * maximum (pool.scale_errors), 2) << " | "
                << (pool.initial_rotation_errors.empty () ? std::string ("-") : fixed (maximum (pool.initial_rotation_errors), 2))
                << " | " << pool.no_face << " / " << pool.failed << " |\n";
