@@ -10,8 +10,9 @@ fit:
   landmark_passes: 4
   landmark_smoothing_weight: 1000
   landmark_box_half_width: 1.0    # lambda, in training standard deviations (paper: 1)
-  # Surface fitting: nearest neighbours recomputed every pass; level j gets 6 - j passes.
-  surface_passes: [6, 5, 4, 3, 2, 1]
+  # Surface fitting: nearest neighbours recomputed every pass. The paper gives level j 6 - j passes; level 3 gets 5
+  # here, sampled one level finer (below), the validation fits' accuracy at four fifths of the time.
+  surface_passes: [6, 5, 4, 5, 2, 1]
   smoothing_weight: 0             # rho_S
   surface_box_half_width: 3       # lambda (paper: 0.5), widened to hold the initialisation's values
   surface_loss: none              # robust loss of the surface term in the weight solves (none, huber, cauchy)
@@ -26,6 +27,7 @@ fit:
   max_correspondence_distance: 10 # tau, mm
   max_normal_angle_deg: 180       # 180: no normal test (the reference MLW fitter has none)
   vertex_sampling_levels: 2       # level-l problems use the vertices of level l+2 (-1: all, the reference)
+  vertex_sampling_levels_per_level: [2, 2, 2, 1]  # ... but level 3 those of level 4
   landmark_weight: 1.0            # rho_L during initialisation
   max_solver_iterations: 10      # Levenberg-Marquardt iterations per solve, at most
   solver_function_tolerance: 1e-3 # a solve stops when an iteration lowers the cost by less (paper: 1e-6, all 10 run)

@@ -106,7 +106,7 @@ TEST (MlwFit, FitsTheShippedSampleCloseToItsGroundTruthAndWritesEveryOutput)
   EXPECT_NE (report.find ("scan_distance:\n  exact_surface: true\n  vertices: 19506\n"), std::string::npos) << report;
   EXPECT_NE (report.find ("  beyond_tau: "), std::string::npos);
   EXPECT_NE (report.find ("coverage:\n  face_with_correspondence: "), std::string::npos);
-  EXPECT_NE (report.find ("similarity_refinements: 21\n"), std::string::npos);
+  EXPECT_NE (report.find ("similarity_refinements: 23\n"), std::string::npos);  // one per surface pass: 6 + 5 + 4 + 5 + 2 + 1
   // Nothing half-written is left behind.
   for (const auto& entry : std::filesystem::directory_iterator (dir.path ()))
     EXPECT_EQ (entry.path ().filename ().string ().find (".tmp"), std::string::npos) << entry.path ();

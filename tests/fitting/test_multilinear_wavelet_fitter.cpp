@@ -491,6 +491,13 @@ TEST (FittingOptions, LaunchConfigKeysOverrideDefaultsAndUnknownKeysAreErrors)
   EXPECT_THROW (loadFittingOptions (LaunchConfig::parse ("fit:\n  surface_loss: tukey\n", "l.yaml")), FileError);
   EXPECT_THROW (loadFittingOptions (LaunchConfig::parse ("fit:\n  surface_box_half_width_per_level: [1, -2]\n", "b.yaml")),
                 FileError);
+  const FittingOptions sampled = loadFittingOptions (
+    LaunchConfig::parse ("fit:\n  vertex_sampling_levels: 3\n  vertex_sampling_levels_per_level: [-1, 0]\n", "v.yaml"));
+  EXPECT_EQ (sampled.vertexSamplingLevels (0), -1);
+  EXPECT_EQ (sampled.vertexSamplingLevels (1), 0);
+  EXPECT_EQ (sampled.vertexSamplingLevels (2), 3);
+  EXPECT_THROW (loadFittingOptions (LaunchConfig::parse ("fit:\n  vertex_sampling_levels_per_level: [2, -2]\n", "n.yaml")),
+                FileError);
 }
 
 TEST (FittingOptions, TheShippedLaunchConfigsLoad)
@@ -499,7 +506,10 @@ TEST (FittingOptions, TheShippedLaunchConfigsLoad)
   const FittingOptions fit_smooth = loadFittingOptions (LaunchConfig::load (MLW_SOURCE_DIR "/launch_configs/fit_smooth.yaml"));
   EXPECT_EQ (fit_static.smoothing_weight, 0.0);
   EXPECT_EQ (fit_smooth.smoothing_weight, 100.0);
-  EXPECT_EQ (fit_static.surface_passes, (std::vector<int> {6, 5, 4, 3, 2, 1}));
+  EXPECT_EQ (fit_static.surface_passes, (std::vector<int> {6, 5, 4, 5, 2, 1}));
+  EXPECT_EQ (fit_static.vertexSamplingLevels (2), 2);
+  EXPECT_EQ (fit_static.vertexSamplingLevels (3), 1);
+  EXPECT_EQ (fit_static.vertexSamplingLevels (4), 2);
   EXPECT_EQ (fit_static.max_correspondence_distance, 10.0);
   EXPECT_EQ (fit_static.landmark_box_half_width, 1.0);
   // fit_static.yaml is the calibrated fit that recommendedFittingOptions () gives in code; fit_paper.yaml the
@@ -510,6 +520,9 @@ TEST (FittingOptions, TheShippedLaunchConfigsLoad)
   EXPECT_EQ (fit_static.similarity_refinement_last_level, recommended.similarity_refinement_last_level);
   EXPECT_EQ (fit_static.scale_prior_sigma, recommended.scale_prior_sigma);
   EXPECT_EQ (fit_static.surface_loss, recommended.surface_loss);
+  EXPECT_EQ (fit_static.surface_passes, recommended.surface_passes);
+  EXPECT_EQ (fit_static.vertex_sampling_levels_per_level, recommended.vertex_sampling_levels_per_level);
+  EXPECT_EQ (fit_static.solver_function_tolerance, recommended.solver_function_tolerance);
   EXPECT_EQ (fit_smooth.surface_box_half_width, recommended.surface_box_half_width);
   EXPECT_EQ (fit_smooth.similarity_refinement_last_level, recommended.similarity_refinement_last_level);
   const FittingOptions fit_paper = loadFittingOptions (LaunchConfig::load (MLW_SOURCE_DIR "/launch_configs/fit_paper.yaml"));

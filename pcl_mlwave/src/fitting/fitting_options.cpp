@@ -85,6 +85,8 @@ FittingOptions::validate () const
   require (correspondence_gate_floor > 0.0 && std::isfinite (correspondence_gate_floor),
            "correspondence_gate_floor must be finite and > 0 (mm)");
   require (vertex_sampling_levels >= -1, "vertex_sampling_levels must be -1 (every vertex) or >= 0");
+  for (int levels : vertex_sampling_levels_per_level)
+    require (levels >= -1, "vertex_sampling_levels_per_level must hold values >= -1");
   require (nonNegative (landmark_weight), "landmark_weight must be finite and >= 0");
   require (nonNegative (temporal_weight), "temporal_weight must be finite and >= 0");
   require (max_solver_iterations >= 1, "max_solver_iterations must be >= 1");
@@ -106,7 +108,19 @@ recommendedFittingOptions ()
   options.similarity_refinement_last_level = 5;
   options.scale_prior_sigma = 0.02;
   options.solver_function_tolerance = 1e-3;
+  // Level 3 sampled one level finer instead of two, with two more passes: the validation fits' accuracy at four
+  // fifths of the time (docs/ARCHITECTURE.md, "Fitting speed").
+  options.surface_passes = {6, 5, 4, 5, 2, 1};
+  options.vertex_sampling_levels_per_level = {2, 2, 2, 1};
   return options;
+}
+
+int
+FittingOptions::vertexSamplingLevels (int level) const
+{
+  if (level >= 0 && level < static_cast<int> (vertex_sampling_levels_per_level.size ()))
+    return vertex_sampling_levels_per_level[static_cast<std::size_t> (level)];
+  return vertex_sampling_levels;
 }
 
 double
@@ -171,6 +185,7 @@ loadFittingOptions (const LaunchConfig& config, FittingOptions options)
   number ("correspondence_gate_factor", options.correspondence_gate_factor);
   number ("correspondence_gate_floor", options.correspondence_gate_floor);
   integer ("vertex_sampling_levels", options.vertex_sampling_levels);
+  list ("vertex_sampling_levels_per_level", options.vertex_sampling_levels_per_level);
   number ("landmark_weight", options.landmark_weight);
   number ("temporal_weight", options.temporal_weight);
   named ("temporal_term", parseTemporalTerm, options.temporal_term);

@@ -704,10 +704,10 @@ private:
     const double smoothing = smoothingWeight (stage);
     bool temporal = false, temporal_at_coefficients = false;
     temporalForms (stage, temporal, temporal_at_coefficients);
-    // Vertex terms at the vertices of level + vertex_sampling_levels only, weighted up by the sampling ratio.
+    // Vertex terms at the vertices of level + vertexSamplingLevels (level) only, weighted up by the sampling ratio.
     const int finest = model_.getHierarchy ().finestLevel ();
-    const int sample_level = options_.vertex_sampling_levels < 0 ? finest
-                                                                   : std::min (finest, level_ + options_.vertex_sampling_levels);
+    const int sampling = options_.vertexSamplingLevels (level_);
+    const int sample_level = sampling < 0 ? finest : std::min (finest, level_ + sampling);
     const Precomputed* stencils = smoothing > 0.0 ? &fitter_.smoothingTerms (sample_level) : nullptr;
     const auto sampled = [&] (int g) { return vertex_level_[static_cast<std::size_t> (g)] <= sample_level; };
     int sampled_unmasked = 0;

@@ -116,6 +116,9 @@ struct FittingOptions
     * level l + this (weighted up to stand for all vertices): coarse coefficients are smooth, so a sparser
     * sample determines them at a fraction of the cost. -1 uses every vertex at every level, as the reference. */
   int vertex_sampling_levels = 2;
+  /** vertex_sampling_levels per level (index = level); levels beyond the list use vertex_sampling_levels. Empty:
+    * vertex_sampling_levels everywhere. */
+  std::vector<int> vertex_sampling_levels_per_level;
 
   // Both stages.
   /** rho_L in rho_L |X| / |L| (paper: 1). */
@@ -151,12 +154,14 @@ struct FittingOptions
 
   /** \brief The surface stage's box half-width at \a level. */
   double surfaceBoxHalfWidth (int level) const;
+  /** \brief How many levels finer than \a level its problem takes its vertex terms (-1: every vertex). */
+  int vertexSamplingLevels (int level) const;
 };
 
 /** \brief The calibrated static fit (launch_configs/fit_static.yaml, docs/fitting/prior_calibration.md): the
   * defaults above, which are the paper's, with the pose refined from the surface on every level, a scale prior of
-  * 2 %, a box of 3 standard deviations and rho_L = 0.03 during surface fitting. The registration class starts
-  * from these. */
+  * 2 %, a box of 3 standard deviations, rho_L = 0.03 during surface fitting, and level 3 sampled one level finer
+  * with 5 passes. The registration class starts from these. */
 FittingOptions
 recommendedFittingOptions ();
 
