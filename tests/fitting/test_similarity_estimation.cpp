@@ -52,15 +52,23 @@ transformed (const LandmarkSet& set, const SimilarityTransform& t, double noise,
     result.add (l.name, t.apply (l.position) + Eigen::Vector3d (normal (rng), normal (rng), normal (rng)));
   return result;
 }
+
+/** \a count points uniformly in a 100 mm cube about the origin. */
+Eigen::Matrix3Xd
+randomPoints (Eigen::Index count, unsigned seed)
+{
+  std::mt19937 rng (seed);
+  std::uniform_real_distribution<double> uniform (-50.0, 50.0);
+  Eigen::Matrix3Xd points (3, count);
+  for (Eigen::Index i = 0; i < points.size (); ++i)
+    points.data ()[i] = uniform (rng);
+  return points;
+}
 } // namespace
 
 TEST (SimilarityEstimation, RecoversAKnownSimilarityExactlyFromNoiseFreePoints)
 {
-  std::mt19937 rng (7);
-  std::uniform_real_distribution<double> uniform (-50.0, 50.0);
-  Eigen::Matrix3Xd source (3, 10);
-  for (Eigen::Index i = 0; i < source.size (); ++i)
-    source.data ()[i] = uniform (rng);
+  const Eigen::Matrix3Xd source = randomPoints (10, 7);
   const SimilarityTransform truth = knownSimilarity ();
   const SimilarityFit fit = SimilarityEstimation::estimate (source, truth.apply (source));
   EXPECT_NEAR (fit.transform.scale, truth.scale, 1e-9);
@@ -72,11 +80,7 @@ TEST (SimilarityEstimation, RecoversAKnownSimilarityExactlyFromNoiseFreePoints)
 
 TEST (SimilarityEstimation, TheRigidEstimateKeepsScaleOneAndFindsTheRotationOfAScaledCopy)
 {
-  std::mt19937 rng (8);
-  std::uniform_real_distribution<double> uniform (-50.0, 50.0);
-  Eigen::Matrix3Xd source (3, 12);
-  for (Eigen::Index i = 0; i < source.size (); ++i)
-    source.data ()[i] = uniform (rng);
+  const Eigen::Matrix3Xd source = randomPoints (12, 8);
   SimilarityTransform truth = knownSimilarity ();
   truth.scale = 1.0;
   const SimilarityFit rigid = SimilarityEstimation::estimateRigid (source, truth.apply (source));
