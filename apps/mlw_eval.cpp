@@ -331,7 +331,7 @@ main (int argc, char** argv)
   mlw_app::InitialisationEvaluationArguments init;
   CLI::App* init_command = app.add_subcommand (
     "init", "fit the MLW model to `mlw_synth scans` sets with and without landmarks: ground-truth error, the pose found "
-            "(rotation, scale) and the detected landmarks against the exact ones (init_*.csv, init_summary.md into --out)");
+            "(head rotation by the landmarks, similarity, scale) and the detected landmarks against the exact ones (init_*.csv, init_summary.md into --out)");
   init_command->footer (mlw_app::standardFooter ());
   init_command->add_option ("--set", init.sets, "test set directory (manifest.csv inside); repeatable")->required ();
   mlw_app::addOutputOption (*init_command, init.output, "output directory");

@@ -26,8 +26,8 @@ fit:
   scale_prior_sigma: 0.02         # scans in mm hold faces at scale 1; the identity weights explain the size
   max_correspondence_distance: 10 # tau, mm
   max_normal_angle_deg: 180       # 180: no normal test (the reference MLW fitter has none)
-  vertex_sampling_levels: 2       # level-l problems use the vertices of level l+2 (-1: all, the reference)
-  vertex_sampling_levels_per_level: [2, 2, 2, 1]  # ... but level 3 those of level 4
+  vertex_sampling_levels: 2       # level-l problems use the vertices of level l+2 (-1: all, the reference) ...
+  vertex_sampling_levels_per_level: [2, 2, 2, 1]  # ... where this list has no entry: level 3 uses those of level 4
   landmark_weight: 1.0            # rho_L during initialisation
   max_solver_iterations: 10      # Levenberg-Marquardt iterations per solve, at most
   solver_function_tolerance: 1e-3 # a solve stops when an iteration lowers the cost by less (paper: 1e-6, all 10 run)

@@ -137,7 +137,7 @@ movesWithExpression (const std::string& name)
   * the upper face (all common landmarks where fewer than 4 of those are visible): how far a placed face is turned from the true face, by anatomy. A fit splits its pose between its
   * similarity and its shape (the coarse coefficients can tilt the face a few degrees), and the true face is itself
   * tilted against the mean face, so neither the similarity nor the manifest's pose alone is the head's pose. NaN
-  * with fewer than 4 common landmarks. */
+  * with fewer than 4 common landmarks or collinear ones. */
 double
 headRotationError (const LandmarkSet& placed, const LandmarkSet& exact)
 {
@@ -162,7 +162,12 @@ headRotationError (const LandmarkSet& placed, const LandmarkSet& exact)
     x.col (static_cast<Eigen::Index> (i)) = from[i];
     y.col (static_cast<Eigen::Index> (i)) = to[i];
   }
-  return rotationAngleDeg (SimilarityEstimation::estimateRigid (x, y).transform.rotation, Eigen::Matrix3d::Identity ());
+  try {
+    return rotationAngleDeg (SimilarityEstimation::estimateRigid (x, y).transform.rotation, Eigen::Matrix3d::Identity ());
+  }
+  catch (const InvalidInputError&) {
+    return std::nan ("");  // collinear landmarks determine no rotation
+  }
 }
 
 } // namespace
@@ -301,12 +306,12 @@ runInitialisationEvaluation (const InitialisationEvaluationArguments& arguments,
         }
         catch (const NoFaceError& error) {
           ++pool.no_face;
-          scans_csv << "no_face,,,,,,,,,,,,," << true_face_tilt << '\n';
+          scans_csv << "no_face,,,,,,,,,,,,,," << true_face_tilt << '\n';
           log (set_name + "/" + scan_name + " " + method + ": no face: " + error.what ());
         }
         catch (const MlwException& error) {
           ++pool.failed;
-          scans_csv << "failed,,,,,,,,,,,,," << true_face_tilt << '\n';
+          scans_csv << "failed,,,,,,,,,,,,,," << true_face_tilt << '\n';
           log (set_name + "/" + scan_name + " " + method + ": failed: " + error.what ());
         }
       }
@@ -320,7 +325,8 @@ runInitialisationEvaluation (const InitialisationEvaluationArguments& arguments,
       const Pool& pool = pools[method];
       const ErrorSummary summary = summariseErrors (pool.truth);
       markdown << "| " << method << " | " << fixed (100.0 * summary.below_1mm, 1) << " | " << fixed (summary.median, 3) << " | "
-               << fixed (maximum (pool.head_rotation_errors), 2) << " | " << fixed (maximum (pool.rotation_errors), 2)
+               << (pool.head_rotation_errors.empty () ? std::string ("-") : fixed (maximum (pool.head_rotation_errors), 2))
+               << " | " << fixed (maximum (pool.rotation_errors), 2)
                << " | " << fixed (100.0 * maximum (pool.scale_errors), 2) << " | "
                << (pool.initial_rotation_errors.empty () ? std::string ("-") : fixed (maximum (pool.initial_rotation_errors), 2))
                << " | " << pool.no_face << " / " << pool.failed << " |\n";

@@ -1,6 +1,7 @@
 #pragma once
 // `mlw_eval init`: fitting without landmarks against fitting with them, on `mlw_synth scans` sets: error to the
-// ground truth, the pose found (rotation and scale against the manifest's true pose) and the detected landmarks
+// ground truth, the pose found (the head rotation error: the fitted face's upper-face landmarks laid rigidly onto the
+// exact ones; beside it the similarity against the manifest's pose, and the scale) and the detected landmarks
 // against the exact ones (STEM_gt.lm3, written by `mlw_synth scans --true-landmarks`).
 
 #include <functional>

@@ -91,6 +91,27 @@ TEST (MultilinearWaveletFitter, RecoversAKnownSimilarityAndShapeFromACleanScan)
   EXPECT_EQ (fit.report.landmarks_used, 8);
 }
 
+TEST (MultilinearWaveletFitter, EachLevelTakesItsVertexTermsAtItsOwnSampling)
+{
+  const auto model = landmarkedModel ();
+  const Truth truth = truthOf (*model, 0.3, 19);
+  const SimilarityTransform similarity = knownSimilarity ();
+  const FittingTarget target = cleanScan (model->getFaceTemplate (), truth.shape, similarity);
+  const LandmarkSet landmarks = landmarksOn (model->getFaceTemplate (), truth.shape, similarity);
+  const auto fitWith = [&] (std::vector<int> per_level) {
+    FittingOptions options = smallModelOptions ();
+    options.vertex_sampling_levels_per_level = std::move (per_level);
+    MultilinearWaveletFitter fitter (model);
+    fitter.setOptions (options);
+    return fitter.fit (target, landmarks);
+  };
+  const FitResult everywhere = fitWith ({});
+  // A list that repeats the scalar (-1: every vertex) is the same fit, bit for bit.
+  EXPECT_EQ (fitWith ({-1, -1, -1}).fitted_vertices, everywhere.fitted_vertices);
+  // Level 0 sampled at its own vertices only, the other levels as before: a different fit.
+  EXPECT_GT (maxVertexError (fitWith ({0}).fitted_vertices, everywhere.fitted_vertices), 1e-6);
+}
+
 TEST (MultilinearWaveletFitter, ThePaperSchemeReachesTheSameFace)
 {
   const auto model = landmarkedModel ();

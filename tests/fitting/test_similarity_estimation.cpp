@@ -86,13 +86,19 @@ TEST (SimilarityEstimation, TheRigidEstimateKeepsScaleOneAndFindsTheRotationOfAS
   const SimilarityFit rigid = SimilarityEstimation::estimateRigid (source, truth.apply (source));
   EXPECT_EQ (rigid.transform.scale, 1.0);
   EXPECT_LT ((rigid.transform.rotation - truth.rotation).cwiseAbs ().maxCoeff (), 1e-9);
+  EXPECT_LT ((rigid.transform.translation - truth.translation).cwiseAbs ().maxCoeff (), 1e-9);
   EXPECT_LT (rigid.rms_error, 1e-9);
   // A copy 20 % larger: the rotation is still found, the size difference stays in the error.
   truth.scale = 1.2;
-  const SimilarityFit scaled = SimilarityEstimation::estimateRigid (source, truth.apply (source));
+  const Eigen::Matrix3Xd target = truth.apply (source);
+  const SimilarityFit scaled = SimilarityEstimation::estimateRigid (source, target);
   EXPECT_EQ (scaled.transform.scale, 1.0);
   EXPECT_LT ((scaled.transform.rotation - truth.rotation).cwiseAbs ().maxCoeff (), 1e-9);
-  EXPECT_GT (scaled.rms_error, 1.0);
+  // The centroids meet, and what is left is the 20 % of the source's spread that a rigid motion cannot take.
+  const Eigen::Vector3d source_centroid = source.rowwise ().mean (), target_centroid = target.rowwise ().mean ();
+  EXPECT_LT ((scaled.transform.apply (source_centroid) - target_centroid).norm (), 1e-9);
+  const double spread = std::sqrt ((source.colwise () - source_centroid).colwise ().squaredNorm ().mean ());
+  EXPECT_NEAR (scaled.rms_error, 0.2 * spread, 1e-9);
 }
 
 TEST (SimilarityEstimation, ThreeNonCollinearPairsAreEnough)

@@ -114,7 +114,8 @@ struct FittingOptions
 
   /** Vertex terms (surface, smoothing, temporal) of a level-l problem are taken at the grid vertices of
     * level l + this (weighted up to stand for all vertices): coarse coefficients are smooth, so a sparser
-    * sample determines them at a fraction of the cost. -1 uses every vertex at every level, as the reference. */
+    * sample determines them at a fraction of the cost. -1 uses every vertex, as the reference. A level with an
+    * entry in vertex_sampling_levels_per_level takes that entry instead (fit_static.yaml has one for levels 0-3). */
   int vertex_sampling_levels = 2;
   /** vertex_sampling_levels per level (index = level); levels beyond the list use vertex_sampling_levels. Empty:
     * vertex_sampling_levels everywhere. */
