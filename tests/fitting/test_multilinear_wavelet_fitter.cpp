@@ -519,6 +519,16 @@ TEST (FittingOptions, LaunchConfigKeysOverrideDefaultsAndUnknownKeysAreErrors)
   EXPECT_EQ (sampled.vertexSamplingLevels (2), 3);
   EXPECT_THROW (loadFittingOptions (LaunchConfig::parse ("fit:\n  vertex_sampling_levels_per_level: [2, -2]\n", "n.yaml")),
                 FileError);
+  // An integer beyond int's range is refused, naming the key, instead of wrapping round (4294967297 would be 1).
+  try {
+    loadFittingOptions (LaunchConfig::parse ("fit:\n  max_solver_iterations: 4294967297\n", "w.yaml"));
+    ADD_FAILURE () << "an out-of-range integer was accepted";
+  }
+  catch (const FileError& error) {
+    EXPECT_NE (std::string (error.what ()).find ("fit.max_solver_iterations"), std::string::npos) << error.what ();
+    EXPECT_NE (std::string (error.what ()).find ("w.yaml"), std::string::npos) << error.what ();
+  }
+  EXPECT_THROW (loadFittingOptions (LaunchConfig::parse ("fit:\n  threads: 4294967298\n", "t.yaml")), FileError);
 }
 
 TEST (FittingOptions, TheShippedLaunchConfigsLoad)

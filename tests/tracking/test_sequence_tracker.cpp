@@ -252,6 +252,8 @@ TEST (TrackingOptionsConfig, ReadsTheTrackSectionAndNamesTheConfigForABadValue)
     EXPECT_NE (std::string (error.what ()).find ("bad.yaml"), std::string::npos) << error.what ();
     EXPECT_NE (std::string (error.what ()).find ("'two'"), std::string::npos) << error.what ();
   }
+  // Beyond int's range: refused, not wrapped round to 1.
+  EXPECT_THROW (loadTrackingOptions (LaunchConfig::parse ("track:\n  identity_frames: 4294967297\n", "w.yaml")), FileError);
 }
 
 TEST_F (SequenceTrackerTest, FrameQualityIsTheTrueMedianOverCorrespondedVertices)

@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <type_traits>
 
 namespace pcl {
@@ -135,10 +136,7 @@ FittingOptions
 loadFittingOptions (const LaunchConfig& config, FittingOptions options)
 {
   const auto number = [&] (const char* key, double& field) { config.assign (std::string ("fit.") + key, field); };
-  const auto integer = [&] (const char* key, int& field) {
-    if (const auto value = config.getInteger (std::string ("fit.") + key))
-      field = static_cast<int> (*value);
-  };
+  const auto integer = [&] (const char* key, int& field) { config.assign (std::string ("fit.") + key, field); };
   // A named value parsed by \a parse; its InvalidInputError becomes a FileError naming the config.
   const auto named = [&] (const char* key, const auto& parse, auto& field) {
     if (const auto text = config.getString (std::string ("fit.") + key)) {
@@ -194,8 +192,8 @@ loadFittingOptions (const LaunchConfig& config, FittingOptions options)
   number ("solver_function_tolerance", options.solver_function_tolerance);
   number ("initial_trust_region_radius", options.initial_trust_region_radius);
   if (const auto threads = config.getInteger ("fit.threads")) {
-    if (*threads < 0)
-      throw FileError (config.source (), "'fit.threads' must be >= 0");
+    if (*threads < 0 || *threads > std::numeric_limits<unsigned>::max ())
+      throw FileError (config.source (), "'fit.threads' must be >= 0 and fit an unsigned int");
     options.threads = static_cast<unsigned> (*threads);
   }
   integer ("min_landmarks", options.min_landmarks);

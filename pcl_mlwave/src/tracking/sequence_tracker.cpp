@@ -36,8 +36,7 @@ TrackingOptions::validate () const
 TrackingOptions
 loadTrackingOptions (const LaunchConfig& config, TrackingOptions options)
 {
-  if (const auto frames = config.getInteger ("track.identity_frames"))
-    options.identity_frames = static_cast<int> (*frames);
+  config.assign ("track.identity_frames", options.identity_frames);
   if (const auto items = config.getStringList ("track.surface_passes")) {
     options.tracked_surface_passes.clear ();
     for (const std::string& text : *items) {
