@@ -141,33 +141,35 @@ movesWithExpression (const std::string& name)
 double
 headRotationError (const LandmarkSet& placed, const LandmarkSet& exact)
 {
-  std::vector<Eigen::Vector3d> from, to;
+  LandmarkSet used;
   // Where an occluder hides the upper face (a hand over an eye leaves 3 of its landmarks), the lower face joins.
   for (const bool upper_face_only : {true, false}) {
-    from.clear ();
-    to.clear ();
+    used = LandmarkSet ();
     for (const Landmark& landmark : placed)
-      if (const Landmark* truth = exact.find (landmark.name))
-        if (!upper_face_only || !movesWithExpression (landmark.name)) {
-          from.push_back (landmark.position);
-          to.push_back (truth->position);
-        }
-    if (from.size () >= 4)
+      if (exact.contains (landmark.name) && (!upper_face_only || !movesWithExpression (landmark.name)))
+        used.add (landmark);
+    if (used.size () >= 4)
       break;
   }
-  if (from.size () < 4)
+  if (used.size () < 4)
     return std::nan ("");
-  Eigen::Matrix3Xd x (3, static_cast<Eigen::Index> (from.size ())), y (3, x.cols ());
-  for (std::size_t i = 0; i < from.size (); ++i) {
-    x.col (static_cast<Eigen::Index> (i)) = from[i];
-    y.col (static_cast<Eigen::Index> (i)) = to[i];
-  }
   try {
-    return rotationAngleDeg (SimilarityEstimation::estimateRigid (x, y).transform.rotation, Eigen::Matrix3d::Identity ());
+    return rotationAngleDeg (SimilarityEstimation::estimateRigid (used, exact).transform.rotation,
+                             Eigen::Matrix3d::Identity ());
   }
   catch (const InvalidInputError&) {
     return std::nan ("");  // collinear landmarks determine no rotation
   }
+}
+
+/** \a landmarks (model frame) carried by \a pose. */
+LandmarkSet
+posed (const LandmarkSet& landmarks, const SimilarityTransform& pose)
+{
+  LandmarkSet out;
+  for (const Landmark& landmark : landmarks)
+    out.add (landmark.name, pose.apply (landmark.position));
+  return out;
 }
 
 } // namespace
@@ -236,10 +238,7 @@ runInitialisationEvaluation (const InitialisationEvaluationArguments& arguments,
       const std::string scan_name = fs::path (entry.scan).stem ().string ();
       // The head rotation error of the mean face at the manifest's pose: the true face's own tilt against the mean
       // face, which a fit's similarity holds beside the head's pose.
-      LandmarkSet at_true_pose;
-      for (const Landmark& landmark : mean_landmarks)
-        at_true_pose.add (landmark.name, entry.pose.apply (landmark.position));
-      const double true_face_tilt = headRotationError (at_true_pose, exact);
+      const double true_face_tilt = headRotationError (posed (mean_landmarks, entry.pose), exact);
       for (const std::string method : {"landmarks", "automatic"}) {
         Pool& pool = pools[method];
         ++pool.scans;
@@ -279,10 +278,7 @@ runInitialisationEvaluation (const InitialisationEvaluationArguments& arguments,
                     << rotation_error << ',' << scale_error << ',';
           double initial = std::nan ("");
           if (found) {
-            LandmarkSet placed;
-            for (const Landmark& landmark : mean_landmarks)
-              placed.add (landmark.name, found->similarity.apply (landmark.position));
-            initial = headRotationError (placed, exact);
+            initial = headRotationError (posed (mean_landmarks, found->similarity), exact);
             if (!std::isnan (initial))
               pool.initial_rotation_errors.push_back (initial);
             scans_csv << initial << ',' << rotationAngleDeg (found->similarity.rotation, entry.pose.rotation) << ','

@@ -135,8 +135,8 @@ FittingOptions::surfaceBoxHalfWidth (int level) const
 FittingOptions
 loadFittingOptions (const LaunchConfig& config, FittingOptions options)
 {
-  const auto number = [&] (const char* key, double& field) { config.assign (std::string ("fit.") + key, field); };
-  const auto integer = [&] (const char* key, int& field) { config.assign (std::string ("fit.") + key, field); };
+  // A number, integer (range-checked) or bool, read as the field's type.
+  const auto set = [&] (const char* key, auto& field) { config.assign (std::string ("fit.") + key, field); };
   // A named value parsed by \a parse; its InvalidInputError becomes a FileError naming the config.
   const auto named = [&] (const char* key, const auto& parse, auto& field) {
     if (const auto text = config.getString (std::string ("fit.") + key)) {
@@ -163,42 +163,42 @@ loadFittingOptions (const LaunchConfig& config, FittingOptions options)
     }
   };
   named ("solver", parseFittingSolver, options.solver);
-  integer ("landmark_last_level", options.landmark_last_level);
-  integer ("landmark_passes", options.landmark_passes);
-  number ("landmark_smoothing_weight", options.landmark_smoothing_weight);
-  number ("landmark_box_half_width", options.landmark_box_half_width);
+  set ("landmark_last_level", options.landmark_last_level);
+  set ("landmark_passes", options.landmark_passes);
+  set ("landmark_smoothing_weight", options.landmark_smoothing_weight);
+  set ("landmark_box_half_width", options.landmark_box_half_width);
   named ("surface_loss", parseSurfaceLoss, options.surface_loss);
-  number ("surface_loss_scale", options.surface_loss_scale);
-  number ("surface_landmark_weight", options.surface_landmark_weight);
-  integer ("similarity_refinement_last_level", options.similarity_refinement_last_level);
-  integer ("similarity_refinement_iterations", options.similarity_refinement_iterations);
-  number ("scale_prior_sigma", options.scale_prior_sigma);
-  config.assign ("fit.similarity_refinement_scale", options.similarity_refinement_scale);
+  set ("surface_loss_scale", options.surface_loss_scale);
+  set ("surface_landmark_weight", options.surface_landmark_weight);
+  set ("similarity_refinement_last_level", options.similarity_refinement_last_level);
+  set ("similarity_refinement_iterations", options.similarity_refinement_iterations);
+  set ("scale_prior_sigma", options.scale_prior_sigma);
+  set ("similarity_refinement_scale", options.similarity_refinement_scale);
   list ("surface_box_half_width_per_level", options.surface_box_half_width_per_level);
   list ("surface_passes", options.surface_passes);
-  number ("smoothing_weight", options.smoothing_weight);
-  number ("surface_box_half_width", options.surface_box_half_width);
-  number ("max_correspondence_distance", options.max_correspondence_distance);
-  number ("max_normal_angle_deg", options.max_normal_angle_deg);
-  number ("correspondence_gate_factor", options.correspondence_gate_factor);
-  number ("correspondence_gate_floor", options.correspondence_gate_floor);
-  integer ("vertex_sampling_levels", options.vertex_sampling_levels);
+  set ("smoothing_weight", options.smoothing_weight);
+  set ("surface_box_half_width", options.surface_box_half_width);
+  set ("max_correspondence_distance", options.max_correspondence_distance);
+  set ("max_normal_angle_deg", options.max_normal_angle_deg);
+  set ("correspondence_gate_factor", options.correspondence_gate_factor);
+  set ("correspondence_gate_floor", options.correspondence_gate_floor);
+  set ("vertex_sampling_levels", options.vertex_sampling_levels);
   list ("vertex_sampling_levels_per_level", options.vertex_sampling_levels_per_level);
-  number ("landmark_weight", options.landmark_weight);
-  number ("temporal_weight", options.temporal_weight);
+  set ("landmark_weight", options.landmark_weight);
+  set ("temporal_weight", options.temporal_weight);
   named ("temporal_term", parseTemporalTerm, options.temporal_term);
-  integer ("max_solver_iterations", options.max_solver_iterations);
-  integer ("max_linear_solver_iterations", options.max_linear_solver_iterations);
-  number ("solver_function_tolerance", options.solver_function_tolerance);
-  number ("initial_trust_region_radius", options.initial_trust_region_radius);
+  set ("max_solver_iterations", options.max_solver_iterations);
+  set ("max_linear_solver_iterations", options.max_linear_solver_iterations);
+  set ("solver_function_tolerance", options.solver_function_tolerance);
+  set ("initial_trust_region_radius", options.initial_trust_region_radius);
   if (const auto threads = config.getInteger ("fit.threads")) {
     if (*threads < 0 || *threads > std::numeric_limits<unsigned>::max ())
       throw FileError (config.source (), "'fit.threads' must be >= 0 and fit an unsigned int");
     options.threads = static_cast<unsigned> (*threads);
   }
-  integer ("min_landmarks", options.min_landmarks);
-  number ("max_landmark_surface_distance", options.max_landmark_surface_distance);
-  config.assign ("fit.correct_mirrored_landmarks", options.correct_mirrored_landmarks);
+  set ("min_landmarks", options.min_landmarks);
+  set ("max_landmark_surface_distance", options.max_landmark_surface_distance);
+  set ("correct_mirrored_landmarks", options.correct_mirrored_landmarks);
   config.rejectUnknownKeys ("fit.", "fitting parameter");
   return config.validated (options);
 }

@@ -77,8 +77,10 @@ SimilarityEstimation::estimateRigid (const Eigen::Matrix3Xd& source, const Eigen
   return estimateTransform (source, target, weights, false);
 }
 
-SimilarityFit
-SimilarityEstimation::estimate (const LandmarkSet& source, const LandmarkSet& target)
+namespace {
+/** The positions of the landmarks of \a source that \a target names too, and theirs, column by column. */
+std::pair<Eigen::Matrix3Xd, Eigen::Matrix3Xd>
+pairedByName (const LandmarkSet& source, const LandmarkSet& target)
 {
   std::vector<Eigen::Vector3d> from, to;
   for (const Landmark& landmark : source)
@@ -91,7 +93,22 @@ SimilarityEstimation::estimate (const LandmarkSet& source, const LandmarkSet& ta
     x.col (static_cast<Eigen::Index> (i)) = from[i];
     y.col (static_cast<Eigen::Index> (i)) = to[i];
   }
+  return {std::move (x), std::move (y)};
+}
+} // namespace
+
+SimilarityFit
+SimilarityEstimation::estimate (const LandmarkSet& source, const LandmarkSet& target)
+{
+  const auto [x, y] = pairedByName (source, target);
   return estimate (x, y);
+}
+
+SimilarityFit
+SimilarityEstimation::estimateRigid (const LandmarkSet& source, const LandmarkSet& target)
+{
+  const auto [x, y] = pairedByName (source, target);
+  return estimateRigid (x, y);
 }
 
 const LabelSwapTable&

@@ -50,6 +50,10 @@ public:
     * names (in \a source's order); names only one set holds are skipped. Throws as estimate () does. */
   static SimilarityFit
   estimate (const LandmarkSet& source, const LandmarkSet& target);
+
+  /** \brief The rigid motion between the landmarks with the same names, as estimate (source, target) pairs them. */
+  static SimilarityFit
+  estimateRigid (const LandmarkSet& source, const LandmarkSet& target);
 };
 
 /** \brief Pairs of landmark names that trade places under a left/right mirror of the labelling. */
