@@ -26,3 +26,26 @@ TEST (LaunchConfig, TypeErrorsNameTheFileLineAndKey)
   MLW_EXPECT_FILE_ERROR (LaunchConfig::parse ("a: [1, 2\n", "syntax.yaml"), "syntax.yaml:", Kind::Line);
   MLW_EXPECT_FILE_ERROR (LaunchConfig::parse ("- 1\n- 2\n", "list.yaml"), "must be a YAML map", Kind::None);
 }
+
+TEST (LaunchConfig, ListsOfNumbersAreReadAsTheFieldsTypeAndBadItemsNamed)
+{
+  const LaunchConfig config = LaunchConfig::parse (
+    "passes: [6, 5, -1]\nwidths: [3, 2.5, 1e-1]\nfraction: [1, 2.5]\nhuge: [1, 4294967297]\nword: [1, x]\n", "l.yaml");
+  std::vector<int> passes {9};
+  EXPECT_TRUE (config.assign ("passes", passes));
+  EXPECT_EQ (passes, (std::vector<int> {6, 5, -1}));  // replaced, not appended to
+  std::vector<double> widths;
+  EXPECT_TRUE (config.assign ("widths", widths));
+  EXPECT_EQ (widths, (std::vector<double> {3.0, 2.5, 0.1}));
+  std::vector<int> untouched {4, 4};
+  EXPECT_FALSE (config.assign ("absent", untouched));
+  EXPECT_EQ (untouched, (std::vector<int> {4, 4}));
+
+  std::vector<int> ints {7};
+  MLW_EXPECT_FILE_ERROR (config.assign ("fraction", ints), "'fraction' must be a list of whole numbers, not '2.5'", Kind::None);
+  MLW_EXPECT_FILE_ERROR (config.assign ("huge", ints), "'huge' must be a list of whole numbers, not '4294967297'", Kind::None);
+  EXPECT_EQ (ints, (std::vector<int> {7}));  // a list with a bad item leaves the field as it was
+  std::vector<double> doubles;
+  MLW_EXPECT_FILE_ERROR (config.assign ("word", doubles), "l.yaml", Kind::None);
+  MLW_EXPECT_FILE_ERROR (config.assign ("word", doubles), "'word' must be a list of numbers, not 'x'", Kind::None);
+}

@@ -4,6 +4,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -162,6 +163,42 @@ LaunchConfig::assign (const std::string& key, bool& field) const
   if (value)
     field = *value;
   return value.has_value ();
+}
+
+namespace {
+
+/** The items of a list key read as T (from_chars: the whole item, no sign prefix but '-', no overflow). */
+template <class T>
+bool
+assignList (const LaunchConfig& config, const std::string& key, std::vector<T>& field, const char* what)
+{
+  const std::optional<std::vector<std::string>> items = config.getStringList (key);
+  if (!items)
+    return false;
+  std::vector<T> values;
+  for (const std::string& text : *items) {
+    T value {};
+    const auto [end, error] = std::from_chars (text.data (), text.data () + text.size (), value);
+    if (error != std::errc () || end != text.data () + text.size ())
+      throw FileError (config.source (), "'" + key + "' must be a list of " + what + ", not '" + text + "'");
+    values.push_back (value);
+  }
+  field = std::move (values);
+  return true;
+}
+
+} // namespace
+
+bool
+LaunchConfig::assign (const std::string& key, std::vector<double>& field) const
+{
+  return assignList (*this, key, field, "numbers");
+}
+
+bool
+LaunchConfig::assign (const std::string& key, std::vector<int>& field) const
+{
+  return assignList (*this, key, field, "whole numbers");
 }
 
 void

@@ -2,7 +2,6 @@
 #include <pcl/mlwave/fitting/fitting_options.h>
 #include <pcl/mlwave/common/launch_config.h>
 
-#include <charconv>
 #include <cmath>
 #include <limits>
 #include <type_traits>
@@ -135,7 +134,7 @@ FittingOptions::surfaceBoxHalfWidth (int level) const
 FittingOptions
 loadFittingOptions (const LaunchConfig& config, FittingOptions options)
 {
-  // A number, integer (range-checked) or bool, read as the field's type.
+  // A number, integer (range-checked), bool or list of numbers, read as the field's type.
   const auto set = [&] (const char* key, auto& field) { config.assign (std::string ("fit.") + key, field); };
   // A named value parsed by \a parse; its InvalidInputError becomes a FileError naming the config.
   const auto named = [&] (const char* key, const auto& parse, auto& field) {
@@ -145,20 +144,6 @@ loadFittingOptions (const LaunchConfig& config, FittingOptions options)
       }
       catch (const InvalidInputError& error) {
         throw FileError (config.source (), error.what ());
-      }
-    }
-  };
-  // A list of numbers of type T.
-  const auto list = [&] (const char* key, auto& field) {
-    using T = typename std::decay_t<decltype (field)>::value_type;
-    if (const auto items = config.getStringList (std::string ("fit.") + key)) {
-      field.clear ();
-      for (const std::string& text : *items) {
-        T value {};
-        const auto [end, error] = std::from_chars (text.data (), text.data () + text.size (), value);
-        if (error != std::errc () || end != text.data () + text.size ())
-          throw FileError (config.source (), "'fit." + std::string (key) + "' must be a list of numbers, not '" + text + "'");
-        field.push_back (value);
       }
     }
   };
@@ -174,8 +159,8 @@ loadFittingOptions (const LaunchConfig& config, FittingOptions options)
   set ("similarity_refinement_iterations", options.similarity_refinement_iterations);
   set ("scale_prior_sigma", options.scale_prior_sigma);
   set ("similarity_refinement_scale", options.similarity_refinement_scale);
-  list ("surface_box_half_width_per_level", options.surface_box_half_width_per_level);
-  list ("surface_passes", options.surface_passes);
+  set ("surface_box_half_width_per_level", options.surface_box_half_width_per_level);
+  set ("surface_passes", options.surface_passes);
   set ("smoothing_weight", options.smoothing_weight);
   set ("surface_box_half_width", options.surface_box_half_width);
   set ("max_correspondence_distance", options.max_correspondence_distance);
@@ -183,7 +168,7 @@ loadFittingOptions (const LaunchConfig& config, FittingOptions options)
   set ("correspondence_gate_factor", options.correspondence_gate_factor);
   set ("correspondence_gate_floor", options.correspondence_gate_floor);
   set ("vertex_sampling_levels", options.vertex_sampling_levels);
-  list ("vertex_sampling_levels_per_level", options.vertex_sampling_levels_per_level);
+  set ("vertex_sampling_levels_per_level", options.vertex_sampling_levels_per_level);
   set ("landmark_weight", options.landmark_weight);
   set ("temporal_weight", options.temporal_weight);
   named ("temporal_term", parseTemporalTerm, options.temporal_term);

@@ -8,7 +8,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <charconv>
 #include <iomanip>
 #include <sstream>
 
@@ -37,16 +36,7 @@ TrackingOptions
 loadTrackingOptions (const LaunchConfig& config, TrackingOptions options)
 {
   config.assign ("track.identity_frames", options.identity_frames);
-  if (const auto items = config.getStringList ("track.surface_passes")) {
-    options.tracked_surface_passes.clear ();
-    for (const std::string& text : *items) {
-      int value = 0;
-      const auto [end, error] = std::from_chars (text.data (), text.data () + text.size (), value);
-      if (error != std::errc () || end != text.data () + text.size ())
-        throw FileError (config.source (), "'track.surface_passes' must be a list of whole numbers, not '" + text + "'");
-      options.tracked_surface_passes.push_back (value);
-    }
-  }
+  config.assign ("track.surface_passes", options.tracked_surface_passes);
   if (const auto weight = config.getDouble ("track.pose_prior_weight"))
     options.pose_prior_weight = *weight;
   return options;

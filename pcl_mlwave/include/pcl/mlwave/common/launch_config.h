@@ -37,6 +37,10 @@ public:
   bool assign (const std::string& key, double& field) const;
   bool assign (const std::string& key, int& field) const;
   bool assign (const std::string& key, bool& field) const;
+  /** \brief As above for a list of numbers (replacing \a field's entries): an item that is not a number of the
+    * element type (a fraction in an int list, an int beyond int's range) is a FileError naming the key and the item. */
+  bool assign (const std::string& key, std::vector<double>& field) const;
+  bool assign (const std::string& key, std::vector<int>& field) const;
 
   /** \brief \a options after options.validate (), whose InvalidInputError becomes a FileError naming this config: the
     * last step of a section's loader. */
