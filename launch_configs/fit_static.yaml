@@ -25,7 +25,12 @@ fit:
   similarity_refinement_scale: true
   scale_prior_sigma: 0.02         # scans in mm hold faces at scale 1; the identity weights explain the size
   max_correspondence_distance: 10 # tau, mm
-  max_normal_angle_deg: 180       # 180: no normal test (the reference MLW fitter has none)
+  # The normal test (the reference MLW fitter has none: 180): from level 2 on, a pair whose scan normal is more than
+  # 50 degrees off the fitted surface's is dropped. An occluder resting on the face (a hand's fingers) meets it at
+  # a steep angle; the coarse levels keep every pair, as their surface cannot yet follow an expression. Chosen on
+  # the validation sets (docs/fitting/prior_calibration.md, "The normal test").
+  max_normal_angle_deg: 50
+  max_normal_angle_deg_per_level: [180, 180]
   vertex_sampling_levels: 2       # level-l problems use the vertices of level l+2 (-1: all, the reference) ...
   vertex_sampling_levels_per_level: [2, 2, 2, 1]  # ... where this list has no entry: level 3 uses those of level 4
   landmark_weight: 1.0            # rho_L during initialisation

@@ -112,6 +112,92 @@ TEST (MultilinearWaveletFitter, EachLevelTakesItsVertexTermsAtItsOwnSampling)
   EXPECT_GT (maxVertexError (fitWith ({0}).fitted_vertices, everywhere.fitted_vertices), 1e-6);
 }
 
+/** A clean scan of \a truth whose grid rows 3-6, columns 7-11 are hidden by a plate 4 mm in front of the face, tilted
+  * 70 degrees (its points' normals), as a hand's fingers rest on a cheek; \a region gets the hidden grid vertices. */
+FittingTarget
+scanBehindATiltedPlate (const FaceTemplate& face, const Eigen::Matrix3Xd& truth, const SimilarityTransform& similarity,
+                        std::vector<Eigen::Index>& region)
+{
+  const GridSize grid = face.grid ();
+  const auto hidden = [] (double x, double y) { return x >= 65.0 && x <= 115.0 && -y >= 25.0 && -y <= 65.0; };
+  const FittingTarget clean = cleanScan (face, truth, similarity);
+  const SimilarityTransform back = similarity.inverse ();
+  std::vector<Eigen::Index> kept;
+  for (Eigen::Index i = 0; i < clean.size (); ++i) {
+    const Eigen::Vector3d p = back.apply (Eigen::Vector3d (clean.points ().col (i)));
+    if (!hidden (p.x (), p.y ()))
+      kept.push_back (i);
+  }
+  std::vector<Eigen::Vector3d> plate;
+  for (int r = 0; r < grid.rows; ++r)
+    for (int c = 0; c < grid.cols; ++c) {
+      const Eigen::Index g = grid.index (r, c);
+      if (hidden (face.neutral () (0, g), face.neutral () (1, g)))
+        region.push_back (g);
+    }
+  for (double x = 65.0; x <= 115.0; x += 2.5)
+    for (double y = 25.0; y <= 65.0; y += 2.5)
+      plate.push_back (similarity.apply (Eigen::Vector3d (x, -y, 4.0 + 5.0 * std::sin (3 * x / 120.0))));
+  Eigen::Matrix3Xd points (3, static_cast<Eigen::Index> (kept.size () + plate.size ()));
+  Eigen::Matrix3Xd normals (3, points.cols ());
+  const Eigen::Vector3d tilted =
+    similarity.rotation * Eigen::Vector3d (std::sin (70.0 * M_PI / 180.0), 0.0, std::cos (70.0 * M_PI / 180.0));
+  for (std::size_t k = 0; k < kept.size (); ++k) {
+    points.col (static_cast<Eigen::Index> (k)) = clean.points ().col (kept[k]);
+    normals.col (static_cast<Eigen::Index> (k)) = clean.normals ().col (kept[k]);
+  }
+  for (std::size_t k = 0; k < plate.size (); ++k) {
+    points.col (static_cast<Eigen::Index> (kept.size () + k)) = plate[k];
+    normals.col (static_cast<Eigen::Index> (kept.size () + k)) = tilted;
+  }
+  return FittingTarget (std::move (points), std::move (normals));
+}
+
+TEST (MultilinearWaveletFitter, TheNormalTestKeepsTheFaceOffAnOccluderRestingOnIt)
+{
+  const auto model = landmarkedModel ();
+  const Truth truth = truthOf (*model, 0.3, 29);
+  const SimilarityTransform similarity = knownSimilarity ();
+  const FaceTemplate& face = model->getFaceTemplate ();
+  std::vector<Eigen::Index> region;
+  const FittingTarget target = scanBehindATiltedPlate (face, truth.shape, similarity, region);
+  ASSERT_GE (region.size (), 15u);
+  const LandmarkSet landmarks = landmarksOn (face, truth.shape, similarity);
+  const Eigen::Matrix3Xd expected = similarity.apply (truth.shape);
+  const auto fitWith = [&] (double angle, std::vector<double> per_level) {
+    FittingOptions options = smallModelOptions ();
+    options.max_normal_angle_deg = angle;
+    options.max_normal_angle_deg_per_level = std::move (per_level);
+    MultilinearWaveletFitter fitter (model);
+    fitter.setOptions (options);
+    return fitter.fit (target, landmarks);
+  };
+  const auto regionRms = [&] (const FitResult& fit) {
+    return rmsVertexError (fit.fitted_vertices (Eigen::all, region), expected (Eigen::all, region));
+  };
+  const auto pairedInRegion = [&] (const FitResult& fit) {
+    int paired = 0;
+    for (Eigen::Index g : region)
+      paired += fit.vertex_has_correspondence[static_cast<std::size_t> (g)];
+    return paired;
+  };
+  const FitResult untested = fitWith (180.0, {});
+  const FitResult tested = fitWith (50.0, {});
+  // Without the test the hidden part is pulled towards the plate in front of it (as far as the small model bends:
+  // 0.48 mm rms); with it the plate's points (70 degrees off) pair with nothing, and the model fills the part from
+  // the rest of the face (0.13 mm).
+  EXPECT_GT (regionRms (untested), 0.3);
+  EXPECT_LT (regionRms (tested), 0.5 * regionRms (untested)) << regionRms (tested) << " against " << regionRms (untested);
+  EXPECT_GT (pairedInRegion (untested), static_cast<int> (region.size ()) / 2);
+  EXPECT_EQ (pairedInRegion (tested), 0);
+
+  // The per-level angles act on the passes' searches only; the final search, which gives the result's pairs, takes
+  // max_normal_angle_deg. No test on any level's passes: the untested fit, with the tested fit's final pairs.
+  const FitResult passes_untested = fitWith (50.0, {180.0, 180.0, 180.0});
+  EXPECT_EQ (passes_untested.fitted_vertices, untested.fitted_vertices);
+  EXPECT_EQ (pairedInRegion (passes_untested), 0);
+}
+
 TEST (MultilinearWaveletFitter, ThePaperSchemeReachesTheSameFace)
 {
   const auto model = landmarkedModel ();
@@ -519,6 +605,16 @@ TEST (FittingOptions, LaunchConfigKeysOverrideDefaultsAndUnknownKeysAreErrors)
   EXPECT_EQ (sampled.vertexSamplingLevels (2), 3);
   EXPECT_THROW (loadFittingOptions (LaunchConfig::parse ("fit:\n  vertex_sampling_levels_per_level: [2, -2]\n", "n.yaml")),
                 FileError);
+  const FittingOptions angled = loadFittingOptions (
+    LaunchConfig::parse ("fit:\n  max_normal_angle_deg: 50\n  max_normal_angle_deg_per_level: [180, 90]\n", "a.yaml"));
+  EXPECT_EQ (angled.maxNormalAngleDeg (0), 180.0);
+  EXPECT_EQ (angled.maxNormalAngleDeg (1), 90.0);
+  EXPECT_EQ (angled.maxNormalAngleDeg (2), 50.0);
+  EXPECT_EQ (angled.maxNormalAngleDeg (-1), 50.0);  // a fit's final search
+  EXPECT_THROW (loadFittingOptions (LaunchConfig::parse ("fit:\n  max_normal_angle_deg_per_level: [180, 0]\n", "z.yaml")),
+                FileError);
+  EXPECT_THROW (loadFittingOptions (LaunchConfig::parse ("fit:\n  max_normal_angle_deg_per_level: [181]\n", "z.yaml")),
+                FileError);
   // An integer beyond int's range is refused, naming the key, instead of wrapping round (4294967297 would be 1).
   try {
     loadFittingOptions (LaunchConfig::parse ("fit:\n  max_solver_iterations: 4294967297\n", "w.yaml"));
@@ -554,6 +650,10 @@ TEST (FittingOptions, TheShippedLaunchConfigsLoad)
   EXPECT_EQ (fit_static.surface_passes, recommended.surface_passes);
   EXPECT_EQ (fit_static.vertex_sampling_levels_per_level, recommended.vertex_sampling_levels_per_level);
   EXPECT_EQ (fit_static.solver_function_tolerance, recommended.solver_function_tolerance);
+  EXPECT_EQ (fit_static.max_normal_angle_deg, recommended.max_normal_angle_deg);
+  EXPECT_EQ (fit_static.max_normal_angle_deg_per_level, recommended.max_normal_angle_deg_per_level);
+  EXPECT_EQ (fit_static.maxNormalAngleDeg (1), 180.0);
+  EXPECT_EQ (fit_static.maxNormalAngleDeg (2), 50.0);
   EXPECT_EQ (fit_smooth.surface_box_half_width, recommended.surface_box_half_width);
   EXPECT_EQ (fit_smooth.similarity_refinement_last_level, recommended.similarity_refinement_last_level);
   const FittingOptions fit_paper = loadFittingOptions (LaunchConfig::load (MLW_SOURCE_DIR "/launch_configs/fit_paper.yaml"));

@@ -81,6 +81,8 @@ FittingOptions::validate () const
   require (max_correspondence_distance > 0.0 && std::isfinite (max_correspondence_distance),
            "max_correspondence_distance must be finite and > 0 (mm)");
   require (max_normal_angle_deg > 0.0 && max_normal_angle_deg <= 180.0, "max_normal_angle_deg must be in (0, 180]");
+  for (double angle : max_normal_angle_deg_per_level)
+    require (angle > 0.0 && angle <= 180.0, "max_normal_angle_deg_per_level must hold values in (0, 180]");
   require (nonNegative (correspondence_gate_factor), "correspondence_gate_factor must be finite and >= 0");
   require (correspondence_gate_floor > 0.0 && std::isfinite (correspondence_gate_floor),
            "correspondence_gate_floor must be finite and > 0 (mm)");
@@ -112,6 +114,9 @@ recommendedFittingOptions ()
   // fifths of the time (docs/ARCHITECTURE.md, "Fitting speed").
   options.surface_passes = {6, 5, 4, 5, 2, 1};
   options.vertex_sampling_levels_per_level = {2, 2, 2, 1};
+  // The normal test from level 2 on: pairs with an occluder resting on the face (docs/fitting/prior_calibration.md).
+  options.max_normal_angle_deg = 50.0;
+  options.max_normal_angle_deg_per_level = {180.0, 180.0};
   return options;
 }
 
@@ -121,6 +126,14 @@ FittingOptions::vertexSamplingLevels (int level) const
   if (level >= 0 && level < static_cast<int> (vertex_sampling_levels_per_level.size ()))
     return vertex_sampling_levels_per_level[static_cast<std::size_t> (level)];
   return vertex_sampling_levels;
+}
+
+double
+FittingOptions::maxNormalAngleDeg (int level) const
+{
+  if (level >= 0 && level < static_cast<int> (max_normal_angle_deg_per_level.size ()))
+    return max_normal_angle_deg_per_level[static_cast<std::size_t> (level)];
+  return max_normal_angle_deg;
 }
 
 double
@@ -165,6 +178,7 @@ loadFittingOptions (const LaunchConfig& config, FittingOptions options)
   set ("surface_box_half_width", options.surface_box_half_width);
   set ("max_correspondence_distance", options.max_correspondence_distance);
   set ("max_normal_angle_deg", options.max_normal_angle_deg);
+  set ("max_normal_angle_deg_per_level", options.max_normal_angle_deg_per_level);
   set ("correspondence_gate_factor", options.correspondence_gate_factor);
   set ("correspondence_gate_floor", options.correspondence_gate_floor);
   set ("vertex_sampling_levels", options.vertex_sampling_levels);

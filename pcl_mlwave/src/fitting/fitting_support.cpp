@@ -14,15 +14,16 @@ namespace fitting_detail {
 
 Correspondences
 findCorrespondences (const FaceTemplate& face, const Eigen::Matrix3Xd& fitted, const FittingTarget& target,
-                     const FittingOptions& options, FarDistances far)
+                     const FittingOptions& options, FarDistances far, int level)
 {
   const std::vector<NearestTargetPoint> nearest =
     target.nearest (fitted, options.threads, face.mask (),
                     far == FarDistances::Skipped ? options.max_correspondence_distance
                                                  : std::numeric_limits<double>::infinity ());
   const double tau2 = options.max_correspondence_distance * options.max_correspondence_distance;
-  const bool check_normals = options.max_normal_angle_deg < 180.0;
-  const double min_cos = std::cos (options.max_normal_angle_deg * M_PI / 180.0);
+  const double angle = options.maxNormalAngleDeg (level);
+  const bool check_normals = angle < 180.0;
+  const double min_cos = std::cos (angle * M_PI / 180.0);
   const GridSize& grid = face.grid ();
   Correspondences result;
   result.index.assign (static_cast<std::size_t> (fitted.cols ()), -1);

@@ -34,10 +34,11 @@ enum class FarDistances
 /** \brief Nearest neighbours of the unmasked \a fitted grid vertices (scan frame): dropped beyond
   * max_correspondence_distance and, when max_normal_angle_deg < 180, where the grid normal (central
   * differences, orientation ignored) and the target normal differ by more. Masked vertices are not searched;
-  * \a far says what the vertices beyond tau report (their pairs are the same either way). */
+  * \a far says what the vertices beyond tau report (their pairs are the same either way). The normal test is that of
+  * \a level (FittingOptions::maxNormalAngleDeg; -1: a fit's final search). */
 Correspondences
 findCorrespondences (const FaceTemplate& face, const Eigen::Matrix3Xd& fitted, const FittingTarget& target,
-                     const FittingOptions& options, FarDistances far = FarDistances::Measured);
+                     const FittingOptions& options, FarDistances far = FarDistances::Measured, int level = -1);
 
 /** \brief The bounds of one weight component. */
 struct WeightBounds

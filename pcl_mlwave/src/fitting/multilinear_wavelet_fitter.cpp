@@ -341,13 +341,13 @@ public:
         }
         const auto t = Clock::now ();
         const Eigen::Matrix3Xd model_shape = shape ();
-        updateCorrespondences (model_shape);
+        updateCorrespondences (model_shape, fitting_detail::FarDistances::Skipped, step.level);
         if (step.refine_pose) {
           const SimilarityTransform before = similarity_;
           // The nearest neighbours are searched again only when the pose step moved the face by more than a
           // fraction of the scans' point spacing (~1 mm): late passes move it by microns.
           if (refinePose (model_shape) && largestMotion (before, similarity_, model_shape) > kCorrespondenceRefreshMm)
-            updateCorrespondences (model_shape);
+            updateCorrespondences (model_shape, fitting_detail::FarDistances::Skipped, step.level);
         }
         report_.correspondence_seconds += secondsSince (t);
       }
@@ -474,14 +474,15 @@ private:
     return true;
   }
 
-  /** Nearest neighbours of every unmasked fitted vertex; beyond tau (or failing the normal test): none. Only the
-    * final search (\a far Measured) measures the vertices beyond tau, for the result's distances. */
+  /** Nearest neighbours of every unmasked fitted vertex; beyond tau (or failing the normal test of \a level, -1: the
+    * final one): none. Only the final search (\a far Measured) measures the vertices beyond tau, for the result's
+    * distances. */
   void
   updateCorrespondences (const Eigen::Matrix3Xd& model_shape,
-                         fitting_detail::FarDistances far = fitting_detail::FarDistances::Skipped)
+                         fitting_detail::FarDistances far = fitting_detail::FarDistances::Skipped, int level = -1)
   {
     fitting_detail::Correspondences found =
-      fitting_detail::findCorrespondences (face_, similarity_.apply (model_shape), target_, options_, far);
+      fitting_detail::findCorrespondences (face_, similarity_.apply (model_shape), target_, options_, far, level);
     correspondence_ = std::move (found.index);
     distances_ = std::move (found.distances);
   }

@@ -80,6 +80,9 @@ struct FittingOptions
   /** Neighbours whose normal deviates more than this from the model normal are dropped (degrees;
     * 180 disables the test, as in the reference MLW fitter). */
   double max_normal_angle_deg = 180.0;
+  /** max_normal_angle_deg per level (index = level) for the searches before that level's passes; levels beyond the
+    * list, and a fit's final search, use max_normal_angle_deg. Empty: max_normal_angle_deg everywhere. */
+  std::vector<double> max_normal_angle_deg_per_level;
   /** An adaptive gate under tau: a pass keeps only the pairs within max(correspondence_gate_floor,
     * correspondence_gate_factor x the median pair distance); 0 = off (tau only). Why: an occluder (a hand, hair) in
     * front of the face lies a few mm to a few cm off it; once the face is close to its data (median 0.2-0.5 mm),
@@ -155,14 +158,16 @@ struct FittingOptions
 
   /** \brief The surface stage's box half-width at \a level. */
   double surfaceBoxHalfWidth (int level) const;
+  /** \brief The normal test's angle for the searches before a pass of \a level (-1: a fit's final search). */
+  double maxNormalAngleDeg (int level) const;
   /** \brief How many levels finer than \a level its problem takes its vertex terms (-1: every vertex). */
   int vertexSamplingLevels (int level) const;
 };
 
 /** \brief The calibrated static fit (launch_configs/fit_static.yaml, docs/fitting/prior_calibration.md): the
   * defaults above, which are the paper's, with the pose refined from the surface on every level, a scale prior of
-  * 2 %, a box of 3 standard deviations, rho_L = 0.03 during surface fitting, and level 3 sampled one level finer
-  * with 5 passes. The registration class starts from these. */
+  * 2 %, a box of 3 standard deviations, rho_L = 0.03 during surface fitting, level 3 sampled one level finer
+  * with 5 passes, and a 50 degree normal test from level 2 on. The registration class starts from these. */
 FittingOptions
 recommendedFittingOptions ();
 
