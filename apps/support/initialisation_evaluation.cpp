@@ -195,10 +195,16 @@ runInitialisationEvaluation (const InitialisationEvaluationArguments& arguments,
   const LandmarkSet mean_landmarks = face.landmarkPositions (model->meanShape ());
 
   std::ostringstream scans_csv, landmarks_csv, markdown;
-  scans_csv << std::setprecision (9)
-            << "set,scan,method,status,below_1mm,median_mm,head_rotation_error_deg,similarity_rotation_error_deg,scale_error,"
-               "initial_rotation_error_deg,initial_similarity_rotation_error_deg,initial_scale_error,mean_face_coverage,"
-               "scan_coverage,runner_up_ratio,occlusion_aware,seconds,true_face_tilt_deg\n";
+  const std::string scan_columns =
+    "set,scan,method,status,below_1mm,median_mm,head_rotation_error_deg,similarity_rotation_error_deg,scale_error,"
+    "initial_rotation_error_deg,initial_similarity_rotation_error_deg,initial_scale_error,mean_face_coverage,"
+    "scan_coverage,runner_up_ratio,occlusion_aware,seconds,true_face_tilt_deg";
+  // A scan without a fit: its status, every measure empty, and the true face's tilt (the last column).
+  const auto unfitted_row = [&] (const char* status, double true_face_tilt) {
+    const auto commas = std::count (scan_columns.begin (), scan_columns.end (), ',');
+    scans_csv << status << std::string (static_cast<std::size_t> (commas - 3), ',') << true_face_tilt << '\n';
+  };
+  scans_csv << std::setprecision (9) << scan_columns << '\n';
   landmarks_csv << std::setprecision (9) << "set,scan,method,landmark,error_mm\n";
   markdown << "Methods: `landmarks`: mlw_fit with the set's (noisy) landmarks and the set's unit; `automatic`: mlw_fit "
               "without landmarks and with --unit auto (pose, unit and landmarks found from the scan"
@@ -302,12 +308,12 @@ runInitialisationEvaluation (const InitialisationEvaluationArguments& arguments,
         }
         catch (const NoFaceError& error) {
           ++pool.no_face;
-          scans_csv << "no_face,,,,,,,,,,,,,," << true_face_tilt << '\n';
+          unfitted_row ("no_face", true_face_tilt);
           log (set_name + "/" + scan_name + " " + method + ": no face: " + error.what ());
         }
         catch (const MlwException& error) {
           ++pool.failed;
-          scans_csv << "failed,,,,,,,,,,,,,," << true_face_tilt << '\n';
+          unfitted_row ("failed", true_face_tilt);
           log (set_name + "/" + scan_name + " " + method + ": failed: " + error.what ());
         }
       }

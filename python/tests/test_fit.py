@@ -11,10 +11,11 @@ import pcl_mlwave as mlw
 
 # The C++ fitting tests' options for the small model (tests/fitting/test_multilinear_wavelet_fitter.cpp), one thread,
 # over the library defaults: where the calibrated fit_static.yaml differs from them (box, surface rho_L, pose from the
-# surface, scale prior, solver tolerance, passes and per-level sampling), the library default is given, so that the
-# dict over fit_static.yaml is the same fit.
+# surface, scale prior, solver tolerance, passes, per-level sampling and the normal test), the library default is given,
+# so that the dict over fit_static.yaml is the same fit.
 SMALL_MODEL_CONFIG = {"threads": 1, "vertex_sampling_levels": -1, "vertex_sampling_levels_per_level": [-1, -1, -1],
                       "surface_passes": [6, 5, 4, 3, 2, 1], "max_correspondence_distance": 15.0,
+                      "max_normal_angle_deg": 180.0, "max_normal_angle_deg_per_level": [180.0, 180.0, 180.0],
                       "landmark_smoothing_weight": 0.0, "surface_box_half_width": 0.5, "surface_landmark_weight": 1.0,
                       "similarity_refinement_last_level": -1, "scale_prior_sigma": 0.0,
                       "solver_function_tolerance": 1e-6}

@@ -51,6 +51,28 @@ truthOf (const MultilinearWaveletModel& model, double spread, unsigned seed)
   return truth;
 }
 
+/** A random face of the small model (\a spread training standard deviations, \a seed) scanned clean under
+  * knownSimilarity (), with its exact landmarks: what most fitter tests start from. */
+struct CleanCase
+{
+  MultilinearWaveletModel::ConstPtr model;
+  Truth truth;
+  SimilarityTransform similarity;
+  FittingTarget target;
+  LandmarkSet landmarks;
+};
+
+CleanCase
+cleanCase (double spread, unsigned seed)
+{
+  auto model = landmarkedModel ();
+  Truth truth = truthOf (*model, spread, seed);
+  const SimilarityTransform similarity = knownSimilarity ();
+  FittingTarget target = cleanScan (model->getFaceTemplate (), truth.shape, similarity);
+  LandmarkSet landmarks = landmarksOn (model->getFaceTemplate (), truth.shape, similarity);
+  return {std::move (model), std::move (truth), similarity, std::move (target), std::move (landmarks)};
+}
+
 double
 maxVertexError (const Eigen::Matrix3Xd& a, const Eigen::Matrix3Xd& b)
 {
@@ -65,13 +87,11 @@ rmsVertexError (const Eigen::Matrix3Xd& a, const Eigen::Matrix3Xd& b)
 
 TEST (MultilinearWaveletFitter, RecoversAKnownSimilarityAndShapeFromACleanScan)
 {
-  const auto model = landmarkedModel ();
-  const Truth truth = truthOf (*model, 0.3, 11);
-  const SimilarityTransform similarity = knownSimilarity ();
-  const FittingTarget target = cleanScan (model->getFaceTemplate (), truth.shape, similarity);
+  const CleanCase scan = cleanCase (0.3, 11);
+  const auto& [model, truth, similarity, target, landmarks] = scan;
   MultilinearWaveletFitter fitter (model);
   fitter.setOptions (smallModelOptions ());
-  const FitResult fit = fitter.fit (target, landmarksOn (model->getFaceTemplate (), truth.shape, similarity));
+  const FitResult fit = fitter.fit (target, landmarks);
 
   // The mean face lies several mm from the truth; the fit must close that to well under a millimetre.
   const Eigen::Matrix3Xd expected = similarity.apply (truth.shape);
@@ -93,11 +113,8 @@ TEST (MultilinearWaveletFitter, RecoversAKnownSimilarityAndShapeFromACleanScan)
 
 TEST (MultilinearWaveletFitter, EachLevelTakesItsVertexTermsAtItsOwnSampling)
 {
-  const auto model = landmarkedModel ();
-  const Truth truth = truthOf (*model, 0.3, 19);
-  const SimilarityTransform similarity = knownSimilarity ();
-  const FittingTarget target = cleanScan (model->getFaceTemplate (), truth.shape, similarity);
-  const LandmarkSet landmarks = landmarksOn (model->getFaceTemplate (), truth.shape, similarity);
+  const CleanCase scan = cleanCase (0.3, 19);
+  const auto& [model, truth, similarity, target, landmarks] = scan;
   const auto fitWith = [&] (std::vector<int> per_level) {
     FittingOptions options = smallModelOptions ();
     options.vertex_sampling_levels_per_level = std::move (per_level);
@@ -200,11 +217,8 @@ TEST (MultilinearWaveletFitter, TheNormalTestKeepsTheFaceOffAnOccluderRestingOnI
 
 TEST (MultilinearWaveletFitter, ThePaperSchemeReachesTheSameFace)
 {
-  const auto model = landmarkedModel ();
-  const Truth truth = truthOf (*model, 0.3, 12);
-  const SimilarityTransform similarity = knownSimilarity ();
-  const FittingTarget target = cleanScan (model->getFaceTemplate (), truth.shape, similarity);
-  const LandmarkSet landmarks = landmarksOn (model->getFaceTemplate (), truth.shape, similarity);
+  const CleanCase scan = cleanCase (0.3, 12);
+  const auto& [model, truth, similarity, target, landmarks] = scan;
   MultilinearWaveletFitter fitter (model);
   fitter.setOptions (smallModelOptions (FittingSolver::PerCoefficient));
   const FitResult paper = fitter.fit (target, landmarks);
@@ -248,11 +262,8 @@ TEST (MultilinearWaveletFitter, SmoothingStencilsComputedOnFirstUseGiveTheFitsOf
   // The fitter computes the smoothing stencils of a level's vertices when a problem first needs them: a fit that
   // smooths only while initialising (coarse vertices) leaves the fine ones for a later smoothed fit. That later
   // fit, level solver or paper solver, must equal the same fit on a fresh fitter bit for bit.
-  const auto model = landmarkedModel ();
-  const Truth truth = truthOf (*model, 0.5, 21);
-  const SimilarityTransform similarity = knownSimilarity ();
-  const FittingTarget target = cleanScan (model->getFaceTemplate (), truth.shape, similarity);
-  const LandmarkSet landmarks = landmarksOn (model->getFaceTemplate (), truth.shape, similarity);
+  const CleanCase scan = cleanCase (0.5, 21);
+  const auto& [model, truth, similarity, target, landmarks] = scan;
   FittingOptions coarse = smallModelOptions ();
   coarse.landmark_smoothing_weight = 100.0;
   coarse.landmark_last_level = 0;
@@ -294,11 +305,8 @@ TEST (MultilinearWaveletFitter, SmoothingStencilsComputedOnFirstUseGiveTheFitsOf
 
 TEST (MultilinearWaveletFitter, CorrectsAMirroredLabellingWithAWarning)
 {
-  const auto model = landmarkedModel ();
-  const Truth truth = truthOf (*model, 0.3, 14);
-  const SimilarityTransform similarity = knownSimilarity ();
-  const FittingTarget target = cleanScan (model->getFaceTemplate (), truth.shape, similarity);
-  const LandmarkSet landmarks = landmarksOn (model->getFaceTemplate (), truth.shape, similarity);
+  const CleanCase scan = cleanCase (0.3, 14);
+  const auto& [model, truth, similarity, target, landmarks] = scan;
   MultilinearWaveletFitter fitter (model);
   fitter.setOptions (smallModelOptions ());
   const FitResult fit = fitter.fit (target, swapLabels (landmarks, templateLeftRightSwaps ()));
@@ -314,10 +322,8 @@ TEST (MultilinearWaveletFitter, CorrectsAMirroredLabellingWithAWarning)
 
 TEST (MultilinearWaveletFitter, TrackingStartHoldsTheIdentityAndUsesThePreviousFrame)
 {
-  const auto model = landmarkedModel ();
-  const Truth truth = truthOf (*model, 0.3, 15);
-  const SimilarityTransform similarity = knownSimilarity ();
-  const FittingTarget target = cleanScan (model->getFaceTemplate (), truth.shape, similarity);
+  const CleanCase scan = cleanCase (0.3, 15);
+  const auto& [model, truth, similarity, target, landmarks] = scan;
   MultilinearWaveletFitter fitter (model);
   FittingOptions options = smallModelOptions ();
   options.temporal_weight = 1.0;

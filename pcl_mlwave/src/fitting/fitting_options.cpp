@@ -56,6 +56,15 @@ nonNegative (double value)
   return value >= 0.0 && std::isfinite (value);
 }
 
+/** \a per_level's entry for \a level, or \a otherwise where the list has none (a negative level included). */
+template <class T>
+T
+entryFor (const std::vector<T>& per_level, int level, T otherwise)
+{
+  return level >= 0 && level < static_cast<int> (per_level.size ()) ? per_level[static_cast<std::size_t> (level)]
+                                                                    : otherwise;
+}
+
 } // namespace
 
 void
@@ -123,25 +132,19 @@ recommendedFittingOptions ()
 int
 FittingOptions::vertexSamplingLevels (int level) const
 {
-  if (level >= 0 && level < static_cast<int> (vertex_sampling_levels_per_level.size ()))
-    return vertex_sampling_levels_per_level[static_cast<std::size_t> (level)];
-  return vertex_sampling_levels;
+  return entryFor (vertex_sampling_levels_per_level, level, vertex_sampling_levels);
 }
 
 double
 FittingOptions::maxNormalAngleDeg (int level) const
 {
-  if (level >= 0 && level < static_cast<int> (max_normal_angle_deg_per_level.size ()))
-    return max_normal_angle_deg_per_level[static_cast<std::size_t> (level)];
-  return max_normal_angle_deg;
+  return entryFor (max_normal_angle_deg_per_level, level, max_normal_angle_deg);
 }
 
 double
 FittingOptions::surfaceBoxHalfWidth (int level) const
 {
-  if (level >= 0 && level < static_cast<int> (surface_box_half_width_per_level.size ()))
-    return surface_box_half_width_per_level[static_cast<std::size_t> (level)];
-  return surface_box_half_width;
+  return entryFor (surface_box_half_width_per_level, level, surface_box_half_width);
 }
 
 FittingOptions
