@@ -102,6 +102,8 @@ main (int argc, char** argv)
       std::cout << "mlw_fit: pose found without landmarks (" << found->method << "): " << std::fixed
                 << std::setprecision (1) << 100.0 * found->coverage << " % of the mean face within 3 mm, scale "
                 << std::setprecision (3) << found->similarity.scale << "\n";
+    if (fit.symmetry && !quiet)
+      std::cout << "mlw_fit: symmetry stage: " << fit.symmetry->outcome << "\n";
     const FitResult& result = fit.result;
     const LandmarkSet& data_landmarks = fit.reported_landmarks;  // without landmarks every template landmark
     for (const std::string& warning : result.report.warnings)
@@ -113,7 +115,7 @@ main (int argc, char** argv)
       input.scan, mesh_options, [&] (const std::string&) {
         if (stop_after_files > 0 && ++moved >= stop_after_files)
           std::raise (SIGKILL);  // testing an interrupted write: dies as a killed process would
-      }, mlw_app::poseReportYaml (found ? &*found : nullptr));
+      }, mlw_app::poseReportYaml (fit));
     if (!landmarks_out.empty ())
       mlw_app::saveDetectedLandmarks (landmarks_out, fitter.modelLandmarks (result.fitted_vertices, data_landmarks));
     for (const std::string& warning : quality.warnings)

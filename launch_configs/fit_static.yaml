@@ -55,3 +55,10 @@ initialisation:
   min_scale: 0.75                 # similarity scale of a scan in mm
   max_scale: 1.35
   ambiguity_ratio: 1.25           # a pose > 30 degrees off with a residual within this factor: ambiguous, refused
+  # The symmetry stage: after the fit from the pose found, the scan's mirror plane is measured near the fitted face and
+  # the fit redone from its upper-face landmarks made symmetric about it, where enough of the mirrored upper face
+  # matches the scan (a hand over one eye does not): the face slides along a scan turned by yaw and roll otherwise.
+  symmetry_refinement: true
+  symmetry_radius: 80             # mm around the fitted nose tip ...
+  symmetry_below_nose_tip: 10     # ... from this far below it upwards (the mouth moves asymmetrically)
+  symmetry_min_inlier_share: 0.8  # share of the mirrored points within 3 mm of the scan

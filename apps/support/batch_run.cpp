@@ -232,7 +232,7 @@ runFitItem (const BatchContext& context, const BatchItem& item, const fs::path& 
     log ("warning: " + item.id + ": " + warning);
   const FitQuality quality = saveFitOutputs ((dir / "fit.obj").string (), *context.fitter, result, fit.reported_landmarks, false,
                                             flags, context.settings.model_path, context.settings.config_path,
-                                            context.fit_options, input.scan, {}, poseReportYaml (fit.initialisation ? &*fit.initialisation : nullptr));
+                                            context.fit_options, input.scan, {}, poseReportYaml (fit));
   for (const std::string& warning : quality.warnings)
     log ("warning: " + item.id + ": " + warning);
   // The one distance definition of every tool: exact, to the scan surface, every unmasked fitted vertex.

@@ -288,12 +288,13 @@ saveFitOutputs (const std::string& output, const MultilinearWaveletFitter& fitte
 }
 
 std::string
-poseReportYaml (const AutomaticInitialisation* automatic)
+poseReportYaml (const ScanFit& fit)
 {
   std::ostringstream out;
   out << std::setprecision (6);
-  if (!automatic)
+  if (!fit.initialisation)
     return "pose:\n  found_by: landmarks\n";
+  const AutomaticInitialisation* automatic = &*fit.initialisation;
   out << "# the pose without landmarks: the mean face placed on the scan (automatic_initialisation.h)\n"
       << "pose:\n  found_by: automatic\n  method: \"" << automatic->method << "\"\n"
       << "  mean_face_coverage: " << automatic->coverage << "\n  scan_coverage: " << automatic->scan_coverage
@@ -305,6 +306,14 @@ poseReportYaml (const AutomaticInitialisation* automatic)
   for (const PoseHypothesis& hypothesis : automatic->hypotheses)
     out << "    - {start: \"" << hypothesis.start << "\", robust_residual_mm2: " << hypothesis.robust_residual
         << ", close_residual_mm2: " << hypothesis.close_residual << ", coverage: " << hypothesis.coverage << ", scale: " << hypothesis.transform.scale << "}\n";
+  if (fit.symmetry) {
+    const SymmetryStage& symmetry = *fit.symmetry;
+    out << "  # the fit redone from landmarks made symmetric about the scan's symmetry plane (symmetry_plane.h)\n"
+        << "  symmetry:\n    refit: " << (symmetry.refit ? "true" : "false") << "\n    plane_turn_deg: "
+        << symmetry.plane.turn_deg << "\n    mirror_inlier_share: " << symmetry.plane.inlier_share
+        << "\n    mirror_rms_mm: " << symmetry.plane.rms_mm << "\n    landmarks: " << symmetry.landmarks.size ()
+        << "\n    outcome: \"" << symmetry.outcome << "\"\n";
+  }
   return out.str ();
 }
 

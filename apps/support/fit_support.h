@@ -7,6 +7,7 @@
 #include <pcl/mlwave/fitting/fit_quality.h>
 #include <pcl/mlwave/fitting/fit_result.h>
 #include <pcl/mlwave/fitting/fitting_options.h>
+#include <pcl/mlwave/fitting/scan_fit.h>
 #include <pcl/mlwave/common/landmark_set.h>
 #include <pcl/mlwave/common/mesh.h>
 
@@ -105,9 +106,9 @@ saveFitReport (const std::string& path, const ScanFlags& scan, const std::string
                const pcl::mlwave::FitQuality& quality, const std::string& pose_yaml = {});
 
 /** The report's `pose:` section: how the pose was found ("landmarks", or the automatic initialisation's method,
-  * coverage, residuals and refined hypotheses), so that a user can judge a landmark-free fit. */
+  * coverage, residuals and refined hypotheses, and the symmetry stage), so that a user can judge a landmark-free fit. */
 std::string
-poseReportYaml (const pcl::mlwave::AutomaticInitialisation* automatic);
+poseReportYaml (const pcl::mlwave::ScanFit& fit);
 
 /** mlw_fit's exit code for a scan fitted without landmarks that holds no face (NoFaceError). */
 constexpr int kNoFaceExitCode = 5;

@@ -6,6 +6,7 @@
 #include <pcl/mlwave/fitting/automatic_initialisation.h>
 #include <pcl/mlwave/fitting/fit_evaluation.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
+#include <pcl/mlwave/fitting/scan_fit.h>
 #include <pcl/mlwave/fitting/similarity_estimation.h>
 #include <pcl/mlwave/io/csv.h>
 #include <pcl/mlwave/io/file_bytes.h>
@@ -198,7 +199,7 @@ runInitialisationEvaluation (const InitialisationEvaluationArguments& arguments,
   const std::string scan_columns =
     "set,scan,method,status,below_1mm,median_mm,head_rotation_error_deg,similarity_rotation_error_deg,scale_error,"
     "initial_rotation_error_deg,initial_similarity_rotation_error_deg,initial_scale_error,mean_face_coverage,"
-    "scan_coverage,runner_up_ratio,occlusion_aware,seconds,true_face_tilt_deg";
+    "scan_coverage,runner_up_ratio,occlusion_aware,symmetry_refit,symmetry_inlier_share,seconds,true_face_tilt_deg";
   // A scan without a fit: its status, every measure empty, and the true face's tilt (the last column).
   const auto unfitted_row = [&] (const char* status, double true_face_tilt) {
     const auto commas = std::count (scan_columns.begin (), scan_columns.end (), ',');
@@ -258,14 +259,11 @@ runInitialisationEvaluation (const InitialisationEvaluationArguments& arguments,
         try {
           const ScanInput input = loadScanInput (flags, *model);
           const FittingTarget target = FittingTarget::fromMesh (input.scan);
-          FittingStart fit_start;
-          std::optional<AutomaticInitialisation> found;
-          if (automatic) {
-            found = initialisePoseAutomatically (*model, target, initialisation);
-            fit_start.similarity = found->similarity;
-            fit_start.run_initialisation = false;
-          }
-          const FitResult result = fitter.fit (target, automatic ? LandmarkSet () : input.landmarks, fit_start);
+          // As mlw_fit: the landmark-free fit is fitScan's (pose search, fit, symmetry stage).
+          const ScanFit scan_fit =
+            fitScan (fitter, target, automatic ? std::nullopt : std::optional<LandmarkSet> (input.landmarks), initialisation);
+          const std::optional<AutomaticInitialisation>& found = scan_fit.initialisation;
+          const FitResult& result = scan_fit.result;
           const double seconds = std::chrono::duration<double> (std::chrono::steady_clock::now () - start).count ();
           const TriangleMeshSearch scan_search (input.scan);
           const FitErrors errors = measureFitErrors (face, result, truth_search, scan_search, region);
@@ -289,10 +287,14 @@ runInitialisationEvaluation (const InitialisationEvaluationArguments& arguments,
               pool.initial_rotation_errors.push_back (initial);
             scans_csv << initial << ',' << rotationAngleDeg (found->similarity.rotation, entry.pose.rotation) << ','
                       << found->similarity.scale / entry.pose.scale - 1.0 << ',' << found->coverage << ','
-                      << found->scan_coverage << ',' << found->runner_up_ratio << ',' << int (found->occlusion_aware);
+                      << found->scan_coverage << ',' << found->runner_up_ratio << ',' << int (found->occlusion_aware) << ',';
+            if (scan_fit.symmetry)
+              scans_csv << int (scan_fit.symmetry->refit) << ',' << scan_fit.symmetry->plane.inlier_share;
+            else
+              scans_csv << ',';
           }
           else
-            scans_csv << ",,,,,,";
+            scans_csv << ",,,,,,,,";
           scans_csv << ',' << seconds << ',' << true_face_tilt << '\n';
           for (const Landmark& landmark : detected) {
             const double error = (landmark.position - exact.find (landmark.name)->position).norm ();
@@ -302,7 +304,8 @@ runInitialisationEvaluation (const InitialisationEvaluationArguments& arguments,
           log (set_name + "/" + scan_name + " " + method + ": " + fixed (100.0 * summary.below_1mm, 1) + " % < 1 mm, head rotation " +
                fixed (head_rotation_error, 2) + " deg (similarity " + fixed (rotation_error, 2) + "), scale " + fixed (100.0 * scale_error, 2) + " %" +
                (found ? ", initial rotation " + fixed (initial, 2) + " deg" +
-                          (found->occlusion_aware ? " (occlusion-aware)" : "")
+                          (found->occlusion_aware ? " (occlusion-aware)" : "") +
+                          (scan_fit.symmetry ? "; symmetry " + scan_fit.symmetry->outcome : std::string ())
                       : std::string ()) +
                ", " + fixed (seconds, 1) + " s");
         }

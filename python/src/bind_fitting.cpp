@@ -104,6 +104,7 @@ public:
                              search);
       out.result = std::move (fit.result);
       out.initialisation = std::move (fit.initialisation);
+      out.symmetry = std::move (fit.symmetry);
       out.fitted_landmarks = fitter_->modelLandmarks (out.result.fitted_vertices, fit.reported_landmarks);
     }
     warnAboutFit (out.result, "fit");
@@ -218,11 +219,20 @@ bindFitResult (py::module_& m)
       out["runner_up_ratio"] = found.runner_up_ratio;
       out["occlusion_aware"] = found.occlusion_aware;
       out["scale"] = found.similarity.scale;
+      if (self.symmetry) {
+        py::dict symmetry;
+        symmetry["refit"] = self.symmetry->refit;
+        symmetry["plane_turn_deg"] = self.symmetry->plane.turn_deg;
+        symmetry["mirror_inlier_share"] = self.symmetry->plane.inlier_share;
+        symmetry["outcome"] = self.symmetry->outcome;
+        out["symmetry"] = symmetry;
+      }
       return out;
     }, "How the pose was found for a fit without landmarks (a dict: method, coverage and scan_coverage (shares within "
        "3 mm), median_distance and robust_residual (mm, mm^2), runner_up_ratio, occlusion_aware (the plain search refused "
-       "the scan and the occlusion-aware one found it), scale), as mlw_fit's report 'pose:'; "
-       "None for a fit with landmarks.")
+       "the scan and the occlusion-aware one found it), scale, and symmetry (a dict: refit, whether the fit was redone "
+       "from landmarks made symmetric about the scan's symmetry plane; plane_turn_deg; mirror_inlier_share; outcome)), as "
+       "mlw_fit's report 'pose:'; None for a fit with landmarks.")
     .def ("mesh",
           [] (const PythonFitResult& self, const std::string& frame, const std::string& holes) {
             if (frame != "scan" && frame != "model")

@@ -3,6 +3,7 @@
 // the fitted landmarks), exposed as read-only numpy views that keep the result alive.
 
 #include <pcl/mlwave/fitting/automatic_initialisation.h>
+#include <pcl/mlwave/fitting/scan_fit.h>
 #include <pcl/mlwave/fitting/fit_result.h>
 #include <pcl/mlwave/fitting/fitting_target.h>
 #include <pcl/mlwave/common/landmark_set.h>
@@ -25,6 +26,8 @@ struct PythonFitResult
   pcl::mlwave::LandmarkSet fitted_landmarks;
   /** How the pose was found when the fit had no landmarks (mlw_fit's report "pose:"); empty otherwise. */
   std::optional<pcl::mlwave::AutomaticInitialisation> initialisation;
+  /** The symmetry stage of a fit without landmarks (mlw_fit's report "pose: symmetry:"); empty otherwise. */
+  std::optional<pcl::mlwave::SymmetryStage> symmetry;
 };
 
 /** The scan of fit (points, normals, faces) or fit (mesh): in mm, validated; \a name prefixes error messages. */

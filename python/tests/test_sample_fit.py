@@ -55,7 +55,10 @@ def test_the_sample_fits_without_landmarks_exactly_as_mlw_fit(tmp_path, source_d
     assert found is not None and found["method"].startswith("automatic"), found
     assert found["coverage"] > 0.5 and abs(found["scale"] - 1.0) < 0.05, found
     assert found["occlusion_aware"] is False, found  # the plain search takes the unoccluded sample
-    assert result.report["landmarks_used"] == 0
+    # the fit is redone from the 15 upper-face landmarks made symmetric about the scan's symmetry plane
+    symmetry = found["symmetry"]
+    assert symmetry["refit"] is True and symmetry["mirror_inlier_share"] > 0.9, symmetry
+    assert result.report["landmarks_used"] == 15
     # every template landmark is reported on the fitted face, and lies near the tool's detected ones
     tool_landmarks = mlw.load_landmarks(tmp_path / "tool" / "fit.landmarks.txt", mapping="none")
     assert set(result.landmarks) == set(tool_landmarks) and len(result.landmarks) >= 20

@@ -364,13 +364,16 @@ TEST (MlwBatchDefaultModel, ABosphorusScanWithoutLandmarksIsFittedFromTheFaceFou
   const auto rows = readCsv (batch / "results.csv");
   ASSERT_EQ (rows.size (), 1u);
   EXPECT_EQ (rows[0].at ("status"), "ok") << rows[0].at ("reason");
-  EXPECT_EQ (rows[0].at ("landmarks_used"), "0");
+  // The fit redone from the 15 upper-face landmarks made symmetric about the scan's symmetry plane (the sample's
+  // mirror image matches the scan almost everywhere).
+  EXPECT_EQ (rows[0].at ("landmarks_used"), "15");
   EXPECT_NEAR (std::stod (rows[0].at ("scale")), 1.0, 0.05);
   EXPECT_LT (std::stod (rows[0].at ("scan_median_mm")), 1.5);
   const fs::path item = batch / "items/bs000/bs000_E_HAPPY_0";
   const std::string report = readText (item / "fit.report.yaml");
   EXPECT_NE (report.find ("pose:\n  found_by: automatic\n"), std::string::npos) << report;
   EXPECT_NE (report.find ("  close_residual_mm2: "), std::string::npos) << report;
+  EXPECT_NE (report.find ("  symmetry:\n    refit: true\n"), std::string::npos) << report;
   // Every template landmark of the fitted face, as mlw_fit writes them without --landmarks.
   EXPECT_GE (pcl::mlwave::loadLandmarks ((item / "fit.landmarks.txt").string ()).size (), 22u);
 }

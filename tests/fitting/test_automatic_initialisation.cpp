@@ -4,6 +4,9 @@
 #include <pcl/mlwave/fitting/automatic_initialisation.h>
 #include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/common/launch_config.h>
+#include <pcl/mlwave/fitting/fitting_options.h>
+#include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
+#include <pcl/mlwave/fitting/scan_fit.h>
 #include <pcl/mlwave/fitting/similarity_estimation.h>
 #include <pcl/mlwave/io/mesh_io.h>
 #include <pcl/mlwave/io/model_io.h>
@@ -13,7 +16,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
 #include <functional>
 #include <random>
 #include <utility>
@@ -98,6 +103,65 @@ TEST (AutomaticInitialisation, FindsThePoseOfATurnedCentimetreScan)
   EXPECT_EQ (estimateScanUnit (defaultModel (), sampleScan ().vertices), LengthUnit::Millimetre);
   EXPECT_EQ (estimateScanUnit (defaultModel (), sampleScan ().vertices * 1e-3), LengthUnit::Metre);
   EXPECT_FALSE (estimateScanUnit (defaultModel (), sampleScan ().vertices * 30.0).has_value ());
+}
+
+/** Rotation (degrees) of the rigid motion laying \a placed's upper-face landmarks (brows, eye corners, nose) onto
+  * \a truth's: how far a fitted face is turned by anatomy (the measure of mlw_eval init). */
+double
+upperFaceTurnDeg (const LandmarkSet& placed, const LandmarkSet& truth)
+{
+  LandmarkSet used;
+  for (const auto& [left, right] : upperFaceLandmarkPairs ())
+    for (const std::string& name : {left, right})
+      if (placed.contains (name) && truth.contains (name))
+        used.add (*placed.find (name));
+  for (const std::string& name : upperFaceMidlineLandmarks ())
+    if (placed.contains (name) && truth.contains (name))
+      used.add (*placed.find (name));
+  return rotationAngleDeg (SimilarityEstimation::estimateRigid (used, truth).transform.rotation, Eigen::Matrix3d::Identity ());
+}
+
+TEST (AutomaticInitialisation, TheSymmetryStageTurnsASlidFitBackByAnatomy)
+{
+  // A fit without landmarks from a pose 12 degrees off in yaw about the face's vertical axis (through the nose tip)
+  // and 6 in roll: the surface stage turns most of it back, but the face stays turned along the scan by 1.6 degrees
+  // (the unseen sets' identities by up to 7). The symmetry stage measures the scan's mirror plane and redoes the fit
+  // from landmarks symmetric about it: 0.4 degrees from the annotation (itself noisy, 1-2 mm per landmark).
+  const auto model = std::make_shared<const MultilinearWaveletModel> (loadModel (MLW_SOURCE_DIR "/models/default.mlw.gz"));
+  MultilinearWaveletFitter fitter (model);
+  FittingOptions options = recommendedFittingOptions ();
+  options.threads = 2;
+  fitter.setOptions (options);
+  const FittingTarget target = FittingTarget::fromMesh (sampleScan ());
+  const LandmarkMapping mapping = loadLandmarkMapping (MLW_SOURCE_DIR "/launch_configs/landmarks/bosphorus.yaml");
+  const LandmarkSet annotated = mapping.apply (loadLandmarks (kSample + ".lm3"), UnmappedLandmarks::Skip);
+  const SimilarityTransform truth = landmarkPose ();
+  const Eigen::Vector3d pivot = annotated.find ("nose_tip")->position;
+  const Eigen::Matrix3d turn = (Eigen::AngleAxisd (12.0 * M_PI / 180.0, Eigen::Vector3d::UnitY ()) *
+                                Eigen::AngleAxisd (6.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ ()))
+                                 .toRotationMatrix ();
+  FittingStart start;
+  start.similarity = truth;
+  start.similarity->rotation = turn * truth.rotation;
+  start.similarity->translation = turn * (truth.translation - pivot) + pivot;
+  start.run_initialisation = false;
+  FitResult fit = fitter.fit (target, LandmarkSet (), start);
+  const double before = upperFaceTurnDeg (fitter.modelLandmarks (fit.fitted_vertices, annotated), annotated);
+  const SymmetryStage stage = refitBySymmetry (fitter, target, fit, AutomaticInitialisationOptions ());
+  ASSERT_TRUE (stage.refit) << stage.outcome;
+  EXPECT_TRUE (stage.plane.trusted);
+  EXPECT_EQ (stage.landmarks.size (), 15u);
+  EXPECT_EQ (fit.report.landmarks_used, 15);
+  const double after = upperFaceTurnDeg (fitter.modelLandmarks (fit.fitted_vertices, annotated), annotated);
+  EXPECT_GT (before, 1.0);
+  EXPECT_LT (after, 0.5 * before);
+  // The redone fit still fits: its median vertex within 1 mm of the scan.
+  std::vector<double> distances;
+  for (Eigen::Index v = 0; v < fit.vertex_distances.size (); ++v)
+    if (fit.vertex_has_correspondence[static_cast<std::size_t> (v)])
+      distances.push_back (fit.vertex_distances[v]);
+  std::nth_element (distances.begin (), distances.begin () + distances.size () / 2, distances.end ());
+  EXPECT_LT (distances[distances.size () / 2], 1.0);
 }
 
 /** A cloud of \a n points with the spread of a face scan. */
@@ -245,6 +309,13 @@ TEST (AutomaticInitialisation, TheLaunchConfigsInitialisationSectionSetsTheSearc
   EXPECT_EQ (options.roll_steps, 8);
   EXPECT_EQ (options.occluder_gap, 7.0);
   EXPECT_EQ (options.min_scan_coverage, AutomaticInitialisationOptions ().min_scan_coverage);  // untouched
+  const AutomaticInitialisationOptions symmetry = loadAutomaticInitialisationOptions (LaunchConfig::parse (
+    "initialisation:\n  symmetry_refinement: false\n  symmetry_radius: 60\n  symmetry_below_nose_tip: 5\n"
+    "  symmetry_min_inlier_share: 0.9\n", "symmetry.yaml"));
+  EXPECT_FALSE (symmetry.symmetry_refinement);
+  EXPECT_EQ (symmetry.symmetry.radius, 60.0);
+  EXPECT_EQ (symmetry.symmetry.below_nose_tip, 5.0);
+  EXPECT_EQ (symmetry.symmetry.min_inlier_share, 0.9);
   const auto message = [] (const std::string& yaml) {
     try {
       loadAutomaticInitialisationOptions (LaunchConfig::parse (yaml, "bad.yaml"));
@@ -257,6 +328,8 @@ TEST (AutomaticInitialisation, TheLaunchConfigsInitialisationSectionSetsTheSearc
   EXPECT_NE (message ("initialisation:\n  min_coverag: 0.6\n").find ("bad.yaml: unknown initialisation parameter 'initialisation.min_coverag'"),
              std::string::npos);
   EXPECT_NE (message ("initialisation:\n  min_coverage: 1.5\n").find ("min_coverage must be in [0, 1]"), std::string::npos);
+  EXPECT_NE (message ("initialisation:\n  symmetry_min_inlier_share: 2\n").find ("min_inlier_share must be in [0, 1]"),
+             std::string::npos);
   EXPECT_NE (message ("initialisation:\n  occluded: maybe\n").find ("bad.yaml"), std::string::npos);
   // A section spelt the American way, or a scalar where the section belongs, is not silently ignored.
   EXPECT_NE (message ("initialization:\n  min_coverage: 0.6\n").find ("unknown section 'initialization'"), std::string::npos);
@@ -297,6 +370,17 @@ TEST (AutomaticInitialisation, TheShippedConfigsSayTheLibraryDefaults)
       {double (shipped.fine_rounds), double (defaults.fine_rounds)}};
     for (std::size_t i = 0; i < numbers.size (); ++i)
       EXPECT_EQ (numbers[i].first, numbers[i].second) << name << ", field " << i;
+  }
+  // The symmetry stage runs after fitScan's landmark-free fit; the static configs list its settings (the tracker's
+  // first frame does not run it, so track_bu4dfe.yaml does not).
+  for (const char* name : {"fit_static.yaml", "fit_smooth.yaml", "fit_paper.yaml"}) {
+    const LaunchConfig config = LaunchConfig::load (std::string (MLW_SOURCE_DIR "/launch_configs/") + name);
+    ASSERT_TRUE (config.has ("initialisation.symmetry_min_inlier_share")) << name;
+    const AutomaticInitialisationOptions shipped = loadAutomaticInitialisationOptions (config);
+    EXPECT_EQ (shipped.symmetry_refinement, defaults.symmetry_refinement) << name;
+    EXPECT_EQ (shipped.symmetry.radius, defaults.symmetry.radius) << name;
+    EXPECT_EQ (shipped.symmetry.below_nose_tip, defaults.symmetry.below_nose_tip) << name;
+    EXPECT_EQ (shipped.symmetry.min_inlier_share, defaults.symmetry.min_inlier_share) << name;
   }
 }
 

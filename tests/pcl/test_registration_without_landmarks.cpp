@@ -60,6 +60,8 @@ TEST (RegistrationWithoutLandmarks, FindsTheFaceAndItsPoseOnATurnedTarget)
   EXPECT_LT (rotationAngleDeg (found.topLeftCorner<3, 3> () / scale, turn * truth.rotation), 6.0);
   EXPECT_NEAR (scale / truth.scale, 1.0, 0.05);
   EXPECT_GT (output.size (), 10000u);
+  // As fitScan: the fit redone from the 15 upper-face landmarks made symmetric about the target's mirror plane.
+  EXPECT_EQ (registration.getFitResult ().report.landmarks_used, 15);
 
   // A target without a face: a plane.
   Eigen::Matrix3Xd plane = Eigen::Matrix3Xd::Random (3, 5000);

@@ -333,6 +333,7 @@ AutomaticInitialisationOptions::validate () const
   require (trim_min_fraction > 0.0 && trim_min_fraction <= 1.0, "trim_min_fraction", "in (0, 1]");
   require (close_truncation > 0.0, "close_truncation", "> 0");
   require (occluder_gap > 0.0 && hidden_cost >= 0.0, "occluder_gap and hidden_cost", "> 0 and >= 0");
+  symmetry.validate ();
 }
 
 double

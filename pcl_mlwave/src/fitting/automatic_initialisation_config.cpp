@@ -44,6 +44,10 @@ loadAutomaticInitialisationOptions (const LaunchConfig& config, AutomaticInitial
   set ("max_scale", options.max_scale);
   set ("ambiguity_ratio", options.ambiguity_ratio);
   set ("ambiguity_rotation_deg", options.ambiguity_rotation_deg);
+  set ("symmetry_refinement", options.symmetry_refinement);
+  set ("symmetry_radius", options.symmetry.radius);
+  set ("symmetry_below_nose_tip", options.symmetry.below_nose_tip);
+  set ("symmetry_min_inlier_share", options.symmetry.min_inlier_share);
   config.rejectUnknownKeys (section, "initialisation parameter");
   return config.validated (options);
 }

@@ -2,6 +2,7 @@
 
 #include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/fitting/fitting_target.h>
+#include <pcl/mlwave/fitting/symmetry_plane.h>
 #include <pcl/mlwave/common/similarity_transform.h>
 #include <pcl/mlwave/common/landmark_set.h>
 #include <pcl/mlwave/model/multilinear_wavelet_model.h>
@@ -102,6 +103,12 @@ struct AutomaticInitialisationOptions
   double ambiguity_rotation_deg = 30.0;
   /** sigma of ln s in the refinement's scale prior (0: scale fixed at 1). */
   double scale_prior_sigma = 0.1;
+  /** The symmetry stage of a fit without landmarks (fitScan): after the fit from the pose found, the scan's symmetry
+    * plane is measured near the fitted face, and the fit is redone from the fitted face's upper-face landmarks made
+    * symmetric about it (symmetry_plane.h) when the plane is trusted (docs/fitting/automatic_initialisation.md, "The
+    * symmetry stage"). */
+  bool symmetry_refinement = true;
+  SymmetryPlaneOptions symmetry;
   /** Start poses (model -> scan, mm) refined beside the searched ones, e.g. a previous frame's pose. */
   std::vector<SimilarityTransform> additional_starts;
   /** Worker threads for the nearest-neighbour searches (0: all cores). */

@@ -28,8 +28,9 @@ namespace mlwave {
   * has finite ones, estimated from neighbours where it has none; point-to-point is used where no normal can
   * be had. Without landmarks (setTargetLandmarks not called, or given an empty set) a guess passed to align () is
   * taken as the model -> target similarity; with no guess either (identity) the face and its pose are found on the
-  * target (initialisePoseAutomatically; getAutomaticInitialisation () says how well) and a target holding no face
-  * throws NoFaceError. Errors (too few landmarks, landmarks off the surface, no model) throw pcl::mlwave exceptions.
+  * target (initialisePoseAutomatically; getAutomaticInitialisation () says how well), the fit turned back by the
+  * target's symmetry as fitScan does (refitBySymmetry, when the options' symmetry_refinement is on), and a target
+  * holding no face throws NoFaceError. Errors (too few landmarks, landmarks off the surface, no model) throw pcl::mlwave exceptions.
   *
   * The pcl::Registration knobs map onto the fitting options: setMaxCorrespondenceDistance () is tau
   * (max_correspondence_distance, mm) and setMaximumIterations () the Levenberg-Marquardt iterations per solve

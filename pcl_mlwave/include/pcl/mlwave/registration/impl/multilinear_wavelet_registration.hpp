@@ -3,6 +3,7 @@
 #include <pcl/mlwave/common/exceptions.h>
 #include <pcl/mlwave/fitting/automatic_initialisation.h>
 #include <pcl/mlwave/fitting/fitting_target.h>
+#include <pcl/mlwave/fitting/scan_fit.h>
 #include <pcl/mlwave/registration/multilinear_wavelet_registration.h>
 #include <pcl/mlwave/pcl/pcl_conversions.h>
 
@@ -130,6 +131,8 @@ MultilinearWaveletRegistration<PointT>::computeTransformation (PointCloud& outpu
     start.run_initialisation = false;
   }
   result_ = fitter_->fit (target, landmarks_, start);
+  if (initialisation_ && initialisation_options_.symmetry_refinement)
+    refitBySymmetry (*fitter_, target, result_, initialisation_options_);  // as fitScan: turned back by the scan's symmetry
 
   output.clear ();
   for (Eigen::Index g = 0; g < result_.fitted_vertices.cols (); ++g)
