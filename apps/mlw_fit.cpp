@@ -87,7 +87,8 @@ main (int argc, char** argv)
     if (!quiet)
       std::cout << "mlw_fit: " << scan_flags.scan << ": " << target.size () << " points, " << input.landmarks.size ()
                 << " landmarks; " << toString (options.solver) << " solver, rho_S = " << options.smoothing_weight << "\n";
-    // Without landmarks: the pose of the mean face found on the scan, then a surface-only fit from it.
+    // Without landmarks: the pose of the mean face found on the scan, a surface-only fit from it, then the fit redone
+    // from landmarks made symmetric about the scan's mirror plane (fitScan's symmetry stage).
     const bool automatic = scan_flags.landmarks.empty ();
     ScanFit fit;
     try {

@@ -287,6 +287,21 @@ saveFitOutputs (const std::string& output, const MultilinearWaveletFitter& fitte
   return quality;
 }
 
+namespace {
+/** \a text for a double-quoted YAML scalar: backslashes and quotes escaped (an error message may hold either). */
+std::string
+yamlEscaped (const std::string& text)
+{
+  std::string out;
+  for (const char c : text) {
+    if (c == '"' || c == '\\')
+      out += '\\';
+    out += c;
+  }
+  return out;
+}
+} // namespace
+
 std::string
 poseReportYaml (const ScanFit& fit)
 {
@@ -296,7 +311,7 @@ poseReportYaml (const ScanFit& fit)
     return "pose:\n  found_by: landmarks\n";
   const AutomaticInitialisation* automatic = &*fit.initialisation;
   out << "# the pose without landmarks: the mean face placed on the scan (automatic_initialisation.h)\n"
-      << "pose:\n  found_by: automatic\n  method: \"" << automatic->method << "\"\n"
+      << "pose:\n  found_by: automatic\n  method: \"" << yamlEscaped (automatic->method) << "\"\n"
       << "  mean_face_coverage: " << automatic->coverage << "\n  scan_coverage: " << automatic->scan_coverage
       << "\n  median_distance_mm: " << automatic->median_distance
       << "\n  robust_residual_mm2: " << automatic->robust_residual
@@ -312,7 +327,7 @@ poseReportYaml (const ScanFit& fit)
         << "  symmetry:\n    refit: " << (symmetry.refit ? "true" : "false") << "\n    plane_turn_deg: "
         << symmetry.plane.turn_deg << "\n    mirror_inlier_share: " << symmetry.plane.inlier_share
         << "\n    mirror_rms_mm: " << symmetry.plane.rms_mm << "\n    landmarks: " << symmetry.landmarks.size ()
-        << "\n    outcome: \"" << symmetry.outcome << "\"\n";
+        << "\n    outcome: \"" << yamlEscaped (symmetry.outcome) << "\"\n";
   }
   return out.str ();
 }

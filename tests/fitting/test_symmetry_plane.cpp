@@ -35,8 +35,8 @@ surfacePoint (double x, double y)
 }
 
 /** The height field sampled every 1.5 mm (a structured-light scan's spacing), posed by \a pose; its normals from
-  * central differences. Points inside \a hidden (x0, y0, x1, y1 in the face's frame) are replaced by a plate
-  * \a plate_gap mm in front of the surface's highest point there, as a hand over one eye. */
+  * central differences. Points inside \a hidden (x0, y0, x1, y1 in the face's frame) are replaced by a flat plate
+  * at a height of 60 + \a plate_gap mm (the surface peaks below 60 mm), as a hand over one eye. */
 FittingTarget
 faceScan (const Eigen::Isometry3d& pose, const Eigen::Vector4d& hidden = Eigen::Vector4d::Zero (), double plate_gap = 25.0)
 {

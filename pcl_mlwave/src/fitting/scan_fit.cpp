@@ -80,7 +80,8 @@ refitBySymmetry (const MultilinearWaveletFitter& fitter, const FittingTarget& ta
   const std::size_t paired_before = pairedVertices (fit);
   outcome << "; the refit turned the pose by " << turn << " deg and pairs " << paired << " vertices (" << paired_before
           << " before)";
-  if (turn > kMaxRefitTurnDeg || static_cast<double> (paired) < kMinRefitPairedShare * static_cast<double> (paired_before)) {
+  if (!(turn <= kMaxRefitTurnDeg) ||  // NaN: no rotation to trust
+      static_cast<double> (paired) < kMinRefitPairedShare * static_cast<double> (paired_before)) {
     stage.outcome = "kept: " + outcome.str ();
     fit.report.total_seconds += refit.report.total_seconds;
     return stage;

@@ -24,7 +24,8 @@ struct SymmetryStage
   bool refit = false;
   /** The symmetric upper-face landmarks the fit was redone from (scan frame, mm; those near the scan only). */
   LandmarkSet landmarks;
-  /** One line: what was done and why, e.g. "refit: plane turned 4.3 deg, 98 % of the mirror image matched". */
+  /** One line: what was done and why, e.g. "refit: plane turned 4.3 deg, 98 % of the mirror image matched; the refit
+    * turned the pose by 3.9 deg and pairs 14562 vertices (14642 before)", or "kept: ..." with the reason. */
   std::string outcome;
 };
 

@@ -27,7 +27,8 @@ struct SymmetryPlaneOptions
   double below_nose_tip = 10.0;
   /** Mirrored points (evenly thinned from those selected). */
   int sample_points = 3000;
-  /** Gauss-Newton rounds of the mirror alignment, at most; it stops earlier when the plane turns by under 1e-3 deg. */
+  /** Gauss-Newton rounds of the mirror alignment, at most; it stops earlier when, after the fourth round, the plane
+    * turns by under 1e-3 deg, or when fewer than 6 mirrored points match. */
   int max_iterations = 30;
   /** Robust point-to-plane alignment: a mirrored point farther than gate (mm) from the scan pairs with nothing, one
     * farther than huber_scale (mm) from its pair's tangent plane counts linearly (Huber). */
@@ -80,8 +81,8 @@ upperFaceMidlineLandmarks ();
   * the landmarks of a fitted face) mark: starting from the plane their left/right pairs give, the scan's upper face
   * is mirrored about the plane and the plane moved until the mirror image lies on the scan (robust point-to-plane
   * Gauss-Newton over the plane's reflection). Needs the target's normals. Throws InvalidInputError when
-  * \a face_landmarks lack the nose tip or every pair, when the target has no normals, or when fewer than 30 scan
-  * points lie in the mirrored region. */
+  * \a face_landmarks lack the nose tip or hold fewer than 2 of the pairs (or pairs and nose tip that give no up
+  * direction), when the target has no normals, or when fewer than 30 scan points lie in the mirrored region. */
 SymmetryPlane
 estimateSymmetryPlane (const FittingTarget& target, const LandmarkSet& face_landmarks,
                        const SymmetryPlaneOptions& options = SymmetryPlaneOptions ());
