@@ -196,14 +196,19 @@ runInitialisationEvaluation (const InitialisationEvaluationArguments& arguments,
   const LandmarkSet mean_landmarks = face.landmarkPositions (model->meanShape ());
 
   std::ostringstream scans_csv, landmarks_csv, markdown;
-  const std::string scan_columns =
-    "set,scan,method,status,below_1mm,median_mm,head_rotation_error_deg,similarity_rotation_error_deg,scale_error,"
+  // The columns only a fit without landmarks fills: its pose search and its symmetry stage.
+  const std::string search_columns =
     "initial_rotation_error_deg,initial_similarity_rotation_error_deg,initial_scale_error,mean_face_coverage,"
-    "scan_coverage,runner_up_ratio,occlusion_aware,symmetry_refit,symmetry_inlier_share,seconds,true_face_tilt_deg";
+    "scan_coverage,runner_up_ratio,occlusion_aware,symmetry_refit,symmetry_inlier_share";
+  const std::string scan_columns =
+    "set,scan,method,status,below_1mm,median_mm,head_rotation_error_deg,similarity_rotation_error_deg,scale_error," +
+    search_columns + ",seconds,true_face_tilt_deg";
+  const auto commas = [] (const std::string& columns) {
+    return static_cast<std::size_t> (std::count (columns.begin (), columns.end (), ','));
+  };
   // A scan without a fit: its status, every measure empty, and the true face's tilt (the last column).
   const auto unfitted_row = [&] (const char* status, double true_face_tilt) {
-    const auto commas = std::count (scan_columns.begin (), scan_columns.end (), ',');
-    scans_csv << status << std::string (static_cast<std::size_t> (commas - 3), ',') << true_face_tilt << '\n';
+    scans_csv << status << std::string (commas (scan_columns) - 3, ',') << true_face_tilt << '\n';
   };
   scans_csv << std::setprecision (9) << scan_columns << '\n';
   landmarks_csv << std::setprecision (9) << "set,scan,method,landmark,error_mm\n";
@@ -294,7 +299,7 @@ runInitialisationEvaluation (const InitialisationEvaluationArguments& arguments,
               scans_csv << ',';
           }
           else
-            scans_csv << ",,,,,,,,";
+            scans_csv << std::string (commas (search_columns), ',');  // the search's columns empty
           scans_csv << ',' << seconds << ',' << true_face_tilt << '\n';
           for (const Landmark& landmark : detected) {
             const double error = (landmark.position - exact.find (landmark.name)->position).norm ();

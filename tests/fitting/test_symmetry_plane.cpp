@@ -1,5 +1,7 @@
 #include <pcl/mlwave/fitting/symmetry_plane.h>
 #include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/fitting/automatic_initialisation.h>
+#include <pcl/mlwave/fitting/similarity_estimation.h>
 
 #include <gtest/gtest.h>
 
@@ -100,19 +102,11 @@ turned (const LandmarkSet& landmarks, const Eigen::Isometry3d& pose, double yaw_
   return out;
 }
 
-/** Rotation (degrees) of the rigid motion laying \a a onto \a b (Kabsch over their common names). */
+/** Rotation (degrees) of the rigid motion laying \a a onto \a b (their common names). */
 double
 rigidRotationDeg (const LandmarkSet& a, const LandmarkSet& b)
 {
-  Eigen::Matrix3Xd p (3, static_cast<Eigen::Index> (a.size ())), q (3, p.cols ());
-  Eigen::Index k = 0;
-  for (const Landmark& landmark : a) {
-    p.col (k) = landmark.position;
-    q.col (k++) = b.find (landmark.name)->position;
-  }
-  const Eigen::Matrix4d transform = Eigen::umeyama (p, q, false);
-  const Eigen::AngleAxisd rotation (Eigen::Matrix3d (transform.topLeftCorner<3, 3> ()));
-  return degrees (rotation.angle ());
+  return rotationAngleDeg (SimilarityEstimation::estimateRigid (a, b).transform.rotation, Eigen::Matrix3d::Identity ());
 }
 
 Eigen::Isometry3d

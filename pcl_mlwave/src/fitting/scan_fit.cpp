@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <sstream>
 
 namespace pcl {
@@ -11,8 +10,9 @@ namespace mlwave {
 namespace {
 
 /** A redone fit that turns the face by more than this (degrees) or pairs fewer vertices than this share of the first
-  * fit's is a wrong turn (landmarks placed behind an occluder), not a correction: the corrections measured are 0.3
-  * to 6 degrees at the same coverage. */
+  * fit's is a wrong turn (landmarks placed behind an occluder), not a correction: the corrections measured turned
+  * the pose by 0.3 to 6.8 degrees with 95 to 102 % of the first fit's pairs (tuning and unseen sets); the one refit
+  * refused, from a plane measured 60 mm about the nose tip under a hand over an eye, turned it by 10.7. */
 constexpr double kMaxRefitTurnDeg = 10.0;
 constexpr double kMinRefitPairedShare = 0.9;
 
@@ -30,14 +30,8 @@ refitBySymmetry (const MultilinearWaveletFitter& fitter, const FittingTarget& ta
                  const AutomaticInitialisationOptions& options)
 {
   SymmetryStage stage;
-  LandmarkSet names;
-  for (const auto& [left, right] : upperFaceLandmarkPairs ()) {
-    names.add (left, Eigen::Vector3d::Zero ());
-    names.add (right, Eigen::Vector3d::Zero ());
-  }
-  for (const std::string& name : upperFaceMidlineLandmarks ())
-    names.add (name, Eigen::Vector3d::Zero ());
-  const LandmarkSet fitted = fitter.modelLandmarks (fit.fitted_vertices, names);
+  // Every template landmark on the fitted face; the plane and the symmetric set read the upper face's.
+  const LandmarkSet fitted = fitter.getModel ().getFaceTemplate ().landmarkPositions (fit.fitted_vertices);
   SymmetryPlaneOptions plane_options = options.symmetry;
   plane_options.threads = fitter.getOptions ().threads;
   std::ostringstream outcome;

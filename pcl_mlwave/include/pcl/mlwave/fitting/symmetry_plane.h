@@ -36,9 +36,10 @@ struct SymmetryPlaneOptions
   double huber_scale = 1.0;
   /** A mirrored point within this distance (mm) of the scan counts as matched. */
   double inlier_distance = 3.0;
-  /** The plane is trusted when at least this share of the mirrored points is matched. Faces of the validation and
-    * seen occluded sets: 0.83 to 1.00; a hand over one eye, which leaves the other eye's image unmatched: 0.59 and
-    * 0.78 (where the fit redone from the plane turned the face by a further 2.6 and 6.2 degrees). */
+  /** The plane is trusted when at least this share of the mirrored points is matched. Chosen on the validation and
+    * seen occluded sets: faces 0.83 to 1.00; a hand over one eye, which leaves the other eye's image unmatched: 0.59
+    * and 0.78 (where the fit redone from the plane turned the face by a further 6.2 and 2.6 degrees). Unseen sets:
+    * faces 0.86 to 0.99, a hand over an eye 0.65. */
   double min_inlier_share = 0.8;
   /** Worker threads for the nearest-neighbour searches (0: all cores). */
   unsigned threads = 0;
