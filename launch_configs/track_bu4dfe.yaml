@@ -79,3 +79,6 @@ initialisation:
   min_scale: 0.75                 # similarity scale of a scan in mm
   max_scale: 1.35
   ambiguity_ratio: 1.25           # a pose > 30 degrees off with a residual within this factor: ambiguous, refused
+  # The symmetry stage of mlw_fit (fit_static.yaml) on the first frame: off, since on the nine validation sequences
+  # without landmarks it cost 0.6 points (93.5 -> 92.9 % within 1 mm, mean of the frames; worst 90.4 -> 89.7).
+  symmetry_refinement: false

@@ -440,16 +440,19 @@ trackSequence (const SequenceInput& sequence, const fs::path& out_dir, const Mul
         }
         const FittingTarget target = FittingTarget::fromMesh (scan);
         std::optional<SimilarityTransform> first_pose;
+        LandmarkSet fit_landmarks = landmarks;  // the frame's own; a landmark-free first frame's symmetric ones
         // NoFaceError: the frame fails like any bad frame.
-        if (const std::optional<AutomaticInitialisation> found = tracker.firstFramePose (target, landmarks, settings.initialisation)) {
+        if (const std::optional<FirstFrameStart> found = tracker.firstFrameStart (target, landmarks, settings.initialisation)) {
           if (!settings.quiet)
-            std::cout << kTool << ": " << frame.path.string () << ": pose found without landmarks (" << found->method
-                      << ")\n";
-          first_pose = found->similarity;
+            std::cout << kTool << ": " << frame.path.string () << ": pose found without landmarks ("
+                      << found->initialisation.method << ")"
+                      << (found->symmetry ? "; symmetry " + found->symmetry->outcome : std::string ()) << "\n";
+          first_pose = found->initialisation.similarity;
+          fit_landmarks = found->landmarks ();
         }
         // Bad landmarks on a later frame: tracked from the previous similarity instead.
         std::string landmarks_dropped;
-        const FitResult result = tracker.trackWithLandmarkFallback (target, landmarks, landmarks_dropped, first_pose);
+        const FitResult result = tracker.trackWithLandmarkFallback (target, fit_landmarks, landmarks_dropped, first_pose);
         if (!landmarks_dropped.empty ())
           std::cerr << kTool << ": warning: " << frame.path.string () << ": landmarks not used (" << landmarks_dropped
                     << ")\n";

@@ -54,11 +54,17 @@ public:
       const FittingTarget target = FittingTarget::fromMesh (scan);
       // A first frame without landmarks starts, as in mlw_track, from the face found on the scan (NoFaceError
       // without one); every template landmark is then reported on it.
-      out.initialisation = tracker_->firstFramePose (target, data_landmarks, initialisation_);
+      std::optional<FirstFrameStart> first = tracker_->firstFrameStart (target, data_landmarks, initialisation_);
+      std::optional<SimilarityTransform> first_pose;
+      LandmarkSet fit_landmarks = data_landmarks;
+      if (first) {
+        first_pose = first->initialisation.similarity;
+        fit_landmarks = first->landmarks ();  // the symmetric ones where the symmetry stage redid the fit
+        out.initialisation = std::move (first->initialisation);
+        out.symmetry = std::move (first->symmetry);
+      }
       const LandmarkSet& reported = out.initialisation ? out.initialisation->landmarks : data_landmarks;
-      out.result = tracker_->track (target, data_landmarks,
-                                    out.initialisation ? std::optional<SimilarityTransform> (out.initialisation->similarity)
-                                                       : std::nullopt);
+      out.result = tracker_->track (target, fit_landmarks, first_pose);
       out.fitted_landmarks = fitter_->modelLandmarks (out.result.fitted_vertices, reported);
     }
     warnAboutFit (out.result, "track");

@@ -58,14 +58,26 @@ TEST_F (SequenceTrackerTest, OnlyAFirstFrameWithoutLandmarksSearchesForTheFace)
   const FittingTarget target (model_->synthesise (identity_, expression_));
   LandmarkSet one;
   one.add ("nose_tip", Eigen::Vector3d::Zero ());
-  EXPECT_FALSE (tracker.firstFramePose (target, one).has_value ());  // the landmarks place it
+  EXPECT_FALSE (tracker.firstFrameStart (target, one).has_value ());  // the landmarks place it
   // A first frame without landmarks: the face is searched for on the scan (here the model's own shape, unposed).
-  const std::optional<AutomaticInitialisation> found = tracker.firstFramePose (target, LandmarkSet ());
+  AutomaticInitialisationOptions options;
+  options.symmetry_refinement = false;
+  const std::optional<FirstFrameStart> found = tracker.firstFrameStart (target, LandmarkSet (), options);
   ASSERT_TRUE (found.has_value ());
-  EXPECT_NEAR (found->similarity.scale, 1.0, 0.05);
-  EXPECT_FALSE (found->method.empty ());
-  tracker.track (target, LandmarkSet (), SimilarityTransform ());
-  EXPECT_FALSE (tracker.firstFramePose (target, LandmarkSet ()).has_value ());  // later frames follow the last one
+  EXPECT_NEAR (found->initialisation.similarity.scale, 1.0, 0.05);
+  EXPECT_FALSE (found->initialisation.method.empty ());
+  EXPECT_FALSE (found->symmetry.has_value ());
+  EXPECT_TRUE (found->landmarks ().empty ());  // fitted from the pose alone
+  // With the symmetry stage: the small template has no upper-face landmark pairs, so the stage keeps the pose and
+  // says why, and the frame is still fitted from the pose alone.
+  const std::optional<FirstFrameStart> with_stage = tracker.firstFrameStart (target, LandmarkSet ());
+  ASSERT_TRUE (with_stage.has_value () && with_stage->symmetry.has_value ());
+  EXPECT_FALSE (with_stage->symmetry->refit);
+  EXPECT_EQ (with_stage->symmetry->outcome.rfind ("kept: ", 0), 0u) << with_stage->symmetry->outcome;
+  EXPECT_TRUE (with_stage->landmarks ().empty ());
+  tracker.track (target, with_stage->landmarks (), with_stage->initialisation.similarity);
+  EXPECT_EQ (tracker.lastOutcome ().tracking, FrameTracking::First);
+  EXPECT_FALSE (tracker.firstFrameStart (target, LandmarkSet ()).has_value ());  // later frames follow the last one
 }
 
 TEST_F (SequenceTrackerTest, LaterFramesStartFromThePreviousFrameWithIdentityFixed)

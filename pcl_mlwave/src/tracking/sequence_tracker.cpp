@@ -134,11 +134,7 @@ SequenceTracker::track (const FittingTarget& target, const LandmarkSet& landmark
   const FaceTemplate& face = fitter_.getModel ().getFaceTemplate ();
   TrackedFrameOutcome outcome;
   const bool first = state_.empty ();
-  FittingStart start = nextStart (!landmarks.empty ());
-  if (first && landmarks.empty ()) {
-    start.similarity = *first_pose;
-    start.run_initialisation = false;
-  }
+  const FittingStart start = first && landmarks.empty () ? startFromPose (*first_pose) : nextStart (!landmarks.empty ());
   FitResult result = fitter_.fit (target, landmarks, start);
   outcome.tracking = first ? FrameTracking::First : landmarks.empty () ? FrameTracking::Tracked : FrameTracking::Landmarks;
   outcome.quality = TrackedFrameQuality::of (result, face);
@@ -176,14 +172,31 @@ SequenceTracker::track (const FittingTarget& target, const LandmarkSet& landmark
   return result;
 }
 
-std::optional<AutomaticInitialisation>
-SequenceTracker::firstFramePose (const FittingTarget& target, const LandmarkSet& landmarks,
-                                 AutomaticInitialisationOptions options) const
+std::optional<FirstFrameStart>
+SequenceTracker::firstFrameStart (const FittingTarget& target, const LandmarkSet& landmarks,
+                                  AutomaticInitialisationOptions options) const
 {
   if (!state_.empty () || !landmarks.empty ())
     return std::nullopt;
   options.threads = fitter_.getOptions ().threads;
-  return initialisePoseAutomatically (fitter_.getModel (), target, options);
+  FirstFrameStart start;
+  start.initialisation = initialisePoseAutomatically (fitter_.getModel (), target, options);
+  if (options.symmetry_refinement) {
+    // The fit track () makes from the pose alone; the stage's refit from its landmarks is track ()'s landmarked
+    // first frame (an empty state starts every frame as a static fit).
+    FitResult fit = fitter_.fit (target, LandmarkSet (), startFromPose (start.initialisation.similarity));
+    start.symmetry = refitBySymmetry (fitter_, target, fit, options);
+  }
+  return start;
+}
+
+FittingStart
+SequenceTracker::startFromPose (const SimilarityTransform& pose) const
+{
+  FittingStart start = nextStart (false);
+  start.similarity = pose;
+  start.run_initialisation = false;  // the landmark stage has nothing to fit
+  return start;
 }
 
 FitResult

@@ -3,6 +3,7 @@
 #include <pcl/mlwave/fitting/automatic_initialisation.h>
 #include <pcl/mlwave/fitting/fit_result.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
+#include <pcl/mlwave/fitting/scan_fit.h>
 #include <pcl/mlwave/common/landmark_set.h>
 
 #include <Eigen/Core>
@@ -18,6 +19,23 @@ namespace mlwave {
 class FaceTemplate;
 class LaunchConfig;
 class FittingTarget;
+
+/** \brief How a first frame without landmarks starts (SequenceTracker::firstFrameStart). */
+struct FirstFrameStart
+{
+  /** The face found on the scan: the pose the frame is fitted from when the symmetry stage kept it. */
+  AutomaticInitialisation initialisation;
+  /** The symmetry stage on the fit from that pose, when the options ask for it. */
+  std::optional<SymmetryStage> symmetry;
+
+  /** The landmarks the frame is fitted from: the stage's symmetric ones where it redid the fit (a landmarked first
+    * frame, as mlw_fit's result), none otherwise (the frame fitted from initialisation.similarity). */
+  LandmarkSet
+  landmarks () const
+  {
+    return symmetry && symmetry->refit ? symmetry->landmarks : LandmarkSet ();
+  }
+};
 
 /** \brief How a sequence is tracked (paper section 5.3); the temporal weight rho_T is
   * FittingOptions::temporal_weight of the fitter. */
@@ -164,12 +182,15 @@ public:
   trackWithLandmarkFallback (const FittingTarget& target, LandmarkSet& landmarks, std::string& dropped,
                              const std::optional<SimilarityTransform>& first_pose = std::nullopt);
 
-  /** \brief The face found on \a target (initialisePoseAutomatically, on the fitter's threads) when the next frame is
-    * a first one without landmarks, the pose track () then starts from (its first_pose); nothing otherwise. Throws
-    * NoFaceError when the scan holds no face. mlw_track and Python start landmark-free sequences this way. */
-  std::optional<AutomaticInitialisation>
-  firstFramePose (const FittingTarget& target, const LandmarkSet& landmarks,
-                  AutomaticInitialisationOptions options = AutomaticInitialisationOptions ()) const;
+  /** \brief Where a first frame without landmarks starts, when the next frame is one; nothing otherwise: the face
+    * found on \a target (initialisePoseAutomatically, on the fitter's threads) and, with options.symmetry_refinement,
+    * the symmetry stage on the fit from that pose (refitBySymmetry, as fitScan runs it). Track the frame with
+    * track (target, start.landmarks (), start.initialisation.similarity). Throws NoFaceError when the scan holds no
+    * face. mlw_track and Python start landmark-free sequences this way; it costs one fit more than the frame's own,
+    * two where the stage redid the fit. */
+  std::optional<FirstFrameStart>
+  firstFrameStart (const FittingTarget& target, const LandmarkSet& landmarks,
+                   AutomaticInitialisationOptions options = AutomaticInitialisationOptions ()) const;
 
   /** \brief How the last track () went. */
   const TrackedFrameOutcome& lastOutcome () const { return outcome_; }
@@ -203,6 +224,10 @@ public:
   const TrackingOptions& getOptions () const { return options_; }
 
 private:
+  /** \brief A first frame's start from \a pose without landmarks (model -> scan). */
+  FittingStart
+  startFromPose (const SimilarityTransform& pose) const;
+
   /** \brief Adds one fitted frame to \a state (shared by track () and stateAfter ()). */
   static void
   advance (TrackingState& state, const Eigen::MatrixXd& identity, const Eigen::MatrixXd& expression,
