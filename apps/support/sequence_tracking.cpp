@@ -332,8 +332,11 @@ saveFrame (const fs::path& out_dir, const FrameFile& frame, const MultilinearWav
   const std::string base = (out_dir / frame.stem).string ();
   saveFitWeights (base + ".weights.txt.gz", {result.identity_weights, result.expression_weights});
   saveSimilarity (base + ".transform.txt", result.similarity);
-  if (!landmarks.empty ())
-    saveLandmarks (base + ".landmarks.txt", fitter.modelLandmarks (result.fitted_vertices, landmarks));
+  // The model's landmarks at the frame's own names, for comparison with them; without any (BU-4DFE ships none),
+  // every template landmark on the fitted face, as mlw_fit writes without --landmarks: the detected landmarks.
+  saveLandmarks (base + ".landmarks.txt",
+                 landmarks.empty () ? fitter.getModel ().getFaceTemplate ().landmarkPositions (result.fitted_vertices)
+                                    : fitter.modelLandmarks (result.fitted_vertices, landmarks));
   // The same clean mesh as mlw_fit's default: eye and mouth openings kept, the other masked vertices filled.
   Mesh mesh = outputMesh (fitter.getModel ().getFaceTemplate (), result.fitted_vertices, HoleMode::Keep);
   mesh.unit = LengthUnit::Millimetre;

@@ -4,6 +4,7 @@
 
 #include <pcl/mlwave/io/fit_result_io.h>
 #include <pcl/mlwave/io/mesh_io.h>
+#include <pcl/mlwave/template/landmark_mapping.h>
 
 #include <gtest/gtest.h>
 
@@ -12,8 +13,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -422,6 +425,29 @@ TEST_F (MlwTrackTest, SequenceWithoutAnyLandmarksStartsFromTheAutomaticPoseAndFo
     EXPECT_EQ (field (row, 6), f == 0 ? "15" : "0") << row;
     EXPECT_EQ (field (row, 10), f == 0 ? "first" : "tracked") << row;
     EXPECT_LT (std::stod (field (row, 4)), 2.0) << row;
+  }
+  // Every frame's NNN.landmarks.txt holds the detected landmarks: every template landmark of the fitted face, near
+  // the sequence's own annotation (the removed landmark files; 12 of their BU-3DFE names map to template ones). The
+  // median is 2.5-3.2 mm per frame; this one-pass schedule's tracked smile leaves the mouth corners 19 mm off on
+  // frame 2, so the median is what is bounded.
+  const LandmarkMapping mapping = loadLandmarkMapping (MLW_SOURCE_DIR "/launch_configs/landmarks/bu3dfe_bnd.yaml");
+  for (int f = 0; f < kFrames; ++f) {
+    char stem[8];
+    std::snprintf (stem, sizeof stem, "%03d", f);
+    const LandmarkSet detected = loadLandmarks ((output / "F001" / "Happy" / (std::string (stem) + ".landmarks.txt")).string ());
+    EXPECT_GE (detected.size (), 22u) << stem;
+    EXPECT_NE (detected.find ("nose_tip"), nullptr) << stem;
+    const LandmarkSet annotated = mapping.apply (
+      loadLandmarks ((data_ / "landmarks" / "F001" / "Happy" / (std::string (stem) + ".bnd")).string ()), UnmappedLandmarks::Skip);
+    ASSERT_GE (annotated.size (), 10u) << stem;
+    std::vector<double> errors;
+    for (const Landmark& landmark : annotated) {
+      const Landmark* found = detected.find (landmark.name);
+      ASSERT_NE (found, nullptr) << stem << " " << landmark.name;
+      errors.push_back ((found->position - landmark.position).norm ());
+    }
+    std::nth_element (errors.begin (), errors.begin () + errors.size () / 2, errors.end ());
+    EXPECT_LT (errors[errors.size () / 2], 4.5) << stem << ": median detected landmark error, mm";
   }
   const std::string summary = test::readAll ((output / "summary.yaml").string ());
   EXPECT_GT (yamlNumber (summary, "below_1mm_mean"), 0.55) << summary;
