@@ -470,7 +470,8 @@ trackSequence (const SequenceInput& sequence, const fs::path& out_dir, const Mul
                     << "\n";
         row.tracking = toString (outcome.tracking);
         row.coverage = outcome.quality.coverage;
-        saveFrame (out_dir, frame, fitter, result, landmarks);
+        // The frame's own landmarks, unless they were dropped: then every template landmark, as without any.
+        saveFrame (out_dir, frame, fitter, result, landmarks_dropped.empty () ? landmarks : LandmarkSet ());
         const TrackedFrameDistances distances = trackedFrameDistances (result);
         row.status = "ok";
         row.rms_mm = distances.rms_mm;

@@ -63,9 +63,11 @@ public:
         out.initialisation = std::move (first->initialisation);
         out.symmetry = std::move (first->symmetry);
       }
-      const LandmarkSet& reported = out.initialisation ? out.initialisation->landmarks : data_landmarks;
       out.result = tracker_->track (target, fit_landmarks, first_pose);
-      out.fitted_landmarks = fitter_->modelLandmarks (out.result.fitted_vertices, reported);
+      // At the frame's landmark names; on a frame without any every template landmark, as mlw_track writes them.
+      out.fitted_landmarks = data_landmarks.empty ()
+                               ? model_->getFaceTemplate ().landmarkPositions (out.result.fitted_vertices)
+                               : fitter_->modelLandmarks (out.result.fitted_vertices, data_landmarks);
     }
     warnAboutFit (out.result, "track");
     return out;
@@ -106,8 +108,10 @@ bindTracking (py::module_& m)
           "Fits the next frame (points (N, 3) or a Mesh, mm) and advances the state. landmarks {template name: (x, y, z)}\n"
           "re-solve the similarity; without them a later frame starts from the previous one and is refined from the\n"
           "surface (fit.similarity_refinement_last_level), and a first frame from the face found on the scan, as\n"
-          "mlw_track and fit() without landmarks do (FitResult.initialisation says how; NoFaceError when the scan holds\n"
-          "no face). Returns the frame's FitResult. A frame that\n"
+          "mlw_track and fit() without landmarks do (FitResult.initialisation says how, and its 'symmetry' entry what\n"
+          "the symmetry stage did when the config's initialisation.symmetry_refinement is on; the default config turns\n"
+          "it off; NoFaceError when the scan holds no face). FitResult.landmarks: at the frame's landmark names, on a\n"
+          "frame without any every template landmark. Returns the frame's FitResult. A frame that\n"
           "raises leaves the state as it was, so the next frame starts from the last good one; so does a frame whose fit\n"
           "stays degraded after a refit from the last good frame (last_tracking 'degraded').")
     .def_property_readonly ("last_tracking", [] (const PythonTracker& self) { return toString (self.tracker ().lastOutcome ().tracking); },

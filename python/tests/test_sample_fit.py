@@ -136,6 +136,7 @@ def test_a_sequence_starts_without_landmarks_from_the_face_found_on_its_first_fr
     moved = mlw.Mesh(scan.vertices + np.array([2.0, -1.0, 0.5]), scan.faces, normals=scan.normals, mask=scan.mask)
     second = tracker.track(moved)
     assert tracker.last_tracking == "tracked" and second.initialisation is None
+    assert len(second.landmarks) == len(first.landmarks)  # every template landmark on a frame without landmarks
     assert np.median(second.distances[second.has_correspondence]) < 1.0
     shift = second.similarity[:3, 3] - first.similarity[:3, 3]
     np.testing.assert_allclose(shift, [2.0, -1.0, 0.5], atol=0.5)

@@ -340,8 +340,9 @@ TEST (AutomaticInitialisation, TheLaunchConfigsInitialisationSectionSetsTheSearc
 
 TEST (AutomaticInitialisation, TheShippedConfigsSayTheLibraryDefaults)
 {
-  // The section in fit_static / fit_smooth / fit_paper / track_bu4dfe documents the defaults; a change to either must be made in
-  // both, or a user reading the config is told a limit the search does not use.
+  // The section in fit_static / fit_smooth / fit_paper / track_bu4dfe documents the defaults of the search; a change to
+  // either must be made in both, or a user reading the config is told a limit the search does not use. (The symmetry
+  // stage's switch is the one departure: below.)
   const AutomaticInitialisationOptions defaults;
   for (const char* name : {"fit_static.yaml", "fit_smooth.yaml", "fit_paper.yaml", "track_bu4dfe.yaml"}) {
     const LaunchConfig config = LaunchConfig::load (std::string (MLW_SOURCE_DIR "/launch_configs/") + name);
@@ -371,8 +372,12 @@ TEST (AutomaticInitialisation, TheShippedConfigsSayTheLibraryDefaults)
     for (std::size_t i = 0; i < numbers.size (); ++i)
       EXPECT_EQ (numbers[i].first, numbers[i].second) << name << ", field " << i;
   }
-  // The symmetry stage runs after fitScan's landmark-free fit; the static configs list its settings (the tracker's
-  // first frame does not run it, so track_bu4dfe.yaml does not).
+  // The symmetry stage runs after fitScan's landmark-free fit; the static configs list its settings. A sequence's
+  // first frame runs it on request, and track_bu4dfe.yaml turns it off (it cost 0.6 points on the validation
+  // sequences, docs/fitting/automatic_initialisation.md).
+  EXPECT_TRUE (defaults.symmetry_refinement);
+  EXPECT_FALSE (loadAutomaticInitialisationOptions (LaunchConfig::load (MLW_SOURCE_DIR "/launch_configs/track_bu4dfe.yaml"))
+                  .symmetry_refinement);
   for (const char* name : {"fit_static.yaml", "fit_smooth.yaml", "fit_paper.yaml"}) {
     const LaunchConfig config = LaunchConfig::load (std::string (MLW_SOURCE_DIR "/launch_configs/") + name);
     ASSERT_TRUE (config.has ("initialisation.symmetry_min_inlier_share")) << name;

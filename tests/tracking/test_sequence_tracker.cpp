@@ -68,16 +68,31 @@ TEST_F (SequenceTrackerTest, OnlyAFirstFrameWithoutLandmarksSearchesForTheFace)
   EXPECT_FALSE (found->initialisation.method.empty ());
   EXPECT_FALSE (found->symmetry.has_value ());
   EXPECT_TRUE (found->landmarks ().empty ());  // fitted from the pose alone
-  // With the symmetry stage: the small template has no upper-face landmark pairs, so the stage keeps the pose and
-  // says why, and the frame is still fitted from the pose alone.
+  // With the symmetry stage: the small template has no landmarks, so the stage cannot place the plane (no nose tip),
+  // keeps the pose and says why, and the frame is still fitted from the pose alone.
   const std::optional<FirstFrameStart> with_stage = tracker.firstFrameStart (target, LandmarkSet ());
   ASSERT_TRUE (with_stage.has_value () && with_stage->symmetry.has_value ());
   EXPECT_FALSE (with_stage->symmetry->refit);
   EXPECT_EQ (with_stage->symmetry->outcome.rfind ("kept: ", 0), 0u) << with_stage->symmetry->outcome;
+  EXPECT_NE (with_stage->symmetry->outcome.find ("nose_tip"), std::string::npos) << with_stage->symmetry->outcome;
   EXPECT_TRUE (with_stage->landmarks ().empty ());
   tracker.track (target, with_stage->landmarks (), with_stage->initialisation.similarity);
   EXPECT_EQ (tracker.lastOutcome ().tracking, FrameTracking::First);
   EXPECT_FALSE (tracker.firstFrameStart (target, LandmarkSet ()).has_value ());  // later frames follow the last one
+}
+
+TEST (FirstFrameStart, FitsFromTheSymmetricLandmarksOnlyWhereTheStageRedidTheFit)
+{
+  FirstFrameStart start;
+  EXPECT_TRUE (start.landmarks ().empty ());  // no stage: from the pose
+  start.symmetry = SymmetryStage ();
+  for (const char* name : {"nose_tip", "eye_left_inner_corner", "eye_right_inner_corner", "nose_saddle_left"})
+    start.symmetry->landmarks.add (name, Eigen::Vector3d::UnitX ());
+  EXPECT_TRUE (start.landmarks ().empty ());  // the stage kept the pose: its landmarks are not used
+  start.symmetry->refit = true;
+  const LandmarkSet used = start.landmarks ();
+  ASSERT_EQ (used.size (), 4u);
+  EXPECT_NE (used.find ("nose_saddle_left"), nullptr);
 }
 
 TEST_F (SequenceTrackerTest, LaterFramesStartFromThePreviousFrameWithIdentityFixed)

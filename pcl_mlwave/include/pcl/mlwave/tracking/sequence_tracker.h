@@ -18,12 +18,11 @@ namespace mlwave {
 
 class FaceTemplate;
 class LaunchConfig;
-class FittingTarget;
 
 /** \brief How a first frame without landmarks starts (SequenceTracker::firstFrameStart). */
 struct FirstFrameStart
 {
-  /** The face found on the scan: the pose the frame is fitted from when the symmetry stage kept it. */
+  /** The face found on the scan: the pose the frame is fitted from, unless the symmetry stage redid the fit. */
   AutomaticInitialisation initialisation;
   /** The symmetry stage on the fit from that pose, when the options ask for it. */
   std::optional<SymmetryStage> symmetry;
@@ -186,8 +185,8 @@ public:
     * found on \a target (initialisePoseAutomatically, on the fitter's threads) and, with options.symmetry_refinement,
     * the symmetry stage on the fit from that pose (refitBySymmetry, as fitScan runs it). Track the frame with
     * track (target, start.landmarks (), start.initialisation.similarity). Throws NoFaceError when the scan holds no
-    * face. mlw_track and Python start landmark-free sequences this way; it costs one fit more than the frame's own,
-    * two where the stage redid the fit. */
+    * face. mlw_track and Python start landmark-free sequences this way. With the stage it costs one fit more than the
+    * frame's own, two where the stage redid the fit (track () fits the frame again: the same fit, not kept here). */
   std::optional<FirstFrameStart>
   firstFrameStart (const FittingTarget& target, const LandmarkSet& landmarks,
                    AutomaticInitialisationOptions options = AutomaticInitialisationOptions ()) const;
