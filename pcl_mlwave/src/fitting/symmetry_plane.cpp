@@ -1,5 +1,6 @@
 #include <pcl/mlwave/fitting/symmetry_plane.h>
 #include <pcl/mlwave/common/exceptions.h>
+#include <pcl/mlwave/fitting/similarity_estimation.h>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -85,12 +86,14 @@ SymmetryPlaneOptions::validate () const
 const std::vector<std::pair<std::string, std::string>>&
 upperFaceLandmarkPairs ()
 {
-  static const std::vector<std::pair<std::string, std::string>> pairs {
-    {"eyebrow_left_outer", "eyebrow_right_outer"},   {"eyebrow_left_middle", "eyebrow_right_middle"},
-    {"eyebrow_left_inner", "eyebrow_right_inner"},   {"eye_left_outer_corner", "eye_right_outer_corner"},
-    {"eye_left_inner_corner", "eye_right_inner_corner"}, {"nose_saddle_left", "nose_saddle_right"},
-    {"nose_peak_left", "nose_peak_right"},
-  };
+  // The template's left/right pairs without the mouth's, which moves asymmetrically with many expressions.
+  static const std::vector<std::pair<std::string, std::string>> pairs = [] {
+    std::vector<std::pair<std::string, std::string>> upper;
+    for (const auto& pair : templateLeftRightSwaps ())
+      if (pair.first.rfind ("mouth_", 0) != 0)
+        upper.push_back (pair);
+    return upper;
+  }();
   return pairs;
 }
 

@@ -134,7 +134,11 @@ SequenceTracker::track (const FittingTarget& target, const LandmarkSet& landmark
   const FaceTemplate& face = fitter_.getModel ().getFaceTemplate ();
   TrackedFrameOutcome outcome;
   const bool first = state_.empty ();
-  const FittingStart start = first && landmarks.empty () ? startFromPose (*first_pose) : nextStart (!landmarks.empty ());
+  FittingStart start = nextStart (!landmarks.empty ());
+  if (first && landmarks.empty ()) {
+    start.similarity = *first_pose;
+    start.run_initialisation = false;
+  }
   FitResult result = fitter_.fit (target, landmarks, start);
   outcome.tracking = first ? FrameTracking::First : landmarks.empty () ? FrameTracking::Tracked : FrameTracking::Landmarks;
   outcome.quality = TrackedFrameQuality::of (result, face);
@@ -178,24 +182,17 @@ SequenceTracker::firstFrameStart (const FittingTarget& target, const LandmarkSet
 {
   if (!state_.empty () || !landmarks.empty ())
     return std::nullopt;
-  options.threads = fitter_.getOptions ().threads;
   FirstFrameStart start;
-  start.initialisation = initialisePoseAutomatically (fitter_.getModel (), target, options);
-  if (options.symmetry_refinement) {
-    // The fit track () makes from the pose alone; the stage's refit from its landmarks is track ()'s landmarked
-    // first frame (an empty state starts every frame as a static fit).
-    FitResult fit = fitter_.fit (target, LandmarkSet (), startFromPose (start.initialisation.similarity));
-    start.symmetry = refitBySymmetry (fitter_, target, fit, options);
+  if (!options.symmetry_refinement) {
+    options.threads = fitter_.getOptions ().threads;
+    start.initialisation = initialisePoseAutomatically (fitter_.getModel (), target, options);
+    return start;
   }
-  return start;
-}
-
-FittingStart
-SequenceTracker::startFromPose (const SimilarityTransform& pose) const
-{
-  FittingStart start = nextStart (false);
-  start.similarity = pose;
-  start.run_initialisation = false;  // the landmark stage has nothing to fit
+  // fitScan's landmark-free fit: an empty state starts every frame as a static fit, so its fit from the pose is
+  // track ()'s from that pose, and the stage's refit from its landmarks is track ()'s landmarked first frame.
+  ScanFit fit = fitScan (fitter_, target, std::nullopt, options);
+  start.initialisation = std::move (*fit.initialisation);
+  start.symmetry = std::move (fit.symmetry);
   return start;
 }
 

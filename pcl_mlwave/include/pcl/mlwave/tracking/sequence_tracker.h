@@ -223,10 +223,6 @@ public:
   const TrackingOptions& getOptions () const { return options_; }
 
 private:
-  /** \brief A first frame's start from \a pose without landmarks (model -> scan). */
-  FittingStart
-  startFromPose (const SimilarityTransform& pose) const;
-
   /** \brief Adds one fitted frame to \a state (shared by track () and stateAfter ()). */
   static void
   advance (TrackingState& state, const Eigen::MatrixXd& identity, const Eigen::MatrixXd& expression,

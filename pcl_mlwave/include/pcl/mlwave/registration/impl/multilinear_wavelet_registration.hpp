@@ -111,12 +111,11 @@ MultilinearWaveletRegistration<PointT>::computeTransformation (PointCloud& outpu
   FittingStart start;
   initialisation_.reset ();
   if (landmarks_.empty () && guess.isIdentity ()) {
-    // No landmarks and no guess: the face and its pose are found on the target (throws NoFaceError without one).
-    AutomaticInitialisationOptions initialisation = initialisation_options_;
-    initialisation.threads = options.threads;
-    initialisation_ = initialisePoseAutomatically (*model_, target, initialisation);
-    start.similarity = initialisation_->similarity;
-    start.run_initialisation = false;
+    // No landmarks and no guess: fitScan's landmark-free fit. The face and its pose are found on the target (throws
+    // NoFaceError without one), fitted, and turned back by the target's symmetry when the options ask for it.
+    ScanFit fit = fitScan (*fitter_, target, std::nullopt, initialisation_options_);
+    initialisation_ = std::move (fit.initialisation);
+    result_ = std::move (fit.result);
   }
   else if (landmarks_.empty ()) {
     // No landmarks: the guess is the similarity, and there is no initialisation stage.
@@ -130,9 +129,8 @@ MultilinearWaveletRegistration<PointT>::computeTransformation (PointCloud& outpu
     start.similarity = similarity;
     start.run_initialisation = false;
   }
-  result_ = fitter_->fit (target, landmarks_, start);
-  if (initialisation_ && initialisation_options_.symmetry_refinement)
-    refitBySymmetry (*fitter_, target, result_, initialisation_options_);  // as fitScan: turned back by the scan's symmetry
+  if (!initialisation_)
+    result_ = fitter_->fit (target, landmarks_, start);
 
   output.clear ();
   for (Eigen::Index g = 0; g < result_.fitted_vertices.cols (); ++g)
