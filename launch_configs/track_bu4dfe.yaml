@@ -61,9 +61,12 @@ track:
   # without; 0.01 -> -0.5 points, 0.03 -> -2.2 (README, "Head motion on frames without landmarks").
   pose_prior_weight: 0.003
   # Surface passes per level of the frames after the first (the first: fit.surface_passes). A tracked frame starts
-  # next to its answer: [6, 5, 4, 1, 1, 1] loses 0.1 points on the tuning and gains 0.2 on the validation
-  # sequence against the first frame's schedule, at 2.1 instead of 2.9 s per tracked frame.
-  surface_passes: [6, 5, 4, 1, 1, 1]
+  # next to its answer: [6, 5, 4, 1, 1, 1] lost 0.1 points on the tuning and gained 0.2 on the validation
+  # sequence against the first frame's schedule, at 2.1 instead of 2.9 s per tracked frame (session 6). Level 5
+  # (the finest detail, a third of a tracked frame's time) is left as the previous frame had it: on the nine
+  # validation sequences 93.7 / 90.7 % (mean / worst frame) against 93.8 / 90.9 % with one level-5 pass, at
+  # 0.63x the time per tracked frame (session 14, README "Tracked frames without level 5").
+  surface_passes: [6, 5, 4, 1, 1, 0]
   # Landmark name table; auto: by format (.bnd -> landmarks/bu3dfe_bnd.yaml, .lm3 -> bosphorus.yaml, text: template names).
   landmark_mapping: auto
 # Without landmarks (mlw_fit without --landmarks, mlw_batch items without a landmark file, a sequence's first frame

@@ -36,7 +36,8 @@ landmark_frames: first
 )";
 
 // track_bu4dfe.yaml's pose and prior settings with fewer passes per level (the test's cost; the shipped schedule
-// gives the same accuracy within a few per cent on this sequence), the shipped temporal term and identity setting.
+// gives the same accuracy within a few per cent on this sequence), the shipped temporal term and identity setting,
+// and tracked frames that leave level 5 as the previous frame had it, as the shipped ones do.
 const char* kTrackConfig = R"(fit:
   landmark_passes: 2
   surface_passes: [2, 2, 2, 1, 1, 1]
@@ -51,7 +52,7 @@ const char* kTrackConfig = R"(fit:
   threads: 2
 track:
   identity_frames: 0
-  surface_passes: [2, 2, 1, 1, 1, 1]
+  surface_passes: [2, 2, 1, 1, 1, 0]
   pose_prior_weight: 0.003
 )";
 

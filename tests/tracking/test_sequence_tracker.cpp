@@ -255,6 +255,16 @@ TEST_F (SequenceTrackerTest, TrackedFramesRunTheirOwnSurfacePassesAndTheFirstFra
   expected[1] = 1;  // levels the list does not reach get none, as FittingOptions::surface_passes
   EXPECT_EQ (surfacePassesPerLevel (second, levels), expected);
 
+  // A degraded frame's refit starts every level's expression over, so it runs the fitter's own passes, from the
+  // last good frame's pose and identity, without the temporal term.
+  const FittingStart restart = tracker.restartStart (false);
+  EXPECT_TRUE (restart.surface_passes.empty ());
+  EXPECT_TRUE (restart.expression_weights.isApprox (model_->getCoefficients ().expression_mean));
+  EXPECT_EQ (restart.previous_shape.size (), 0);
+  EXPECT_TRUE (restart.identity_weights.isApprox (second.identity_weights));
+  ASSERT_TRUE (restart.similarity);
+  EXPECT_TRUE (restart.similarity->rotation.isApprox (second.similarity.rotation));
+
   options.tracked_surface_passes = {1, -1};
   EXPECT_THROW (SequenceTracker (*fitter_, options), InvalidInputError);
 }

@@ -117,6 +117,20 @@ SequenceTracker::nextStart (bool has_landmarks) const
   return start;
 }
 
+FittingStart
+SequenceTracker::restartStart (bool has_landmarks) const
+{
+  FittingStart start = nextStart (has_landmarks);
+  if (state_.empty ())
+    return start;
+  // From the last good frame's pose and identity, the expression reset; no temporal term pulls the fit back to where
+  // it went wrong, and every level is fitted again (a level the tracked passes leave out would keep the mean).
+  start.expression_weights = fitter_.getModel ().getCoefficients ().expression_mean;
+  start.previous_shape = Eigen::Matrix3Xd ();
+  start.surface_passes.clear ();
+  return start;
+}
+
 Eigen::Matrix3Xd
 SequenceTracker::previousShape () const
 {
@@ -145,12 +159,8 @@ SequenceTracker::track (const FittingTarget& target, const LandmarkSet& landmark
   if (!first)
     outcome.reason = degradation (outcome.quality, state_.reference, options_);
   if (!outcome.reason.empty () && options_.reinitialise_degraded) {
-    // From the last good frame's pose and identity, the expression reset: a fit that followed a wrong expression or
-    // pose into a local minimum starts over; no temporal term pulls it back there.
-    FittingStart restart = nextStart (!landmarks.empty ());
-    restart.expression_weights = fitter_.getModel ().getCoefficients ().expression_mean;
-    restart.previous_shape = Eigen::Matrix3Xd ();
-    FitResult refit = fitter_.fit (target, landmarks, restart);
+    // A fit that followed a wrong expression or pose into a local minimum starts over (restartStart).
+    FitResult refit = fitter_.fit (target, landmarks, restartStart (!landmarks.empty ()));
     outcome.refit_seconds = refit.report.total_seconds;
     const TrackedFrameQuality quality = TrackedFrameQuality::of (refit, face);
     if (std::isfinite (quality.median_mm) &&

@@ -198,6 +198,12 @@ public:
   FittingStart
   nextStart (bool has_landmarks) const;
 
+  /** \brief Where the refit of a degraded frame starts: nextStart's pose and identity with the expression reset to
+    * the training mean, no temporal term, and the fitter's own surface passes (the first frame's), since every level's
+    * expression starts over; the tracked frames' passes may leave a level out (track_bu4dfe.yaml: level 5). */
+  FittingStart
+  restartStart (bool has_landmarks) const;
+
   /** \brief The previous frame's model shape as the temporal term sees it: the synthesis of the state's weights
     * (empty before the first frame). */
   Eigen::Matrix3Xd
