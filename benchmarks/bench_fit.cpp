@@ -2,6 +2,7 @@
 // with rho_S = 0 and 14.76 s with rho_S = 100, single-threaded). The "paper" schedule (every coefficient
 // optimised on its own) runs in the same process, so that the ratio of the two holds on a noisy machine.
 //   build/benchmarks/bench_fit --benchmark_repetitions=3
+// BM_CorrespondenceSearch/0 and /1: one correspondence search without and with the previous search's hints.
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
 #include <pcl/mlwave/io/mesh_io.h>
 #include <pcl/mlwave/io/model_io.h>
@@ -11,6 +12,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 
 namespace {
@@ -67,6 +70,32 @@ fitSample (benchmark::State& state, const char* config, FittingSolver solver)
   state.counters["points"] = static_cast<double> (s.target->size ());
 }
 
+/** The correspondence search between two passes: every unmasked vertex of a fit of the sample, moved by 0.2 mm (a
+  * late pass's step), searched within tau = 10 mm, with (range 1) or without (0) the previous search's nearest
+  * points as hints. The answers are the same (FittingTarget::nearest); the ratio of the two is the hints' gain. */
+void
+BM_CorrespondenceSearch (benchmark::State& state)
+{
+  Sample& s = sample ();
+  static const FitResult fit = [&] {
+    s.fitter->setOptions (loadFittingOptions (LaunchConfig::load (MLW_SOURCE_DIR "/launch_configs/fit_static.yaml")));
+    return s.fitter->fit (*s.target, s.landmarks);
+  } ();
+  const std::vector<std::uint8_t>& mask = s.model->getFaceTemplate ().mask ();
+  const std::vector<NearestTargetPoint> before = s.target->nearest (fit.fitted_vertices, 1, mask, 10.0);
+  std::vector<int> hints;
+  if (state.range (0))
+    for (const NearestTargetPoint& p : before)
+      hints.push_back (p.index);
+  const Eigen::Matrix3Xd moved = fit.fitted_vertices.array () + 0.2 / std::sqrt (3.0);
+  double found = 0.0;
+  for (auto _ : state) {
+    const std::vector<NearestTargetPoint> nearest = s.target->nearest (moved, 1, mask, 10.0, hints);
+    found = static_cast<double> (std::count_if (nearest.begin (), nearest.end (), [] (const NearestTargetPoint& p) { return p.index >= 0; }));
+  }
+  state.counters["paired"] = found;
+}
+
 void BM_FitLevelStatic (benchmark::State& state) { fitSample (state, "fit_static.yaml", FittingSolver::LevelProblem); }
 void BM_FitLevelSmooth (benchmark::State& state) { fitSample (state, "fit_smooth.yaml", FittingSolver::LevelProblem); }
 void BM_FitPaperStatic (benchmark::State& state) { fitSample (state, "fit_static.yaml", FittingSolver::PerCoefficient); }
@@ -74,6 +103,7 @@ void BM_FitPaperSmooth (benchmark::State& state) { fitSample (state, "fit_smooth
 
 } // namespace
 
+BENCHMARK (BM_CorrespondenceSearch)->Arg (0)->Arg (1)->Unit (benchmark::kMillisecond);
 BENCHMARK (BM_FitLevelStatic)->Arg (2)->Arg (1)->Unit (benchmark::kSecond)->Iterations (1)->UseRealTime ();
 BENCHMARK (BM_FitLevelSmooth)->Arg (2)->Unit (benchmark::kSecond)->Iterations (1)->UseRealTime ();
 BENCHMARK (BM_FitPaperStatic)->Arg (1)->Unit (benchmark::kSecond)->Iterations (1)->UseRealTime ();

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 namespace {
@@ -74,6 +75,41 @@ TEST (FittingTarget, BoundedSearchFindsTheSameNeighboursWithinTheBoundAndSkipsFl
   for (std::size_t q = 0; q < all.size (); ++q)
     EXPECT_EQ (unbounded[q].index, skip[q] ? -1 : all[q].index) << q;
   EXPECT_THROW (target.nearest (queries, 1, std::vector<std::uint8_t> (3, 0)), InvalidInputError);
+}
+
+TEST (FittingTarget, HintsBoundTheSearchWithoutChangingItsAnswer)
+{
+  // An integer lattice: queries at cell centres are equally far from 8 points, so the tie-break is tested too.
+  Eigen::Matrix3Xd points (3, 10 * 10 * 10);
+  for (int i = 0; i < 1000; ++i)
+    points.col (i) << i % 10, (i / 10) % 10, i / 100;
+  const FittingTarget target (points);
+  Eigen::Matrix3Xd queries = 0.09 * randomCloud (300, 5).array () + 4.5;  // within 4.5 of the lattice's centre
+  for (Eigen::Index q = 0; q < 60; ++q)
+    queries.col (q) = queries.col (q).array ().floor () + 0.5;  // cell centres
+  queries.rightCols (40).array () += 20.0;                      // far outside the lattice
+  std::vector<std::uint8_t> skip (300, 0);
+  skip[7] = skip[100] = 1;
+  std::mt19937 rng (6);
+  std::uniform_int_distribution<int> any (-1, 999);
+  const std::vector<NearestTargetPoint> previous = target.nearest (Eigen::Matrix3Xd (queries.array () + 0.3), 1);
+  for (const double bound : {std::numeric_limits<double>::infinity (), 2.0}) {
+    const std::vector<NearestTargetPoint> plain = target.nearest (queries, 2, skip, bound);
+    std::vector<int> near_hints, random_hints;
+    for (const NearestTargetPoint& p : previous)
+      near_hints.push_back (p.index);  // where the queries were before they moved
+    for (int q = 0; q < 300; ++q)
+      random_hints.push_back (any (rng));  // any point bounds the distance, however far
+    for (const std::vector<int>* hints : {&near_hints, &random_hints}) {
+      const std::vector<NearestTargetPoint> hinted = target.nearest (queries, 2, skip, bound, *hints);
+      for (std::size_t q = 0; q < plain.size (); ++q) {
+        EXPECT_EQ (hinted[q].index, plain[q].index) << q << " bound " << bound;
+        EXPECT_EQ (hinted[q].squared_distance, plain[q].squared_distance) << q << " bound " << bound;
+      }
+    }
+  }
+  EXPECT_EQ (target.nearest (queries, 1, skip)[0].squared_distance, target.nearest (queries, 1)[0].squared_distance);
+  EXPECT_THROW (target.nearest (queries, 1, skip, 1.0, std::vector<int> (3, 0)), InvalidInputError);
 }
 
 /** A tilted plane z = 0.5 x - 0.25 y sampled on a grid, as a mesh of quads or as a cloud. */

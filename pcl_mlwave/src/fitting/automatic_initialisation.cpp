@@ -166,7 +166,9 @@ score (const FittingTarget& target, const FittingTarget& mean_face, const Eigen:
   Score result;
   double forward = 0.0, backward = 0.0;
   const Eigen::Matrix3Xd posed = transform.apply (model_points);
-  oneWay (target.nearest (posed, options.threads), options, forward, result.coverage, &result.median,
+  // oneWay truncates every distance at the largest of these, so the searches may stop there.
+  const double reach = std::max ({options.residual_truncation, options.close_truncation, options.inlier_distance});
+  oneWay (target.nearest (posed, options.threads, {}, reach), options, forward, result.coverage, &result.median,
           &result.close_residual, hiddenPoints (view, transform, posed), view ? view->hidden_cost : 0.0);
   const Eigen::Matrix3Xd back_points = transform.inverse ().apply (scan_sample);
   Eigen::Matrix3Xd near (3, back_points.cols ());
@@ -180,7 +182,10 @@ score (const FittingTarget& target, const FittingTarget& mean_face, const Eigen:
   back.residual_truncation /= transform.scale;
   back.inlier_distance /= transform.scale;
   if (kept > 0) {
-    const std::vector<NearestTargetPoint> nearest = mean_face.nearest (near, options.threads);
+    // Occlusion-aware, a far scan point may still be an occluder's (cheaper than far): its nearest point is needed.
+    const double back_reach = view ? std::numeric_limits<double>::infinity ()
+                                   : std::max (back.residual_truncation, back.inlier_distance);
+    const std::vector<NearestTargetPoint> nearest = mean_face.nearest (near, options.threads, {}, back_reach);
     std::vector<std::uint8_t> occluding;
     if (view) {
       // A scan point in front of the mean face's nearest point, along the face's viewing axis, is an occluder's.
@@ -242,11 +247,15 @@ robustIcp (const FittingTarget& target, const Eigen::Matrix3Xd& model_points, Si
            const SensorView* view = nullptr)
 {
   const bool has_normals = target.normals ().cols () > 0;
+  std::vector<int> hints;  // the last round's nearest points: they bound this round's searches
   for (int round = 0; round < rounds; ++round) {
     const double t = rounds > 1 ? static_cast<double> (round) / (rounds - 1) : 1.0;
     const double gate = first_gate * std::pow (last_gate / first_gate, t);
     const Eigen::Matrix3Xd posed = transform.apply (model_points);
-    const std::vector<NearestTargetPoint> nearest = target.nearest (posed, options.threads);
+    // Only pairs within the gate are used, so the search stops there (the same pairs, found faster).
+    const std::vector<NearestTargetPoint> nearest = target.nearest (posed, options.threads, {}, gate, hints);
+    hints.resize (nearest.size ());
+    std::transform (nearest.begin (), nearest.end (), hints.begin (), [] (const NearestTargetPoint& n) { return n.index; });
     const std::vector<std::uint8_t> hidden = hiddenPoints (view, transform, posed);
     SimilarityRefinementProblem problem;
     problem.model_points.resize (3, model_points.cols ());

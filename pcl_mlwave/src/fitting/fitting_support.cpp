@@ -14,12 +14,13 @@ namespace fitting_detail {
 
 Correspondences
 findCorrespondences (const FaceTemplate& face, const Eigen::Matrix3Xd& fitted, const FittingTarget& target,
-                     const FittingOptions& options, FarDistances far, int level)
+                     const FittingOptions& options, FarDistances far, int level, const std::vector<int>& hints)
 {
   const std::vector<NearestTargetPoint> nearest =
     target.nearest (fitted, options.threads, face.mask (),
                     far == FarDistances::Skipped ? options.max_correspondence_distance
-                                                 : std::numeric_limits<double>::infinity ());
+                                                 : std::numeric_limits<double>::infinity (),
+                    hints);
   const double tau2 = options.max_correspondence_distance * options.max_correspondence_distance;
   const double angle = options.maxNormalAngleDeg (level);
   const bool check_normals = angle < 180.0;
@@ -28,10 +29,12 @@ findCorrespondences (const FaceTemplate& face, const Eigen::Matrix3Xd& fitted, c
   Correspondences result;
   result.index.assign (static_cast<std::size_t> (fitted.cols ()), -1);
   result.distances.setConstant (fitted.cols (), std::numeric_limits<double>::quiet_NaN ());
+  result.nearest.assign (static_cast<std::size_t> (fitted.cols ()), -1);
   for (Eigen::Index g = 0; g < fitted.cols (); ++g) {
     if (face.isMasked (g))
       continue;
     const NearestTargetPoint& p = nearest[static_cast<std::size_t> (g)];
+    result.nearest[static_cast<std::size_t> (g)] = p.index;
     result.distances[g] = std::sqrt (p.squared_distance);
     if (p.index < 0 || p.squared_distance > tau2)
       continue;

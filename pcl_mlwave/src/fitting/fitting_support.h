@@ -22,6 +22,8 @@ struct Correspondences
 {
   std::vector<int> index;     ///< per grid vertex: the target point, or -1 (masked, beyond tau, normal test)
   Eigen::VectorXd distances;  ///< per grid vertex: distance to the nearest target point; NaN where masked
+  /** per grid vertex: the nearest target point found (within the search's bound), or -1; the next search's hints */
+  std::vector<int> nearest;
 };
 
 /** \brief What a correspondence search reports of the vertices farther than tau from the scan. */
@@ -35,10 +37,13 @@ enum class FarDistances
   * max_correspondence_distance and, when max_normal_angle_deg < 180, where the grid normal (central
   * differences, orientation ignored) and the target normal differ by more. Masked vertices are not searched;
   * \a far says what the vertices beyond tau report (their pairs are the same either way). The normal test is that of
-  * \a level (FittingOptions::maxNormalAngleDeg; -1: a fit's final search). */
+  * \a level (FittingOptions::maxNormalAngleDeg; -1: a fit's final search). \a hints (empty: none): the previous
+  * search's Correspondences::nearest, which bounds each vertex's search (FittingTarget::nearest) without changing
+  * what it finds. */
 Correspondences
 findCorrespondences (const FaceTemplate& face, const Eigen::Matrix3Xd& fitted, const FittingTarget& target,
-                     const FittingOptions& options, FarDistances far = FarDistances::Measured, int level = -1);
+                     const FittingOptions& options, FarDistances far = FarDistances::Measured, int level = -1,
+                     const std::vector<int>& hints = {});
 
 /** \brief The bounds of one weight component. */
 struct WeightBounds

@@ -216,10 +216,13 @@ private:
 
 std::vector<NearestTargetPoint>
 FittingTarget::nearest (const Eigen::Matrix3Xd& queries, unsigned threads, const std::vector<std::uint8_t>& skip,
-                        double max_distance) const
+                        double max_distance, const std::vector<int>& hints) const
 {
   if (!skip.empty () && skip.size () != static_cast<std::size_t> (queries.cols ()))
     throw InvalidInputError ("FittingTarget::nearest: " + std::to_string (skip.size ()) + " skip flags for " +
+                             std::to_string (queries.cols ()) + " queries");
+  if (!hints.empty () && hints.size () != static_cast<std::size_t> (queries.cols ()))
+    throw InvalidInputError ("FittingTarget::nearest: " + std::to_string (hints.size ()) + " hints for " +
                              std::to_string (queries.cols ()) + " queries");
   const NearestTargetPoint none {-1, std::numeric_limits<double>::infinity ()};
   std::vector<NearestTargetPoint> result (static_cast<std::size_t> (queries.cols ()), none);
@@ -231,8 +234,14 @@ FittingTarget::nearest (const Eigen::Matrix3Xd& queries, unsigned threads, const
   detail::parallelFor<Eigen::Index> (queries.cols (), threads, [&] (Eigen::Index i) {
     if (!skip.empty () && skip[static_cast<std::size_t> (i)])
       return;
-    NearestWithin within (bound);
     const Eigen::Vector3d query = queries.col (i);
+    double column_bound = bound;
+    const int hint = hints.empty () ? -1 : hints[static_cast<std::size_t> (i)];
+    if (hint >= 0 && hint < points_.cols ())
+      // A relative hair above the hint's distance, so that the hint itself (or a point as near) is still found
+      // whatever the rounding of the tree's own distance sum.
+      column_bound = std::min (bound, (points_.col (hint) - query).squaredNorm () * (1.0 + 1e-9) + 1e-300);
+    NearestWithin within (column_bound);
     index_->tree.findNeighbors (within, query.data (), nanoflann::SearchParams ());
     result[static_cast<std::size_t> (i)] = within.found ();
   });

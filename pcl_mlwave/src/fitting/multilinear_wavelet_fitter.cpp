@@ -481,10 +481,12 @@ private:
   updateCorrespondences (const Eigen::Matrix3Xd& model_shape,
                          fitting_detail::FarDistances far = fitting_detail::FarDistances::Skipped, int level = -1)
   {
-    fitting_detail::Correspondences found =
-      fitting_detail::findCorrespondences (face_, similarity_.apply (model_shape), target_, options_, far, level);
+    // The previous search's nearest points bound this one's: between passes a vertex moves by a fraction of a mm.
+    fitting_detail::Correspondences found = fitting_detail::findCorrespondences (
+      face_, similarity_.apply (model_shape), target_, options_, far, level, nearest_hints_);
     correspondence_ = std::move (found.index);
     distances_ = std::move (found.distances);
+    nearest_hints_ = std::move (found.nearest);
   }
 
   /** The farthest any vertex of \a model_shape moves from pose \a a to pose \a b (mm). */
@@ -858,6 +860,7 @@ private:
   std::vector<int> vertex_level_;  ///< per grid vertex: the level that introduces it
   std::vector<Eigen::Index> pose_prior_vertices_;  ///< the pose prior's points (none without a prior)
   Eigen::Matrix3Xd previous_values_;  ///< 3 x n: the previous shape's coefficients (TemporalTerm::Coefficients)
+  std::vector<int> nearest_hints_;    ///< per grid vertex: the last search's nearest target point, or -1
   Eigen::VectorXd temporal_norms_;    ///< per coefficient: its basis function's squared norm over unmasked vertices
   FitReport report_;
 };

@@ -68,10 +68,13 @@ public:
   /** \brief As nearest (queries, threads), but columns flagged nonzero in \a skip (empty: none) are not searched, and
     * only target points within \a max_distance count: a column with none beyond gets index -1 and an infinite
     * squared distance. The bound prunes the kd-tree search, so queries far from the scan (ears, neck, the side
-    * turned away) cost little. */
+    * turned away) cost little. \a hints (empty: none) holds per column a target point near it, or -1: its distance
+    * bounds that column's search too, so a query that moved little since its last search is answered by a few nodes.
+    * The answer is the same with or without hints (the first point in the tree's order at the least distance). */
   std::vector<NearestTargetPoint> nearest (const Eigen::Matrix3Xd& queries, unsigned threads,
                                            const std::vector<std::uint8_t>& skip,
-                                           double max_distance = std::numeric_limits<double>::infinity ()) const;
+                                           double max_distance = std::numeric_limits<double>::infinity (),
+                                           const std::vector<int>& hints = {}) const;
   /** \brief The \a k nearest target points of \a query, nearest first. */
   std::vector<NearestTargetPoint> nearestK (const Eigen::Vector3d& query, int k) const;
 
