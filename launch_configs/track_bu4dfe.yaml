@@ -65,7 +65,8 @@ track:
   # sequence against the first frame's schedule, at 2.1 instead of 2.9 s per tracked frame (session 6). Level 5
   # (the finest detail, a third of a tracked frame's time) is left as the previous frame had it: on the nine
   # validation sequences 93.7 / 90.7 % (mean / worst frame) against 93.8 / 90.9 % with one level-5 pass, at
-  # 0.63x the time per tracked frame (session 14, README "Tracked frames without level 5").
+  # 0.63x the time per tracked frame, one thread (bench_track: 0.58-0.63x; session 14, README "Tracked frames without
+  # level 5"). A degraded frame's refit runs fit.surface_passes, every level.
   surface_passes: [6, 5, 4, 1, 1, 0]
   # Landmark name table; auto: by format (.bnd -> landmarks/bu3dfe_bnd.yaml, .lm3 -> bosphorus.yaml, text: template names).
   landmark_mapping: auto

@@ -269,6 +269,28 @@ TEST_F (SequenceTrackerTest, TrackedFramesRunTheirOwnSurfacePassesAndTheFirstFra
   EXPECT_THROW (SequenceTracker (*fitter_, options), InvalidInputError);
 }
 
+TEST_F (SequenceTrackerTest, ADegradedFramesRefitRunsEveryLevel)
+{
+  // Tracked frames fit level 0 only; every frame whose median exceeds the last good one's counts as degraded, so the
+  // second frame (another expression) is refitted, and its refit must fit every level, as the first frame does.
+  TrackingOptions options;
+  options.tracked_surface_passes = {1};
+  options.degraded_median_factor = 0.0;
+  options.degraded_median_jump_mm = 0.0;
+  SequenceTracker tracker (*fitter_, options);
+  const int levels = model_->getHierarchy ().numLevels ();
+  tracker.track (FittingTarget (model_->synthesise (identity_, expression_)), LandmarkSet (), SimilarityTransform ());
+  Eigen::MatrixXd other_identity, other_expression;
+  fitting_test::randomWeights (*model_, 1.0, 8, other_identity, other_expression);
+  const FitResult second = tracker.track (FittingTarget (model_->synthesise (identity_, other_expression)), LandmarkSet ());
+  EXPECT_FALSE (tracker.lastOutcome ().reason.empty ());
+  EXPECT_GT (tracker.lastOutcome ().refit_seconds, 0.0);
+  std::vector<int> expected (static_cast<std::size_t> (levels), 0);
+  for (int level = 0; level < levels && level < static_cast<int> (fitter_->getOptions ().surface_passes.size ()); ++level)
+    expected[static_cast<std::size_t> (level)] = fitter_->getOptions ().surface_passes[static_cast<std::size_t> (level)];
+  EXPECT_EQ (surfacePassesPerLevel (second, levels), expected) << "the refit (the better fit) is the result";
+}
+
 TEST (TrackingOptionsConfig, ReadsTheTrackSectionAndNamesTheConfigForABadValue)
 {
   const TrackingOptions read =

@@ -228,9 +228,11 @@ FittingTarget::nearest (const Eigen::Matrix3Xd& queries, unsigned threads, const
   std::vector<NearestTargetPoint> result (static_cast<std::size_t> (queries.cols ()), none);
   if (points_.cols () == 0)
     return result;
-  // Squared bound a hair above the bound, so that a point exactly at max_distance is found as nearest () finds it.
-  const double bound = std::isfinite (max_distance) ? std::nextafter (max_distance * max_distance, HUGE_VAL)
-                                                    : std::numeric_limits<double>::infinity ();
+  // The search runs with a relative hair above the bound and its answers beyond the bound are dropped afterwards:
+  // the tree's pruning sums round differently from its point distances, so a point at the bound itself is still
+  // found as nearest () finds it.
+  const double limit = std::isfinite (max_distance) ? max_distance * max_distance : std::numeric_limits<double>::infinity ();
+  const double bound = std::isfinite (limit) ? limit * (1.0 + 1e-9) + 1e-300 : limit;
   detail::parallelFor<Eigen::Index> (queries.cols (), threads, [&] (Eigen::Index i) {
     if (!skip.empty () && skip[static_cast<std::size_t> (i)])
       return;
@@ -243,7 +245,9 @@ FittingTarget::nearest (const Eigen::Matrix3Xd& queries, unsigned threads, const
       column_bound = std::min (bound, (points_.col (hint) - query).squaredNorm () * (1.0 + 1e-9) + 1e-300);
     NearestWithin within (column_bound);
     index_->tree.findNeighbors (within, query.data (), nanoflann::SearchParams ());
-    result[static_cast<std::size_t> (i)] = within.found ();
+    const NearestTargetPoint found = within.found ();
+    if (found.squared_distance <= limit)
+      result[static_cast<std::size_t> (i)] = found;
   });
   return result;
 }

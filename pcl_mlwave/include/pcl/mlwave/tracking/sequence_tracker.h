@@ -47,8 +47,9 @@ struct TrackingOptions
   int identity_frames = 1;
   static constexpr int kIdentityAlwaysFree = 0;
 
-  /** Surface passes per level of every frame after the first (FittingOptions::surface_passes' meaning); empty: the
-    * fitter's, as for the first frame. A tracked frame starts from the previous frame's answer. */
+  /** Surface passes per level of every frame after the first (FittingOptions::surface_passes' meaning), but a
+    * degraded frame's refit (restartStart: the fitter's own); empty: the fitter's, as for the first frame. A tracked
+    * frame starts from the previous frame's answer, so a level may get none (its weights stay the previous frame's). */
   std::vector<int> tracked_surface_passes;
 
   /** rho_P (FittingStart::pose_prior_weight): the pose steps of every frame after the first are pulled towards the
