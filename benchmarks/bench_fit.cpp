@@ -2,7 +2,9 @@
 // with rho_S = 0 and 14.76 s with rho_S = 100, single-threaded). The "paper" schedule (every coefficient
 // optimised on its own) runs in the same process, so that the ratio of the two holds on a noisy machine.
 //   build/benchmarks/bench_fit --benchmark_repetitions=3
-// BM_CorrespondenceSearch/0 and /1: one correspondence search without and with the previous search's hints.
+// BM_CorrespondenceSearch/0 and /1: one correspondence search without and with the previous search's hints;
+// BM_AutomaticInitialisation: the pose search of a fit without landmarks.
+#include <pcl/mlwave/fitting/automatic_initialisation.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
 #include <pcl/mlwave/io/mesh_io.h>
 #include <pcl/mlwave/io/model_io.h>
@@ -96,6 +98,21 @@ BM_CorrespondenceSearch (benchmark::State& state)
   state.counters["paired"] = found;
 }
 
+/** The pose search of a fit without landmarks (initialisePoseAutomatically with fit_static.yaml's `initialisation:`
+  * section) on the sample, on range (0) threads: compare with BM_FitLevelStatic in the same run. */
+void
+BM_AutomaticInitialisation (benchmark::State& state)
+{
+  Sample& s = sample ();
+  AutomaticInitialisationOptions options =
+    loadAutomaticInitialisationOptions (LaunchConfig::load (MLW_SOURCE_DIR "/launch_configs/fit_static.yaml"));
+  options.threads = static_cast<unsigned> (state.range (0));
+  double residual = 0.0;
+  for (auto _ : state)
+    residual = initialisePoseAutomatically (*s.model, *s.target, options).robust_residual;
+  state.counters["residual_mm2"] = residual;
+}
+
 void BM_FitLevelStatic (benchmark::State& state) { fitSample (state, "fit_static.yaml", FittingSolver::LevelProblem); }
 void BM_FitLevelSmooth (benchmark::State& state) { fitSample (state, "fit_smooth.yaml", FittingSolver::LevelProblem); }
 void BM_FitPaperStatic (benchmark::State& state) { fitSample (state, "fit_static.yaml", FittingSolver::PerCoefficient); }
@@ -104,6 +121,7 @@ void BM_FitPaperSmooth (benchmark::State& state) { fitSample (state, "fit_smooth
 } // namespace
 
 BENCHMARK (BM_CorrespondenceSearch)->Arg (0)->Arg (1)->Unit (benchmark::kMillisecond);
+BENCHMARK (BM_AutomaticInitialisation)->Arg (1)->Unit (benchmark::kSecond)->Iterations (3)->UseRealTime ();
 BENCHMARK (BM_FitLevelStatic)->Arg (2)->Arg (1)->Unit (benchmark::kSecond)->Iterations (1)->UseRealTime ();
 BENCHMARK (BM_FitLevelSmooth)->Arg (2)->Unit (benchmark::kSecond)->Iterations (1)->UseRealTime ();
 BENCHMARK (BM_FitPaperStatic)->Arg (1)->Unit (benchmark::kSecond)->Iterations (1)->UseRealTime ();
