@@ -334,9 +334,7 @@ saveFrame (const fs::path& out_dir, const FrameFile& frame, const MultilinearWav
   saveSimilarity (base + ".transform.txt", result.similarity);
   // The model's landmarks at the frame's own names, for comparison with them; without any (BU-4DFE ships none),
   // every template landmark on the fitted face, as mlw_fit writes without --landmarks: the detected landmarks.
-  saveLandmarks (base + ".landmarks.txt",
-                 landmarks.empty () ? fitter.getModel ().getFaceTemplate ().landmarkPositions (result.fitted_vertices)
-                                    : fitter.modelLandmarks (result.fitted_vertices, landmarks));
+  saveLandmarks (base + ".landmarks.txt", fitter.reportedLandmarks (result.fitted_vertices, landmarks));
   // The same clean mesh as mlw_fit's default: eye and mouth openings kept, the other masked vertices filled.
   Mesh mesh = outputMesh (fitter.getModel ().getFaceTemplate (), result.fitted_vertices, HoleMode::Keep);
   mesh.unit = LengthUnit::Millimetre;

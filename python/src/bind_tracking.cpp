@@ -65,9 +65,7 @@ public:
       }
       out.result = tracker_->track (target, fit_landmarks, first_pose);
       // At the frame's landmark names; on a frame without any every template landmark, as mlw_track writes them.
-      out.fitted_landmarks = data_landmarks.empty ()
-                               ? model_->getFaceTemplate ().landmarkPositions (out.result.fitted_vertices)
-                               : fitter_->modelLandmarks (out.result.fitted_vertices, data_landmarks);
+      out.fitted_landmarks = fitter_->reportedLandmarks (out.result.fitted_vertices, data_landmarks);
     }
     warnAboutFit (out.result, "track");
     return out;

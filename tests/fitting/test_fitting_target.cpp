@@ -108,7 +108,10 @@ TEST (FittingTarget, HintsBoundTheSearchWithoutChangingItsAnswer)
       }
     }
   }
-  EXPECT_EQ (target.nearest (queries, 1, skip)[0].squared_distance, target.nearest (queries, 1)[0].squared_distance);
+  // A skipped query stays unsearched whatever its hint.
+  const std::vector<NearestTargetPoint> skipped = target.nearest (queries, 1, skip, 2.0, std::vector<int> (300, 0));
+  EXPECT_EQ (skipped[7].index, -1);
+  EXPECT_EQ (skipped[100].index, -1);
   EXPECT_THROW (target.nearest (queries, 1, skip, 1.0, std::vector<int> (3, 0)), InvalidInputError);
 }
 

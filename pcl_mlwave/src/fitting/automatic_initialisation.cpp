@@ -254,8 +254,7 @@ robustIcp (const FittingTarget& target, const Eigen::Matrix3Xd& model_points, Si
     const Eigen::Matrix3Xd posed = transform.apply (model_points);
     // Only pairs within the gate are used, so the search stops there (the same pairs, found faster).
     const std::vector<NearestTargetPoint> nearest = target.nearest (posed, options.threads, {}, gate, hints);
-    hints.resize (nearest.size ());
-    std::transform (nearest.begin (), nearest.end (), hints.begin (), [] (const NearestTargetPoint& n) { return n.index; });
+    hints = indicesOf (nearest);
     const std::vector<std::uint8_t> hidden = hiddenPoints (view, transform, posed);
     SimilarityRefinementProblem problem;
     problem.model_points.resize (3, model_points.cols ());

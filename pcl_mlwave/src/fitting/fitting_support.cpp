@@ -29,12 +29,11 @@ findCorrespondences (const FaceTemplate& face, const Eigen::Matrix3Xd& fitted, c
   Correspondences result;
   result.index.assign (static_cast<std::size_t> (fitted.cols ()), -1);
   result.distances.setConstant (fitted.cols (), std::numeric_limits<double>::quiet_NaN ());
-  result.nearest.assign (static_cast<std::size_t> (fitted.cols ()), -1);
+  result.nearest = indicesOf (nearest);  // -1 where masked (not searched) or beyond the bound
   for (Eigen::Index g = 0; g < fitted.cols (); ++g) {
     if (face.isMasked (g))
       continue;
     const NearestTargetPoint& p = nearest[static_cast<std::size_t> (g)];
-    result.nearest[static_cast<std::size_t> (g)] = p.index;
     result.distances[g] = std::sqrt (p.squared_distance);
     if (p.index < 0 || p.squared_distance > tau2)
       continue;

@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 #include <nanoflann.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -214,6 +215,14 @@ private:
 
 } // namespace
 
+std::vector<int>
+indicesOf (const std::vector<NearestTargetPoint>& found)
+{
+  std::vector<int> indices (found.size ());
+  std::transform (found.begin (), found.end (), indices.begin (), [] (const NearestTargetPoint& p) { return p.index; });
+  return indices;
+}
+
 std::vector<NearestTargetPoint>
 FittingTarget::nearest (const Eigen::Matrix3Xd& queries, unsigned threads, const std::vector<std::uint8_t>& skip,
                         double max_distance, const std::vector<int>& hints) const
@@ -228,11 +237,12 @@ FittingTarget::nearest (const Eigen::Matrix3Xd& queries, unsigned threads, const
   std::vector<NearestTargetPoint> result (static_cast<std::size_t> (queries.cols ()), none);
   if (points_.cols () == 0)
     return result;
-  // The search runs with a relative hair above the bound and its answers beyond the bound are dropped afterwards:
-  // the tree's pruning sums round differently from its point distances, so a point at the bound itself is still
-  // found as nearest () finds it.
+  // Every bound is searched a relative hair beyond itself (answers past the distance bound are dropped afterwards):
+  // the tree's pruning sums round differently from its point distances, so a point on a bound is still found as
+  // nearest () finds it.
+  const auto slightlyBeyond = [] (double squared) { return squared * (1.0 + 1e-9) + 1e-300; };
   const double limit = std::isfinite (max_distance) ? max_distance * max_distance : std::numeric_limits<double>::infinity ();
-  const double bound = std::isfinite (limit) ? limit * (1.0 + 1e-9) + 1e-300 : limit;
+  const double bound = std::isfinite (limit) ? slightlyBeyond (limit) : limit;
   detail::parallelFor<Eigen::Index> (queries.cols (), threads, [&] (Eigen::Index i) {
     if (!skip.empty () && skip[static_cast<std::size_t> (i)])
       return;
@@ -240,9 +250,7 @@ FittingTarget::nearest (const Eigen::Matrix3Xd& queries, unsigned threads, const
     double column_bound = bound;
     const int hint = hints.empty () ? -1 : hints[static_cast<std::size_t> (i)];
     if (hint >= 0 && hint < points_.cols ())
-      // A relative hair above the hint's distance, so that the hint itself (or a point as near) is still found
-      // whatever the rounding of the tree's own distance sum.
-      column_bound = std::min (bound, (points_.col (hint) - query).squaredNorm () * (1.0 + 1e-9) + 1e-300);
+      column_bound = std::min (bound, slightlyBeyond ((points_.col (hint) - query).squaredNorm ()));
     NearestWithin within (column_bound);
     index_->tree.findNeighbors (within, query.data (), nanoflann::SearchParams ());
     const NearestTargetPoint found = within.found ();

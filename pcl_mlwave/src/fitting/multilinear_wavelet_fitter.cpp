@@ -245,6 +245,12 @@ MultilinearWaveletFitter::modelLandmarks (const Eigen::Matrix3Xd& model_shape, c
   return result;
 }
 
+LandmarkSet
+MultilinearWaveletFitter::reportedLandmarks (const Eigen::Matrix3Xd& model_shape, const LandmarkSet& given) const
+{
+  return given.empty () ? model_->getFaceTemplate ().landmarkPositions (model_shape) : modelLandmarks (model_shape, given);
+}
+
 /** One fit: the state (weights, coefficient values, similarity, correspondences) and the schedule. */
 class MultilinearWaveletFitter::Run
 {

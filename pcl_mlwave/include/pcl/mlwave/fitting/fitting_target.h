@@ -20,6 +20,10 @@ struct NearestTargetPoint
   double squared_distance = 0.0;
 };
 
+/** \brief The index of each point found (-1 where none was), e.g. as the next search's hints. */
+std::vector<int>
+indicesOf (const std::vector<NearestTargetPoint>& found);
+
 /** \brief The data a model is fitted to: points in the scan frame (mm) with optional unit normals, indexed
   * by a kd-tree (nanoflann) for the surface term's nearest neighbours.
   *

@@ -80,6 +80,9 @@ public:
 
   /** \brief The template landmarks in the order and names of \a landmarks that the template has. */
   LandmarkSet modelLandmarks (const Eigen::Matrix3Xd& model_shape, const LandmarkSet& landmarks) const;
+  /** \brief The landmarks to report on a fit of a frame with \a given landmarks: modelLandmarks at their names, or
+    * without any every template landmark (the detected ones), as mlw_fit writes them without --landmarks. */
+  LandmarkSet reportedLandmarks (const Eigen::Matrix3Xd& model_shape, const LandmarkSet& given) const;
 
 private:
   struct Term;
