@@ -68,6 +68,13 @@ track:
   # 0.63x the time per tracked frame, one thread (bench_track: 0.58-0.63x; session 14, README "Tracked frames without
   # level 5"). A degraded frame's refit runs fit.surface_passes, every level.
   surface_passes: [6, 5, 4, 1, 1, 0]
+  # Vertex sampling per level of the frames after the first (fit.vertex_sampling_levels_per_level's meaning; later
+  # levels: fit.vertex_sampling_levels): level 3's terms at the vertices of level 4, level 4's at its own (a quarter
+  # each). A tracked frame's pairs only follow the face from the last frame, and its time was mostly those levels'
+  # Jacobians: 0.70x the time per tracked frame (one thread), on the nine validation sequences 93.54 / 90.55 %
+  # against 93.70 / 90.69 % (93.20 / 90.07 against 93.40 / 90.26 without landmark files; session 15, README
+  # "Sparser levels 3 and 4 in tracked frames"). A degraded frame's refit samples as the first frame does.
+  vertex_sampling_levels_per_level: [2, 2, 2, 1, 0]
   # Landmark name table; auto: by format (.bnd -> landmarks/bu3dfe_bnd.yaml, .lm3 -> bosphorus.yaml, text: template names).
   landmark_mapping: auto
 # Without landmarks (mlw_fit without --landmarks, mlw_batch items without a landmark file, a sequence's first frame

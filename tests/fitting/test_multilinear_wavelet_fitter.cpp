@@ -126,7 +126,17 @@ TEST (MultilinearWaveletFitter, EachLevelTakesItsVertexTermsAtItsOwnSampling)
   // A list that repeats the scalar (-1: every vertex) is the same fit, bit for bit.
   EXPECT_EQ (fitWith ({-1, -1, -1}).fitted_vertices, everywhere.fitted_vertices);
   // Level 0 sampled at its own vertices only, the other levels as before: a different fit.
-  EXPECT_GT (maxVertexError (fitWith ({0}).fitted_vertices, everywhere.fitted_vertices), 1e-6);
+  const FitResult level0_own = fitWith ({0});
+  EXPECT_GT (maxVertexError (level0_own.fitted_vertices, everywhere.fitted_vertices), 1e-6);
+
+  // A start's list (a tracked frame's) overrides the options' for its levels, as the options' own list would.
+  MultilinearWaveletFitter fitter (model);
+  fitter.setOptions (smallModelOptions ());
+  FittingStart start;
+  start.vertex_sampling_levels_per_level = {0};
+  EXPECT_EQ (fitter.fit (target, landmarks, start).fitted_vertices, level0_own.fitted_vertices);
+  start.vertex_sampling_levels_per_level = {-1, -1};
+  EXPECT_EQ (fitter.fit (target, landmarks, start).fitted_vertices, everywhere.fitted_vertices);
 }
 
 /** A clean scan of \a truth whose grid rows 3-6, columns 7-11 are hidden by a plate 4 mm in front of the face, tilted

@@ -37,7 +37,8 @@ landmark_frames: first
 
 // track_bu4dfe.yaml's pose and prior settings with fewer passes per level (the test's cost; the shipped schedule
 // gives the same accuracy within a few per cent on this sequence), the shipped temporal term and identity setting,
-// and tracked frames that leave level 5 as the previous frame had it, as the shipped ones do.
+// and tracked frames that leave level 5 as the previous frame had it and sample levels 3 and 4 more sparsely, as the
+// shipped ones do.
 const char* kTrackConfig = R"(fit:
   landmark_passes: 2
   surface_passes: [2, 2, 2, 1, 1, 1]
@@ -53,6 +54,7 @@ const char* kTrackConfig = R"(fit:
 track:
   identity_frames: 0
   surface_passes: [2, 2, 1, 1, 1, 0]
+  vertex_sampling_levels_per_level: [2, 2, 2, 1, 0]
   pose_prior_weight: 0.003
 )";
 
@@ -110,8 +112,8 @@ TEST (HeadMotionTracking, EveryFrameFollowsTheHeadWithoutLandmarksAfterFrameZero
   EXPECT_NE (summary.find ("fitted: 3"), std::string::npos) << summary;
   EXPECT_NE (summary.find ("degraded_frames: 0"), std::string::npos) << summary;
   // Every frame on its own, against the ground truth, over the vertices with a correspondence (mlw_eval fit's
-  // definition) and over every unmasked vertex: measured 95.8, 93.8, 95.2 % (every unmasked vertex: 82.4, 83.5,
-  // 82.4 %), medians 0.17-0.20 mm, identity drift 0.63 mm RMS (v1, the pose kept on frames without landmarks:
+  // definition) and over every unmasked vertex: measured 95.8, 93.6, 94.9 % (every unmasked vertex: 82.4, 83.3,
+  // 82.1 %; tracked frames with level 5 and every level-3/4 vertex: 95.8, 93.8, 95.2 and 82.4, 83.5, 82.4 %), medians 0.17-0.20 mm, identity drift 0.63 mm RMS (v1, the pose kept on frames without landmarks:
   // 7-13 % after the head turned; the identity fixed after frame 0: 82.4, 81.7, 79.6 % of every unmasked vertex).
   double sum = 0.0;
   for (int f = 0; f < kFrames; ++f) {

@@ -238,6 +238,7 @@ TEST_F (SequenceTrackerTest, TrackedFramesRunTheirOwnSurfacePassesAndTheFirstFra
 {
   TrackingOptions options;
   options.tracked_surface_passes = {2, 1};
+  options.tracked_vertex_sampling_levels = {0, 1};
   SequenceTracker tracker (*fitter_, options);
   const int levels = model_->getHierarchy ().numLevels ();
   ASSERT_GE (levels, 3);
@@ -248,6 +249,7 @@ TEST_F (SequenceTrackerTest, TrackedFramesRunTheirOwnSurfacePassesAndTheFirstFra
     expected[static_cast<std::size_t> (level)] = fitter_->getOptions ().surface_passes[static_cast<std::size_t> (level)];
   EXPECT_EQ (surfacePassesPerLevel (first, levels), expected);
   EXPECT_EQ (tracker.nextStart (false).surface_passes, options.tracked_surface_passes);
+  EXPECT_EQ (tracker.nextStart (false).vertex_sampling_levels_per_level, options.tracked_vertex_sampling_levels);
 
   const FitResult second = tracker.track (target, LandmarkSet ());
   expected.assign (static_cast<std::size_t> (levels), 0);
@@ -259,6 +261,7 @@ TEST_F (SequenceTrackerTest, TrackedFramesRunTheirOwnSurfacePassesAndTheFirstFra
   // last good frame's pose and identity, without the temporal term.
   const FittingStart restart = tracker.restartStart (false);
   EXPECT_TRUE (restart.surface_passes.empty ());
+  EXPECT_TRUE (restart.vertex_sampling_levels_per_level.empty ());
   EXPECT_TRUE (restart.expression_weights.isApprox (model_->getCoefficients ().expression_mean));
   EXPECT_EQ (restart.previous_shape.size (), 0);
   EXPECT_TRUE (restart.identity_weights.isApprox (second.identity_weights));
@@ -266,6 +269,9 @@ TEST_F (SequenceTrackerTest, TrackedFramesRunTheirOwnSurfacePassesAndTheFirstFra
   EXPECT_TRUE (restart.similarity->rotation.isApprox (second.similarity.rotation));
 
   options.tracked_surface_passes = {1, -1};
+  EXPECT_THROW (SequenceTracker (*fitter_, options), InvalidInputError);
+  options.tracked_surface_passes = {1};
+  options.tracked_vertex_sampling_levels = {-1, -2};  // -1: every vertex; below: no meaning
   EXPECT_THROW (SequenceTracker (*fitter_, options), InvalidInputError);
 }
 
@@ -295,10 +301,12 @@ TEST (TrackingOptionsConfig, ReadsTheTrackSectionAndNamesTheConfigForABadValue)
 {
   const TrackingOptions read =
     loadTrackingOptions (LaunchConfig::parse ("track:\n  identity_frames: 3\n  surface_passes: [3, 2, 1]\n"
+                                              "  vertex_sampling_levels_per_level: [2, 1]\n"
                                               "  pose_prior_weight: 0.02\n", "t.yaml"));
   EXPECT_EQ (read.identity_frames, 3);
   EXPECT_EQ (read.pose_prior_weight, 0.02);
   EXPECT_EQ (read.tracked_surface_passes, (std::vector<int> {3, 2, 1}));
+  EXPECT_EQ (read.tracked_vertex_sampling_levels, (std::vector<int> {2, 1}));
   TrackingOptions defaults;
   defaults.identity_frames = TrackingOptions::kIdentityAlwaysFree;
   EXPECT_EQ (loadTrackingOptions (LaunchConfig::parse ("fit:\n  temporal_weight: 1\n", "t.yaml"), defaults).identity_frames,
@@ -313,6 +321,11 @@ TEST (TrackingOptionsConfig, ReadsTheTrackSectionAndNamesTheConfigForABadValue)
   }
   // Beyond int's range: refused, not wrapped round to 1.
   EXPECT_THROW (loadTrackingOptions (LaunchConfig::parse ("track:\n  identity_frames: 4294967297\n", "w.yaml")), FileError);
+
+  // The shipped tracked frames: level 5 kept from the previous frame, levels 3 and 4 sampled a level sparser.
+  const TrackingOptions shipped = loadTrackingOptions (LaunchConfig::load (MLW_SOURCE_DIR "/launch_configs/track_bu4dfe.yaml"));
+  EXPECT_EQ (shipped.tracked_surface_passes, (std::vector<int> {6, 5, 4, 1, 1, 0}));
+  EXPECT_EQ (shipped.tracked_vertex_sampling_levels, (std::vector<int> {2, 2, 2, 1, 0}));
 }
 
 TEST_F (SequenceTrackerTest, FrameQualityIsTheTrueMedianOverCorrespondedVertices)

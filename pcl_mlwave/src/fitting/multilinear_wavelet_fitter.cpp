@@ -715,7 +715,10 @@ private:
     temporalForms (stage, temporal, temporal_at_coefficients);
     // Vertex terms at the vertices of level + vertexSamplingLevels (level) only, weighted up by the sampling ratio.
     const int finest = model_.getHierarchy ().finestLevel ();
-    const int sampling = options_.vertexSamplingLevels (level_);
+    const std::vector<int>& start_sampling = start_.vertex_sampling_levels_per_level;
+    const int sampling = level_ < static_cast<int> (start_sampling.size ())
+                           ? start_sampling[static_cast<std::size_t> (level_)]
+                           : options_.vertexSamplingLevels (level_);
     const int sample_level = sampling < 0 ? finest : std::min (finest, level_ + sampling);
     const Precomputed* stencils = smoothing > 0.0 ? &fitter_.smoothingTerms (sample_level) : nullptr;
     const auto sampled = [&] (int g) { return vertex_level_[static_cast<std::size_t> (g)] <= sample_level; };

@@ -23,6 +23,10 @@ TrackingOptions::validate () const
   for (int passes : tracked_surface_passes)
     if (passes < 0)
       throw InvalidInputError ("track.surface_passes must be >= 0, not " + std::to_string (passes));
+  for (int levels : tracked_vertex_sampling_levels)
+    if (levels < -1)
+      throw InvalidInputError ("track.vertex_sampling_levels_per_level must hold values >= -1, not " +
+                               std::to_string (levels));
   const auto nonNegative = [] (double value) { return std::isfinite (value) && value >= 0.0; };
   if (!nonNegative (pose_prior_weight))
     throw InvalidInputError ("track.pose_prior_weight must be finite and >= 0");
@@ -37,6 +41,7 @@ loadTrackingOptions (const LaunchConfig& config, TrackingOptions options)
 {
   config.assign ("track.identity_frames", options.identity_frames);
   config.assign ("track.surface_passes", options.tracked_surface_passes);
+  config.assign ("track.vertex_sampling_levels_per_level", options.tracked_vertex_sampling_levels);
   if (const auto weight = config.getDouble ("track.pose_prior_weight"))
     options.pose_prior_weight = *weight;
   return options;
@@ -111,6 +116,7 @@ SequenceTracker::nextStart (bool has_landmarks) const
   start.fit_expression = true;
   start.previous_shape = previousShape ();
   start.surface_passes = options_.tracked_surface_passes;
+  start.vertex_sampling_levels_per_level = options_.tracked_vertex_sampling_levels;
   start.pose_prior_weight = options_.pose_prior_weight;
   if (options_.pose_prior_weight > 0.0)
     start.pose_prior = state_.predictedSimilarity ();
@@ -128,6 +134,7 @@ SequenceTracker::restartStart (bool has_landmarks) const
   start.expression_weights = fitter_.getModel ().getCoefficients ().expression_mean;
   start.previous_shape = Eigen::Matrix3Xd ();
   start.surface_passes.clear ();
+  start.vertex_sampling_levels_per_level.clear ();
   return start;
 }
 

@@ -38,6 +38,10 @@ struct FittingStart
   /** Surface passes per level for this fit (FittingOptions::surface_passes' meaning); empty: the options'. A tracked
     * frame starts next to its answer and may need fewer. */
   std::vector<int> surface_passes;
+  /** Vertex sampling per level for this fit (FittingOptions::vertex_sampling_levels_per_level's meaning); levels
+    * beyond the list, and every level when it is empty, sample as the options say. A tracked frame may sample a
+    * level more sparsely than a static fit, whose pairs must move the face from the mean. */
+  std::vector<int> vertex_sampling_levels_per_level;
   /** rho_P: every surface pose step is pulled towards \a pose_prior (a tracked frame: the pose its motion so far
     * predicts), weighted as rho_L is against the surface; 0 (or no pose_prior): no pull. */
   double pose_prior_weight = 0.0;

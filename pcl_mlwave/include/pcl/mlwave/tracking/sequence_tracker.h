@@ -51,6 +51,10 @@ struct TrackingOptions
     * degraded frame's refit (restartStart: the fitter's own); empty: the fitter's, as for the first frame. A tracked
     * frame starts from the previous frame's answer, so a level may get none (its weights stay the previous frame's). */
   std::vector<int> tracked_surface_passes;
+  /** Vertex sampling per level of every frame after the first (FittingOptions::vertex_sampling_levels_per_level's
+    * meaning; levels beyond the list sample as the fitter's options say), but a degraded frame's refit; empty: the
+    * fitter's. */
+  std::vector<int> tracked_vertex_sampling_levels;
 
   /** rho_P (FittingStart::pose_prior_weight): the pose steps of every frame after the first are pulled towards the
     * pose the last two frames' motion predicts (constant velocity; the previous frame's pose after one); 0: none.
@@ -81,7 +85,7 @@ struct TrackingOptions
 };
 
 /** \brief \a defaults with the `track:` keys of \a config applied: identity_frames, surface_passes
-  * (tracked_surface_passes), pose_prior_weight; FileError naming the config for a malformed value. Other track keys (landmark_mapping)
+  * (tracked_surface_passes), vertex_sampling_levels_per_level (tracked_vertex_sampling_levels), pose_prior_weight; FileError naming the config for a malformed value. Other track keys (landmark_mapping)
   * are the caller's. */
 TrackingOptions
 loadTrackingOptions (const LaunchConfig& config, TrackingOptions defaults = TrackingOptions ());
