@@ -3,9 +3,11 @@
 // optimised on its own) runs in the same process, so that the ratio of the two holds on a noisy machine.
 //   build/benchmarks/bench_fit --benchmark_repetitions=3
 // BM_CorrespondenceSearch/0 and /1: one correspondence search without and with the previous search's hints;
+// BM_PoseStep/0 and /1: one pose step run to a negligible step or stopped at the fitter's motion tolerance;
 // BM_AutomaticInitialisation: the pose search of a fit without landmarks.
 #include <pcl/mlwave/fitting/automatic_initialisation.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
+#include <pcl/mlwave/fitting/similarity_refinement.h>
 #include <pcl/mlwave/io/mesh_io.h>
 #include <pcl/mlwave/io/model_io.h>
 #include <pcl/mlwave/template/landmark_mapping.h>
@@ -13,6 +15,8 @@
 #include <pcl/mlwave/common/statistics.h>
 
 #include <benchmark/benchmark.h>
+
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cmath>
@@ -98,6 +102,49 @@ BM_CorrespondenceSearch (benchmark::State& state)
   state.counters["paired"] = found;
 }
 
+/** One pose step of the surface stage (refineSimilarity as the fitter calls it: Huber 1 mm, scale free, 5 steps) over
+  * the pairs of a fit of the sample, from its pose moved by 0.05 degrees and 0.1 mm (a late pass's start); range 0:
+  * until the step itself is negligible, 1: until it moves the face by less than the fitter's kPoseStepMotionMm
+  * (1e-3 mm). Counters: the steps taken and how far the two answers' faces lie apart (max over vertices, mm). */
+void
+BM_PoseStep (benchmark::State& state)
+{
+  Sample& s = sample ();
+  static const FitResult fit = [&] {
+    s.fitter->setOptions (loadFittingOptions (LaunchConfig::load (MLW_SOURCE_DIR "/launch_configs/fit_static.yaml")));
+    return s.fitter->fit (*s.target, s.landmarks);
+  } ();
+  const std::vector<NearestTargetPoint> nearest =
+    s.target->nearest (fit.fitted_vertices, 1, s.model->getFaceTemplate ().mask (), 10.0);
+  std::vector<Eigen::Index> paired;
+  for (std::size_t g = 0; g < nearest.size (); ++g)
+    if (nearest[g].index >= 0)
+      paired.push_back (static_cast<Eigen::Index> (g));
+  SimilarityRefinementProblem problem;
+  problem.model_points = fit.model_shape (Eigen::all, paired);
+  problem.targets.resize (3, problem.model_points.cols ());
+  problem.normals.resize (3, problem.model_points.cols ());
+  for (std::size_t k = 0; k < paired.size (); ++k) {
+    const int p = nearest[static_cast<std::size_t> (paired[k])].index;
+    problem.targets.col (static_cast<Eigen::Index> (k)) = s.target->points ().col (p);
+    problem.normals.col (static_cast<Eigen::Index> (k)) = s.target->normals ().col (p);
+  }
+  SimilarityTransform start = fit.similarity;
+  start.rotation = Eigen::AngleAxisd (0.05 * M_PI / 180.0, Eigen::Vector3d::UnitY ()).toRotationMatrix () * start.rotation;
+  start.translation += Eigen::Vector3d (0.1, 0.0, 0.0);
+  SimilarityRefinementOptions options;
+  SimilarityRefinementOptions converged = options;
+  options.min_step_motion = state.range (0) ? 1e-3 : 0.0;
+  SimilarityRefinementResult result;
+  for (auto _ : state)
+    result = refineSimilarity (start, problem, options);
+  const SimilarityRefinementResult reference = refineSimilarity (start, problem, converged);
+  state.counters["steps"] = result.iterations;
+  state.counters["apart_mm"] =
+    (result.transform.apply (fit.model_shape) - reference.transform.apply (fit.model_shape)).colwise ().norm ().maxCoeff ();
+  state.counters["pairs"] = static_cast<double> (paired.size ());
+}
+
 /** The pose search of a fit without landmarks (initialisePoseAutomatically with fit_static.yaml's `initialisation:`
   * section) on the sample, on range (0) threads: compare with BM_FitLevelStatic in the same run. */
 void
@@ -121,6 +168,7 @@ void BM_FitPaperSmooth (benchmark::State& state) { fitSample (state, "fit_smooth
 } // namespace
 
 BENCHMARK (BM_CorrespondenceSearch)->Arg (0)->Arg (1)->Unit (benchmark::kMillisecond);
+BENCHMARK (BM_PoseStep)->Arg (0)->Arg (1)->Unit (benchmark::kMillisecond);
 BENCHMARK (BM_AutomaticInitialisation)->Arg (1)->Unit (benchmark::kSecond)->Iterations (3)->UseRealTime ();
 BENCHMARK (BM_FitLevelStatic)->Arg (2)->Arg (1)->Unit (benchmark::kSecond)->Iterations (1)->UseRealTime ();
 BENCHMARK (BM_FitLevelSmooth)->Arg (2)->Unit (benchmark::kSecond)->Iterations (1)->UseRealTime ();

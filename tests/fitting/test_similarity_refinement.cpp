@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -96,6 +97,31 @@ TEST (SimilarityRefinement, CorrectsATenPercentScaleAndFiveDegreeRotationFromThe
   EXPECT_LT (rotationErrorDeg (refined.transform, truth), 1e-4);
   EXPECT_LT ((refined.transform.translation - truth.translation).norm (), 1e-3);
   EXPECT_LT (refined.final_cost, 1e-8 * refined.initial_cost);
+}
+
+TEST (SimilarityRefinement, AMotionToleranceStopsOnceAStepMovesThePointsLessAndLandsWithinIt)
+{
+  // Noisy pairs with spikes under a Huber loss (the fitter's pose step): the reweighting converges step by step, so
+  // run to a negligible step the refinement takes several more steps than the ones that move the points; with a
+  // tolerance it stops at the first step that moves no point by more than it, within it of the full answer.
+  const SimilarityTransform truth = truePose ();
+  const SimilarityRefinementProblem problem = problemOn (truth, 40, 0.3, 0.08, 3);
+  SimilarityRefinementOptions options;
+  options.iterations = 12;
+  const SimilarityRefinementResult full = refineSimilarity (wrongStart (truth), problem, options);
+  options.min_step_motion = 1e-3;
+  const SimilarityRefinementResult stopped = refineSimilarity (wrongStart (truth), problem, options);
+  EXPECT_GE (stopped.iterations, 2);
+  EXPECT_LT (stopped.iterations, full.iterations);
+  double apart = 0.0;
+  for (Eigen::Index i = 0; i < problem.model_points.cols (); ++i)
+    apart = std::max (apart, (stopped.transform.apply (Eigen::Vector3d (problem.model_points.col (i))) -
+                              full.transform.apply (Eigen::Vector3d (problem.model_points.col (i)))).norm ());
+  EXPECT_LT (apart, 1e-3) << stopped.iterations << " of " << full.iterations << " steps";
+  EXPECT_GE (stopped.final_cost, full.final_cost);
+  // Too large a tolerance stops after the first step.
+  options.min_step_motion = 1e3;
+  EXPECT_EQ (refineSimilarity (wrongStart (truth), problem, options).iterations, 1);
 }
 
 TEST (SimilarityRefinement, ARobustLossIgnoresSpikesThatPlainSquaresFollow)

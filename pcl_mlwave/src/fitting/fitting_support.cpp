@@ -141,6 +141,7 @@ refineSurfaceSimilarity (const SimilarityTransform& similarity, const Eigen::Mat
   refinement.loss = options.surface_loss == SurfaceLoss::None ? SurfaceLoss::Huber : options.surface_loss;
   refinement.loss_scale = options.surface_loss_scale;
   refinement.fit_scale = options.similarity_refinement_scale;
+  refinement.min_step_motion = kPoseStepMotionMm;
   return refineSimilarity (similarity, problem, refinement);
 }
 

@@ -74,10 +74,14 @@ struct PosePrior
   double weight = 0.0;
 };
 
+/** A pose step stops once its last step moves the face by less (mm): the correspondences it feeds are searched on
+  * scans with ~1 mm point spacing and 0.3 mm noise, and each further step moves it about ten times less. */
+constexpr double kPoseStepMotionMm = 1e-3;
+
 /** \brief The pose step of the surface stage: \a similarity refined from every vertex of \a model_shape (model
   * frame) with a correspondence, and from the landmarks (model frame, data frame) weighted as the surface stage's
   * landmark term, rho_L |X| / |L| with |X| = \a unmasked, and pulled by \a prior. Returns \a similarity unchanged
-  * when the refinement is off or has too few pairs. */
+  * when the refinement is off or has too few pairs. Stops at kPoseStepMotionMm. */
 SimilarityRefinementResult
 refineSurfaceSimilarity (const SimilarityTransform& similarity, const Eigen::Matrix3Xd& model_shape,
                          const std::vector<int>& correspondence, const FittingTarget& target,

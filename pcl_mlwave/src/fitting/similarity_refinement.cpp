@@ -201,6 +201,15 @@ refineSimilarity (const SimilarityTransform& start, const SimilarityRefinementPr
       break;
     if (std::abs (step[0]) < 1e-8 && step.segment<3> (1).norm () < 1e-8 && step.segment<3> (4).norm () < 1e-6)
       break;
+    if (options.min_step_motion > 0.0 && pairs > 0) {
+      // x' = e^ds R (x - c) + c + dt moves x by at most (|e^ds - 1| + e^ds |w|) |x - c| + |dt|.
+      const double radius = std::sqrt ((moved.colwise () - centre).colwise ().squaredNorm ().maxCoeff ());
+      const double growth = std::exp (step[0]);
+      const double motion = (std::abs (growth - 1.0) + growth * step.segment<3> (1).norm ()) * radius +
+                            step.segment<3> (4).norm ();
+      if (motion < options.min_step_motion)
+        break;
+    }
   }
   result.final_cost = current_cost;
   result.refined = true;

@@ -59,6 +59,10 @@ struct SimilarityRefinementOptions
   double loss_scale = 1.0;              ///< mm
   bool fit_scale = true;                ///< false: rotation and translation only
   int min_pairs = 30;                   ///< fewer surface pairs (and no landmarks): the start is kept
+  /** Stop once an accepted step moves no point by more than this (mm, a bound over the points' extent about the
+    * centroid); 0: only when the step itself is negligible (1e-8 in scale and rotation, 1e-6 mm in translation). The
+    * reweighting converges linearly, about tenfold per step, so the last steps of a converged pose move microns. */
+  double min_step_motion = 0.0;
 };
 
 /** \brief What a refinement did. */
