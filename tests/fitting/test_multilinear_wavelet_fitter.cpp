@@ -486,8 +486,11 @@ TEST (MultilinearWaveletFitter, RejectsBadStartsOptionsAndTargets)
   FittingStart start;
   start.identity_weights = Eigen::MatrixXd::Zero (2, 5);
   fitter.setOptions (smallModelOptions ());
-  EXPECT_THROW (fitter.fit (target, landmarksOn (model->getFaceTemplate (), truth.shape, SimilarityTransform ()), start),
-                InvalidInputError);
+  const LandmarkSet landmarks = landmarksOn (model->getFaceTemplate (), truth.shape, SimilarityTransform ());
+  EXPECT_THROW (fitter.fit (target, landmarks, start), InvalidInputError);
+  FittingStart sampled;
+  sampled.vertex_sampling_levels_per_level = {2, -2};
+  EXPECT_THROW (fitter.fit (target, landmarks, sampled), InvalidInputError);
 }
 
 /** Landmarks that a wrong similarity would give: \a truth scaled by 1.1 and turned by 5 degrees about their centroid. */

@@ -280,6 +280,10 @@ public:
     box_mean_ << k.identity_mean, k.expression_mean;
     box_stddev_.resize (m2_ + m3_, n);
     box_stddev_ << k.identity_stddev, k.expression_stddev;
+    for (int levels : start.vertex_sampling_levels_per_level)
+      if (levels < -1)
+        throw InvalidInputError ("fit start: vertex sampling levels must be >= -1 (every vertex), not " +
+                                 std::to_string (levels));
     if (start.previous_shape.size () && start.previous_shape.cols () != face_.numVertices ())
       throw InvalidInputError ("fit start: the previous shape has " + std::to_string (start.previous_shape.cols ()) +
                                " vertices, the template " + std::to_string (face_.numVertices ()));

@@ -85,8 +85,8 @@ struct TrackingOptions
 };
 
 /** \brief \a defaults with the `track:` keys of \a config applied: identity_frames, surface_passes
-  * (tracked_surface_passes), vertex_sampling_levels_per_level (tracked_vertex_sampling_levels), pose_prior_weight; FileError naming the config for a malformed value. Other track keys (landmark_mapping)
-  * are the caller's. */
+  * (tracked_surface_passes), vertex_sampling_levels_per_level (tracked_vertex_sampling_levels), pose_prior_weight;
+  * FileError naming the config for a malformed value. Other track keys (landmark_mapping) are the caller's. */
 TrackingOptions
 loadTrackingOptions (const LaunchConfig& config, TrackingOptions defaults = TrackingOptions ());
 
