@@ -52,6 +52,18 @@ sample ()
   return s;
 }
 
+/** The sample fitted once with fit_static.yaml: the pairs and pose the search and pose-step benchmarks start from. */
+const FitResult&
+shippedFit ()
+{
+  static const FitResult fit = [] {
+    Sample& s = sample ();
+    s.fitter->setOptions (loadFittingOptions (LaunchConfig::load (MLW_SOURCE_DIR "/launch_configs/fit_static.yaml")));
+    return s.fitter->fit (*s.target, s.landmarks);
+  } ();
+  return fit;
+}
+
 /** One fit with the shipped launch config \a config, the solver and thread count given. */
 void
 fitSample (benchmark::State& state, const char* config, FittingSolver solver)
@@ -83,10 +95,7 @@ void
 BM_CorrespondenceSearch (benchmark::State& state)
 {
   Sample& s = sample ();
-  static const FitResult fit = [&] {
-    s.fitter->setOptions (loadFittingOptions (LaunchConfig::load (MLW_SOURCE_DIR "/launch_configs/fit_static.yaml")));
-    return s.fitter->fit (*s.target, s.landmarks);
-  } ();
+  const FitResult& fit = shippedFit ();
   const std::vector<std::uint8_t>& mask = s.model->getFaceTemplate ().mask ();
   const std::vector<NearestTargetPoint> before = s.target->nearest (fit.fitted_vertices, 1, mask, 10.0);
   std::vector<int> hints;
@@ -110,10 +119,7 @@ void
 BM_PoseStep (benchmark::State& state)
 {
   Sample& s = sample ();
-  static const FitResult fit = [&] {
-    s.fitter->setOptions (loadFittingOptions (LaunchConfig::load (MLW_SOURCE_DIR "/launch_configs/fit_static.yaml")));
-    return s.fitter->fit (*s.target, s.landmarks);
-  } ();
+  const FitResult& fit = shippedFit ();
   const std::vector<NearestTargetPoint> nearest =
     s.target->nearest (fit.fitted_vertices, 1, s.model->getFaceTemplate ().mask (), 10.0);
   std::vector<Eigen::Index> paired;
