@@ -242,7 +242,7 @@ FittingTarget::nearest (const Eigen::Matrix3Xd& queries, unsigned threads, const
   // nearest () finds it.
   const auto slightlyBeyond = [] (double squared) { return squared * (1.0 + 1e-9) + 1e-300; };
   const double limit = std::isfinite (max_distance) ? max_distance * max_distance : std::numeric_limits<double>::infinity ();
-  const double bound = std::isfinite (limit) ? slightlyBeyond (limit) : limit;
+  const double bound = slightlyBeyond (limit);  // infinite stays infinite
   detail::parallelFor<Eigen::Index> (queries.cols (), threads, [&] (Eigen::Index i) {
     if (!skip.empty () && skip[static_cast<std::size_t> (i)])
       return;
