@@ -75,6 +75,13 @@ solveBounded (ceres::Problem& problem, int free_parameters, const FittingOptions
     // (two sweeps over the Jacobian per iteration, on one thread in Ceres 2.1) changed no figure of the validation
     // sets (docs/ARCHITECTURE.md, "Fitting speed").
     solver_options.jacobi_scaling = false;
+    // A bounded problem runs Ceres' projected Armijo line search along every step. With Ceres' default cubic
+    // interpolation its first trial also evaluates the gradient (every Jacobian) at the candidate, which only a
+    // later contraction would use; bisection needs the cost alone. Where the full step is accepted (every step of
+    // the validation fits and sequences) the step is the same; a static fit's line searches took 0.33-0.41 s, now
+    // 0.11-0.14 s (docs/ARCHITECTURE.md, "Fitting speed"). The small dense problems (the per-coefficient reference
+    // solver, the global baseline) keep Ceres' default, and with it their documented figures.
+    solver_options.line_search_interpolation_type = ceres::BISECTION;
   }
   solver_options.max_num_iterations = options.max_solver_iterations;
   solver_options.function_tolerance = options.solver_function_tolerance;
