@@ -1,11 +1,11 @@
-// The one bounded Levenberg-Marquardt solve of both fitters (src/fitting/bounded_solve.h): it reaches a bounded
-// optimum, and its projected line search costs residuals only, never a Jacobian the step does not need.
+// The one bounded Levenberg-Marquardt solve of both fitters (src/fitting/bounded_solve.h): on the level problems'
+// conjugate-gradient path it reaches a bounded optimum, and its projected line search costs residuals only, never a
+// Jacobian the step does not need.
 #include "fitting/bounded_solve.h"
 
 #include <ceres/sized_cost_function.h>
 
 #include <gtest/gtest.h>
-
 
 namespace {
 
