@@ -4,6 +4,8 @@ foreach(source ${bench_sources})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE pcl_mlwave benchmark::benchmark Threads::Threads)
+  # Internals a benchmark measures directly, as the tests do (bench_fit's pose step: the fitter's own problem).
+  target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}/pcl_mlwave/src")
   get_filename_component(shared_dir "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
   target_compile_definitions(${name} PRIVATE MLW_ICT_DIR="${shared_dir}/data/ict-facekit" MLW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()

@@ -3,8 +3,10 @@
 // optimised on its own) runs in the same process, so that the ratio of the two holds on a noisy machine.
 //   build/benchmarks/bench_fit --benchmark_repetitions=3
 // BM_CorrespondenceSearch/0 and /1: one correspondence search without and with the previous search's hints;
-// BM_PoseStep/0 and /1: one pose step run to a negligible step or stopped at the fitter's motion tolerance;
+// BM_PoseStep/0 and /1: one pose step of the fitter run to a negligible step or stopped at its motion tolerance;
 // BM_AutomaticInitialisation: the pose search of a fit without landmarks.
+#include "fitting/fitting_support.h"
+
 #include <pcl/mlwave/fitting/automatic_initialisation.h>
 #include <pcl/mlwave/fitting/multilinear_wavelet_fitter.h>
 #include <pcl/mlwave/fitting/similarity_refinement.h>
@@ -111,36 +113,40 @@ BM_CorrespondenceSearch (benchmark::State& state)
   state.counters["paired"] = found;
 }
 
-/** One pose step of the surface stage (refineSimilarity as the fitter calls it: Huber 1 mm, scale free, 5 steps) over
-  * the pairs of a fit of the sample, from its pose moved by 0.05 degrees and 0.1 mm (a late pass's start); range 0:
-  * until the step itself is negligible, 1: until it moves the face by less than the fitter's kPoseStepMotionMm
-  * (1e-3 mm). Counters: the steps taken and how far the two answers' faces lie apart (max over vertices, mm). */
+/** One pose step of the surface stage as the fitter runs it (fitting_detail::surfaceSimilarityProblem and
+  * surfaceSimilarityOptions with fit_static.yaml: the finest level's pairs, the landmarks, the scale prior), over a fit
+  * of the sample, from its pose moved by 0.05 degrees and 0.1 mm (a late pass's start); range 0: until the step itself
+  * is negligible, 1: stopped at the fitter's kPoseStepMotionMm. Counters: the steps taken and how far the two answers'
+  * faces lie apart (max over vertices, mm). */
 void
 BM_PoseStep (benchmark::State& state)
 {
   Sample& s = sample ();
   const FitResult& fit = shippedFit ();
-  const std::vector<NearestTargetPoint> nearest =
-    s.target->nearest (fit.fitted_vertices, 1, s.model->getFaceTemplate ().mask (), 10.0);
-  std::vector<Eigen::Index> paired;
-  for (std::size_t g = 0; g < nearest.size (); ++g)
-    if (nearest[g].index >= 0)
-      paired.push_back (static_cast<Eigen::Index> (g));
-  SimilarityRefinementProblem problem;
-  problem.model_points = fit.model_shape (Eigen::all, paired);
-  problem.targets.resize (3, problem.model_points.cols ());
-  problem.normals.resize (3, problem.model_points.cols ());
-  for (std::size_t k = 0; k < paired.size (); ++k) {
-    const int p = nearest[static_cast<std::size_t> (paired[k])].index;
-    problem.targets.col (static_cast<Eigen::Index> (k)) = s.target->points ().col (p);
-    problem.normals.col (static_cast<Eigen::Index> (k)) = s.target->normals ().col (p);
+  const FittingOptions fitting = loadFittingOptions (LaunchConfig::load (MLW_SOURCE_DIR "/launch_configs/fit_static.yaml"));
+  const FaceTemplate& face = s.model->getFaceTemplate ();
+  const int finest = s.model->getHierarchy ().finestLevel ();
+  const std::vector<int> pairs =
+    fitting_detail::findCorrespondences (face, fit.fitted_vertices, *s.target, fitting, fitting_detail::FarDistances::Skipped,
+                                         finest)
+      .index;
+  const LandmarkSet on_model = s.fitter->modelLandmarks (fit.model_shape, s.landmarks);
+  Eigen::Matrix3Xd model_landmarks (3, static_cast<Eigen::Index> (on_model.size ()));
+  Eigen::Matrix3Xd data_landmarks (3, model_landmarks.cols ());
+  for (std::size_t i = 0; i < on_model.size (); ++i) {
+    model_landmarks.col (static_cast<Eigen::Index> (i)) = on_model[i].position;
+    data_landmarks.col (static_cast<Eigen::Index> (i)) = s.landmarks.find (on_model[i].name)->position;
   }
+  const SimilarityRefinementProblem problem = fitting_detail::surfaceSimilarityProblem (
+    fit.model_shape, pairs, *s.target, model_landmarks, data_landmarks, static_cast<int> (face.numUnmasked ()), fitting);
   SimilarityTransform start = fit.similarity;
   start.rotation = Eigen::AngleAxisd (0.05 * M_PI / 180.0, Eigen::Vector3d::UnitY ()).toRotationMatrix () * start.rotation;
   start.translation += Eigen::Vector3d (0.1, 0.0, 0.0);
-  SimilarityRefinementOptions options;
+  SimilarityRefinementOptions options = fitting_detail::surfaceSimilarityOptions (fitting);
   SimilarityRefinementOptions converged = options;
-  options.min_step_motion = state.range (0) ? 1e-3 : 0.0;
+  converged.min_step_motion = 0.0;
+  if (!state.range (0))
+    options = converged;
   SimilarityRefinementResult result;
   for (auto _ : state)
     result = refineSimilarity (start, problem, options);
@@ -148,7 +154,7 @@ BM_PoseStep (benchmark::State& state)
   state.counters["steps"] = result.iterations;
   state.counters["apart_mm"] =
     (result.transform.apply (fit.model_shape) - reference.transform.apply (fit.model_shape)).colwise ().norm ().maxCoeff ();
-  state.counters["pairs"] = static_cast<double> (paired.size ());
+  state.counters["pairs"] = static_cast<double> (problem.model_points.cols ());
 }
 
 /** The pose search of a fit without landmarks (initialisePoseAutomatically with fit_static.yaml's `initialisation:`

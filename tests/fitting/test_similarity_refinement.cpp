@@ -5,7 +5,6 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -113,10 +112,8 @@ TEST (SimilarityRefinement, AMotionToleranceStopsOnceAStepMovesThePointsLessAndL
   const SimilarityRefinementResult stopped = refineSimilarity (wrongStart (truth), problem, options);
   EXPECT_GE (stopped.iterations, 2);
   EXPECT_LT (stopped.iterations, full.iterations);
-  double apart = 0.0;
-  for (Eigen::Index i = 0; i < problem.model_points.cols (); ++i)
-    apart = std::max (apart, (stopped.transform.apply (Eigen::Vector3d (problem.model_points.col (i))) -
-                              full.transform.apply (Eigen::Vector3d (problem.model_points.col (i)))).norm ());
+  const double apart =
+    (stopped.transform.apply (problem.model_points) - full.transform.apply (problem.model_points)).colwise ().norm ().maxCoeff ();
   EXPECT_LT (apart, 1e-3) << stopped.iterations << " of " << full.iterations << " steps";
   EXPECT_GE (stopped.final_cost, full.final_cost);
   // Too large a tolerance stops after the first step.

@@ -77,9 +77,8 @@ solveBounded (ceres::Problem& problem, int free_parameters, const FittingOptions
     solver_options.jacobi_scaling = false;
     // A bounded problem runs Ceres' projected Armijo line search along every step. With Ceres' default cubic
     // interpolation its first trial also evaluates the gradient (every Jacobian) at the candidate, which only a
-    // later contraction would use; bisection needs the cost alone. Where the full step is accepted (every step of
-    // the validation fits and sequences) the step is the same; a static fit's line searches took 0.33-0.41 s, now
-    // 0.11-0.14 s (docs/ARCHITECTURE.md, "Fitting speed"). The small dense problems (the per-coefficient reference
+    // later contraction would use; bisection needs the cost alone, and where the full step is accepted the step is
+    // the same (docs/ARCHITECTURE.md, "Fitting speed"). The small dense problems (the per-coefficient reference
     // solver, the global baseline) keep Ceres' default, and with it their documented figures.
     solver_options.line_search_interpolation_type = ceres::BISECTION;
   }

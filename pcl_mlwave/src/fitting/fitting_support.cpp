@@ -97,11 +97,11 @@ assembleFitResult (Eigen::Matrix3Xd model_shape, const SimilarityTransform& simi
   return result;
 }
 
-SimilarityRefinementResult
-refineSurfaceSimilarity (const SimilarityTransform& similarity, const Eigen::Matrix3Xd& model_shape,
-                         const std::vector<int>& correspondence, const FittingTarget& target,
-                         const Eigen::Matrix3Xd& model_landmarks, const Eigen::Matrix3Xd& data_landmarks, int unmasked,
-                         const FittingOptions& options, const PosePrior& prior)
+SimilarityRefinementProblem
+surfaceSimilarityProblem (const Eigen::Matrix3Xd& model_shape, const std::vector<int>& correspondence,
+                          const FittingTarget& target, const Eigen::Matrix3Xd& model_landmarks,
+                          const Eigen::Matrix3Xd& data_landmarks, int unmasked, const FittingOptions& options,
+                          const PosePrior& prior)
 {
   Eigen::Index pairs = 0;
   for (int p : correspondence)
@@ -134,6 +134,12 @@ refineSurfaceSimilarity (const SimilarityTransform& similarity, const Eigen::Mat
     problem.prior_targets = prior.reference->apply (prior.points);
     problem.prior_weight = prior.weight * unmasked / static_cast<double> (prior.points.cols ());
   }
+  return problem;
+}
+
+SimilarityRefinementOptions
+surfaceSimilarityOptions (const FittingOptions& options)
+{
   SimilarityRefinementOptions refinement;
   refinement.iterations = options.similarity_refinement_iterations;
   // The pose is refined robustly even when the weight solves use plain squares: a few spikes or an occluder
@@ -142,7 +148,19 @@ refineSurfaceSimilarity (const SimilarityTransform& similarity, const Eigen::Mat
   refinement.loss_scale = options.surface_loss_scale;
   refinement.fit_scale = options.similarity_refinement_scale;
   refinement.min_step_motion = kPoseStepMotionMm;
-  return refineSimilarity (similarity, problem, refinement);
+  return refinement;
+}
+
+SimilarityRefinementResult
+refineSurfaceSimilarity (const SimilarityTransform& similarity, const Eigen::Matrix3Xd& model_shape,
+                         const std::vector<int>& correspondence, const FittingTarget& target,
+                         const Eigen::Matrix3Xd& model_landmarks, const Eigen::Matrix3Xd& data_landmarks, int unmasked,
+                         const FittingOptions& options, const PosePrior& prior)
+{
+  return refineSimilarity (similarity,
+                           surfaceSimilarityProblem (model_shape, correspondence, target, model_landmarks,
+                                                     data_landmarks, unmasked, options, prior),
+                           surfaceSimilarityOptions (options));
 }
 
 } // namespace fitting_detail

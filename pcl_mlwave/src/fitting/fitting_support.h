@@ -78,10 +78,22 @@ struct PosePrior
   * scans with ~1 mm point spacing and 0.3 mm noise, and each further step moves it about ten times less. */
 constexpr double kPoseStepMotionMm = 1e-3;
 
-/** \brief The pose step of the surface stage: \a similarity refined from every vertex of \a model_shape (model
-  * frame) with a correspondence, and from the landmarks (model frame, data frame) weighted as the surface stage's
-  * landmark term, rho_L |X| / |L| with |X| = \a unmasked, and pulled by \a prior. Returns \a similarity unchanged
-  * when the refinement is off or has too few pairs. Stops at kPoseStepMotionMm. */
+/** \brief The problem of the surface stage's pose step: every vertex of \a model_shape (model frame) with a
+  * correspondence, the landmarks (model frame, data frame) weighted as the surface stage's landmark term,
+  * rho_L |X| / |L| with |X| = \a unmasked, the options' scale prior, and the pull of \a prior. */
+SimilarityRefinementProblem
+surfaceSimilarityProblem (const Eigen::Matrix3Xd& model_shape, const std::vector<int>& correspondence,
+                          const FittingTarget& target, const Eigen::Matrix3Xd& model_landmarks,
+                          const Eigen::Matrix3Xd& data_landmarks, int unmasked, const FittingOptions& options,
+                          const PosePrior& prior = PosePrior ());
+
+/** \brief How the surface stage's pose step runs: the options' iterations and scale, robustly (Huber where the weight
+  * solves use plain squares), stopped at kPoseStepMotionMm. */
+SimilarityRefinementOptions
+surfaceSimilarityOptions (const FittingOptions& options);
+
+/** \brief The pose step of the surface stage: \a similarity refined on surfaceSimilarityProblem as
+  * surfaceSimilarityOptions say. Returns \a similarity unchanged when it has too few pairs. */
 SimilarityRefinementResult
 refineSurfaceSimilarity (const SimilarityTransform& similarity, const Eigen::Matrix3Xd& model_shape,
                          const std::vector<int>& correspondence, const FittingTarget& target,
