@@ -27,7 +27,14 @@ fit:
   max_normal_angle_deg: 180       # 180: no normal test (the reference MLW fitter has none)
   vertex_sampling_levels: 2       # level-l problems use the vertices of level l+2 (-1: all, the reference)
   landmark_weight: 1.0            # rho_L during initialisation
-  max_solver_iterations: 10      # Levenberg-Marquardt iterations per solve
+  max_solver_iterations: 10      # Levenberg-Marquardt iterations per solve, at most
+  # Active-set rounds: each solve runs in rounds of 3 iterations, the weights that sit on their box bound with the
+  # cost pushing outwards held before each round. Ceres projects steps computed without the bounds onto the box,
+  # and with a third of the weights on a bound the smoothed solves crawled through all 10 iterations. With the
+  # rounds and a solve stopped once an iteration lowers the cost by under 0.1 %: the validation sets' figures up
+  # by 1.4-3.5 points at about 0.6x the time (docs/ARCHITECTURE.md, "Fitting speed").
+  active_set_iterations: 3
+  solver_function_tolerance: 1e-3
   max_linear_solver_iterations: 20  # conjugate-gradient steps per iteration (level problems)
   initial_trust_region_radius: 0.1  # small: large steps projected onto the box bounds get rejected
   threads: 0                      # all cores

@@ -267,6 +267,42 @@ TEST (MultilinearWaveletFitter, WeightsStayInsideTheBoxWhenTheScanLiesOutsideIt)
   EXPECT_GT (largest, 0.99);
 }
 
+TEST (MultilinearWaveletFitter, ActiveSetRoundsKeepTheBoxAndFitCloserWhereItBinds)
+{
+  // A face of one standard deviation, beyond the surface stage's box (0.5, widened to what initialisation
+  // reached), under smoothing: many weights end on a bound, where Ceres' projected steps lose most of their
+  // predicted decrease. Rounds that hold those weights keep every weight in the box and, in the same iteration
+  // budget, lay the face closer to the truth (1.57 against 1.73 mm rms when written).
+  const auto model = landmarkedModel ();
+  const Truth truth = truthOf (*model, 1.0, 13);
+  const SimilarityTransform similarity = knownSimilarity ();
+  const FittingTarget target = cleanScan (model->getFaceTemplate (), truth.shape, similarity);
+  const LandmarkSet landmarks = landmarksOn (model->getFaceTemplate (), truth.shape, similarity);
+  FittingOptions options = smallModelOptions ();
+  options.smoothing_weight = 10.0;
+  MultilinearWaveletFitter fitter (model);
+  fitter.setOptions (options);
+  const FitResult projected = fitter.fit (target, landmarks);
+  options.active_set_iterations = 2;
+  fitter.setOptions (options);
+  const FitResult rounds = fitter.fit (target, landmarks);
+  const MultilinearWaveletModel::Coefficients& k = model->getCoefficients ();
+  const auto largestZ = [] (const Eigen::MatrixXd& w, const Eigen::MatrixXd& mean, const Eigen::MatrixXd& stddev) {
+    double largest = 0.0;
+    for (Eigen::Index i = 0; i < w.size (); ++i)
+      if (stddev.data ()[i] >= 1e-9)
+        largest = std::max (largest, std::abs (w.data ()[i] - mean.data ()[i]) / stddev.data ()[i]);
+    return largest;
+  };
+  EXPECT_LE (largestZ (rounds.identity_weights, k.identity_mean, k.identity_stddev), 1.0 + 1e-9);
+  EXPECT_LE (largestZ (rounds.expression_weights, k.expression_mean, k.expression_stddev), 1.0 + 1e-9);
+  const auto rms = [&] (const FitResult& fit) {
+    return std::sqrt ((fit.model_shape - truth.shape).colwise ().squaredNorm ().mean ());
+  };
+  EXPECT_LT (rms (rounds), 0.95 * rms (projected));
+  EXPECT_LT (rounds.report.passes.back ().final_cost, projected.report.passes.back ().final_cost);
+}
+
 TEST (MultilinearWaveletFitter, SmoothingStencilsComputedOnFirstUseGiveTheFitsOfAFreshFitter)
 {
   // The fitter computes the smoothing stencils of a level's vertices when a problem first needs them: a fit that
@@ -644,6 +680,8 @@ TEST (FittingOptions, LaunchConfigKeysOverrideDefaultsAndUnknownKeysAreErrors)
     EXPECT_NE (std::string (error.what ()).find ("w.yaml"), std::string::npos) << error.what ();
   }
   EXPECT_THROW (loadFittingOptions (LaunchConfig::parse ("fit:\n  threads: 4294967298\n", "t.yaml")), FileError);
+  EXPECT_EQ (loadFittingOptions (LaunchConfig::parse ("fit:\n  active_set_iterations: 4\n", "a.yaml")).active_set_iterations, 4);
+  EXPECT_THROW (loadFittingOptions (LaunchConfig::parse ("fit:\n  active_set_iterations: -1\n", "a.yaml")), FileError);
 }
 
 TEST (FittingOptions, TheShippedLaunchConfigsLoad)
@@ -675,6 +713,10 @@ TEST (FittingOptions, TheShippedLaunchConfigsLoad)
   EXPECT_EQ (fit_static.maxNormalAngleDeg (2), 50.0);
   EXPECT_EQ (fit_smooth.surface_box_half_width, recommended.surface_box_half_width);
   EXPECT_EQ (fit_smooth.similarity_refinement_last_level, recommended.similarity_refinement_last_level);
+  // The smoothed fit solves in active-set rounds; the static fit, tracking and the paper's constants in one solve.
+  EXPECT_EQ (fit_smooth.active_set_iterations, 3);
+  EXPECT_EQ (fit_smooth.solver_function_tolerance, 1e-3);
+  EXPECT_EQ (fit_static.active_set_iterations, 0);
   const FittingOptions fit_paper = loadFittingOptions (LaunchConfig::load (MLW_SOURCE_DIR "/launch_configs/fit_paper.yaml"));
   const FittingOptions paper;
   EXPECT_EQ (fit_paper.surface_box_half_width, 0.5);

@@ -5,6 +5,8 @@
 
 #include <ceres/solver.h>
 
+#include <algorithm>
+
 namespace pcl {
 namespace mlwave {
 namespace fitting_detail {
@@ -13,6 +15,8 @@ int
 BoxPrior::bound (ceres::Problem& problem, double* block, int size, const double* mean, const double* stddev,
                  const double* reference, double lambda, const std::vector<bool>& fit)
 {
+  Bounded bounded;
+  bounded.block = block;
   int free_components = 0;
   std::vector<int> held;
   for (int j = 0; j < size; ++j) {
@@ -25,7 +29,18 @@ BoxPrior::bound (ceres::Problem& problem, double* block, int size, const double*
       ++free_components;
     problem.SetParameterLowerBound (block, j, bounds.lower);
     problem.SetParameterUpperBound (block, j, bounds.upper);
+    bounded.lower.push_back (bounds.lower);
+    bounded.upper.push_back (bounds.upper);
+    bounded.free.push_back (!bounds.held);
   }
+  hold (problem, block, size, held, free_components);
+  bounded_.push_back (std::move (bounded));
+  return free_components;
+}
+
+void
+BoxPrior::hold (ceres::Problem& problem, double* block, int size, const std::vector<int>& held, int free_components)
+{
   if (free_components == 0)
     problem.SetParameterBlockConstant (block);
   else if (hold_by_manifold_ && !held.empty ()) {
@@ -33,6 +48,44 @@ BoxPrior::bound (ceres::Problem& problem, double* block, int size, const double*
     if (!manifold)
       manifold = std::make_unique<ceres::SubsetManifold> (size, held);
     problem.SetManifold (block, manifold.get ());
+  }
+}
+
+int
+BoxPrior::holdPushedOut (ceres::Problem& problem, unsigned threads)
+{
+  if (!hold_by_manifold_)
+    throw MlwException ("fitting: holding weights on their bounds needs the box prior's manifolds");
+  // Every block variable and without a manifold, so that the gradient has every component.
+  ceres::Problem::EvaluateOptions evaluate;
+  evaluate.num_threads = static_cast<int> (std::max (1u, threads));
+  for (const Bounded& bounded : bounded_) {
+    problem.SetParameterBlockVariable (bounded.block);
+    problem.SetManifold (bounded.block, nullptr);
+    evaluate.parameter_blocks.push_back (bounded.block);
+  }
+  std::vector<double> gradient;
+  if (!problem.Evaluate (evaluate, nullptr, nullptr, &gradient, nullptr))
+    throw MlwException ("fitting: the cost's gradient could not be evaluated");
+  int free_components = 0;
+  std::size_t offset = 0;
+  for (const Bounded& bounded : bounded_) {
+    const int size = static_cast<int> (bounded.free.size ());
+    int free_here = 0;
+    std::vector<int> held;
+    for (int j = 0; j < size; ++j) {
+      const double value = bounded.block[j], g = gradient[offset + static_cast<std::size_t> (j)];
+      const double margin = 1e-9 * (bounded.upper[j] - bounded.lower[j]);
+      // Descent moves along -g: out through the lower bound when g > 0, through the upper one when g < 0.
+      const bool pushed_out = (g > 0.0 && value <= bounded.lower[j] + margin) || (g < 0.0 && value >= bounded.upper[j] - margin);
+      if (bounded.free[static_cast<std::size_t> (j)] && !pushed_out)
+        ++free_here;
+      else
+        held.push_back (j);
+    }
+    offset += static_cast<std::size_t> (size);
+    hold (problem, bounded.block, size, held, free_here);
+    free_components += free_here;
   }
   return free_components;
 }
@@ -102,6 +155,8 @@ solveBounded (ceres::Problem& problem, int free_parameters, const FittingOptions
   outcome.evaluation_seconds = summary.residual_evaluation_time_in_seconds + summary.jacobian_evaluation_time_in_seconds;
   outcome.linear_solver_seconds = summary.linear_solver_time_in_seconds;
   outcome.ceres_seconds = summary.total_time_in_seconds;
+  outcome.final_trust_region_radius =
+    summary.iterations.empty () ? options.initial_trust_region_radius : summary.iterations.back ().trust_region_radius;
   for (auto it = summary.iterations.rbegin (); it != summary.iterations.rend (); ++it)
     if (it->iteration > 0 && it->step_is_successful) {
       const double before = it->cost + it->cost_change;
@@ -109,6 +164,41 @@ solveBounded (ceres::Problem& problem, int free_parameters, const FittingOptions
       break;
     }
   return outcome;
+}
+
+SolveOutcome
+solveBoundedActiveSet (ceres::Problem& problem, BoxPrior& box, const FittingOptions& options, unsigned threads)
+{
+  SolveOutcome total;
+  FittingOptions round = options;
+  bool first = true;
+  for (int done = 0; done < options.max_solver_iterations;) {
+    const int free_parameters = box.holdPushedOut (problem, threads);
+    if (free_parameters == 0)
+      break;
+    round.max_solver_iterations = std::min (options.active_set_iterations, options.max_solver_iterations - done);
+    const SolveOutcome outcome = solveBounded (problem, free_parameters, round, threads);
+    box.restore ();
+    if (first)
+      total.initial_cost = outcome.initial_cost;
+    first = false;
+    total.final_cost = outcome.final_cost;
+    total.iterations += outcome.iterations;
+    total.unsuccessful_steps += outcome.unsuccessful_steps;
+    total.converged = outcome.converged;
+    if (outcome.last_relative_decrease > 0.0)
+      total.last_relative_decrease = outcome.last_relative_decrease;
+    total.preprocess_seconds += outcome.preprocess_seconds;
+    total.evaluation_seconds += outcome.evaluation_seconds;
+    total.linear_solver_seconds += outcome.linear_solver_seconds;
+    total.ceres_seconds += outcome.ceres_seconds;
+    total.final_trust_region_radius = outcome.final_trust_region_radius;
+    round.initial_trust_region_radius = outcome.final_trust_region_radius;
+    done += outcome.iterations;
+    if (outcome.converged || outcome.iterations == 0)
+      break;
+  }
+  return total;
 }
 
 } // namespace fitting_detail

@@ -33,12 +33,28 @@ public:
     * none free is set constant. \a fit (size components) says which components may move. */
   int bound (ceres::Problem& problem, double* block, int size, const double* mean, const double* stddev,
              const double* reference, double lambda, const std::vector<bool>& fit);
+  /** \brief Holds, besides the components bound () holds, every free component that sits on a bound of its box
+    * while the cost's gradient pushes it out of the box, and frees the others again; returns how many are free.
+    * The gradient is evaluated at the blocks' current values (one Problem::Evaluate). Needs hold_by_manifold. */
+  int holdPushedOut (ceres::Problem& problem, unsigned threads);
   /** \brief Puts the held components back to their values (the solver may move them by the rounding width). */
   void restore () const;
 
 private:
+  /** One bounded block: its box and which components bound () left free. */
+  struct Bounded
+  {
+    double* block = nullptr;
+    std::vector<double> lower, upper;
+    std::vector<bool> free;
+  };
+
+  /** Holds the components \a held of \a block: constant when none is free, else by a SubsetManifold. */
+  void hold (ceres::Problem& problem, double* block, int size, const std::vector<int>& held, int free_components);
+
   bool hold_by_manifold_ = false;
   std::vector<std::pair<double*, double>> held_;
+  std::vector<Bounded> bounded_;
   std::map<std::vector<int>, std::unique_ptr<ceres::Manifold>> manifolds_;  ///< one per pattern of held components
 };
 
@@ -56,6 +72,7 @@ struct SolveOutcome
   double evaluation_seconds = 0.0;     ///< residuals and Jacobians
   double linear_solver_seconds = 0.0;
   double ceres_seconds = 0.0;          ///< all of Ceres::Solve
+  double final_trust_region_radius = 0.0;
 };
 
 /** \brief Copies the solver's figures of \a outcome into \a pass. */
@@ -72,6 +89,15 @@ enum class LinearSolverChoice { Automatic, Dense };
 SolveOutcome
 solveBounded (ceres::Problem& problem, int free_parameters, const FittingOptions& options, unsigned threads,
               LinearSolverChoice choice = LinearSolverChoice::Automatic);
+
+/** \brief solveBounded in rounds of options.active_set_iterations iterations (max_solver_iterations in all): before
+  * each round \a box holds the components its bounds stop (BoxPrior::holdPushedOut), and each round starts from the
+  * trust region the last one ended with. Why: Ceres computes every step without the bounds and projects it onto
+  * the box; with a third or more of the weights on a bound, the projection removes most of the decrease the step
+  * was predicted to give, so the trust region shrinks and the solve crawls. Held, those weights leave the step,
+  * and the step the solver computes is the one it takes. Ends early when a round converges. */
+SolveOutcome
+solveBoundedActiveSet (ceres::Problem& problem, BoxPrior& box, const FittingOptions& options, unsigned threads);
 
 } // namespace fitting_detail
 } // namespace mlwave

@@ -106,6 +106,7 @@ FittingOptions::validate () const
   require (initial_trust_region_radius > 0.0 && std::isfinite (initial_trust_region_radius),
            "initial_trust_region_radius must be finite and > 0");
   require (max_linear_solver_iterations >= 1, "max_linear_solver_iterations must be >= 1");
+  require (active_set_iterations >= 0, "active_set_iterations must be >= 0 (0: one solve per pass)");
   require (min_landmarks >= 3, "min_landmarks must be >= 3 (a similarity needs 3 points)");
   require (nonNegative (max_landmark_surface_distance), "max_landmark_surface_distance must be finite and >= 0");
 }
@@ -193,6 +194,7 @@ loadFittingOptions (const LaunchConfig& config, FittingOptions options)
   set ("max_linear_solver_iterations", options.max_linear_solver_iterations);
   set ("solver_function_tolerance", options.solver_function_tolerance);
   set ("initial_trust_region_radius", options.initial_trust_region_radius);
+  set ("active_set_iterations", options.active_set_iterations);
   if (const auto threads = config.getInteger ("fit.threads")) {
     if (*threads < 0 || *threads > std::numeric_limits<unsigned>::max ())
       throw FileError (config.source (), "'fit.threads' must be >= 0 and fit an unsigned int");

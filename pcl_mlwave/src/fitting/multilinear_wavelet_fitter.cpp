@@ -675,7 +675,10 @@ private:
     }
     if (free_parameters == 0)
       return SolveOutcome ();
-    const SolveOutcome outcome = fitting_detail::solveBounded (problem, free_parameters, options_, threads);
+    // The active set is the level solver's: the per-coefficient reference keeps the authors' single solve.
+    const SolveOutcome outcome = options_.active_set_iterations > 0 && options_.solver == FittingSolver::LevelProblem
+                                   ? fitting_detail::solveBoundedActiveSet (problem, box, options_, threads)
+                                   : fitting_detail::solveBounded (problem, free_parameters, options_, threads);
     box.restore ();
     return outcome;
   }

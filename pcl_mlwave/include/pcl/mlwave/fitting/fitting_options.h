@@ -140,6 +140,13 @@ struct FittingOptions
     * steps are projected onto the box and rejected, which on the sample scan cost half of all iterations;
     * 0.1 left one rejection in 330 and gave the best fit. */
   double initial_trust_region_radius = 0.1;
+  /** Level problems (solver: level): 0 runs each solve as one Ceres solve. N > 0 runs it in rounds of N iterations
+    * (max_solver_iterations in all), holding before each round the weights that sit on a bound of their box while
+    * the cost pushes them out of it, the trust region carried from round to round (fitting_detail::
+    * solveBoundedActiveSet). Ceres projects steps computed without the bounds onto the box, and on a face fit a
+    * third or more of the weights end on a bound, so the projected steps keep little of the decrease they promised
+    * and the trust region shrinks; fit_smooth.yaml uses it (docs/ARCHITECTURE.md, "Fitting speed"). */
+  int active_set_iterations = 0;
   /** Conjugate-gradient iterations per Levenberg-Marquardt step of a level problem. */
   int max_linear_solver_iterations = 20;
   /** Worker threads (nearest neighbours, Ceres); 0 = all cores. */
