@@ -32,7 +32,7 @@ fit:
   # cost pushing outwards held before each round. Ceres projects steps computed without the bounds onto the box,
   # and with a third of the weights on a bound the smoothed solves crawled through all 10 iterations. With the
   # rounds and a solve stopped once an iteration lowers the cost by under 0.1 %: the validation sets' figures up
-  # by 1.4-3.5 points at about 0.6x the time (docs/ARCHITECTURE.md, "Fitting speed").
+  # by 1.4-5.2 points at 0.6-0.8x the time, the unseen test sets mixed (docs/ARCHITECTURE.md, "Fitting speed").
   active_set_iterations: 3
   solver_function_tolerance: 1e-3
   max_linear_solver_iterations: 20  # conjugate-gradient steps per iteration (level problems)
