@@ -272,7 +272,7 @@ TEST (MultilinearWaveletFitter, ActiveSetRoundsKeepTheBoxAndFitCloserWhereItBind
   // A face of one standard deviation, beyond the surface stage's box (0.5, widened to what initialisation
   // reached), under smoothing: many weights end on a bound, where Ceres' projected steps lose most of their
   // predicted decrease. Rounds that hold those weights keep every weight in the box and, in the same iteration
-  // budget, lay the face closer to the truth (1.57 against 1.73 mm rms when written).
+  // budget, lay the face closer to the truth.
   const auto model = landmarkedModel ();
   const Truth truth = truthOf (*model, 1.0, 13);
   const SimilarityTransform similarity = knownSimilarity ();

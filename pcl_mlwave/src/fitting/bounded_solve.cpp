@@ -64,8 +64,20 @@ BoxPrior::holdPushedOut (ceres::Problem& problem, unsigned threads)
     problem.SetManifold (bounded.block, nullptr);
     evaluate.parameter_blocks.push_back (bounded.block);
   }
+  // A component off its bounds stays free whatever the gradient: where none is on one (a level's first pass
+  // starts inside its box), the gradient is not needed.
+  const auto onLower = [] (const Bounded& b, int j) {
+    return b.block[j] <= b.lower[static_cast<std::size_t> (j)] + 1e-9 * (b.upper[static_cast<std::size_t> (j)] - b.lower[static_cast<std::size_t> (j)]);
+  };
+  const auto onUpper = [] (const Bounded& b, int j) {
+    return b.block[j] >= b.upper[static_cast<std::size_t> (j)] - 1e-9 * (b.upper[static_cast<std::size_t> (j)] - b.lower[static_cast<std::size_t> (j)]);
+  };
+  bool any_on_bound = false;
+  for (const Bounded& bounded : bounded_)
+    for (int j = 0; j < static_cast<int> (bounded.free.size ()) && !any_on_bound; ++j)
+      any_on_bound = bounded.free[static_cast<std::size_t> (j)] && (onLower (bounded, j) || onUpper (bounded, j));
   std::vector<double> gradient;
-  if (!problem.Evaluate (evaluate, nullptr, nullptr, &gradient, nullptr))
+  if (any_on_bound && !problem.Evaluate (evaluate, nullptr, nullptr, &gradient, nullptr))
     throw MlwException ("fitting: the cost's gradient could not be evaluated");
   int free_components = 0;
   std::size_t offset = 0;
@@ -74,10 +86,9 @@ BoxPrior::holdPushedOut (ceres::Problem& problem, unsigned threads)
     int free_here = 0;
     std::vector<int> held;
     for (int j = 0; j < size; ++j) {
-      const double value = bounded.block[j], g = gradient[offset + static_cast<std::size_t> (j)];
-      const double margin = 1e-9 * (bounded.upper[j] - bounded.lower[j]);
+      const double g = any_on_bound ? gradient[offset + static_cast<std::size_t> (j)] : 0.0;
       // Descent moves along -g: out through the lower bound when g > 0, through the upper one when g < 0.
-      const bool pushed_out = (g > 0.0 && value <= bounded.lower[j] + margin) || (g < 0.0 && value >= bounded.upper[j] - margin);
+      const bool pushed_out = (g > 0.0 && onLower (bounded, j)) || (g < 0.0 && onUpper (bounded, j));
       if (bounded.free[static_cast<std::size_t> (j)] && !pushed_out)
         ++free_here;
       else
