@@ -85,6 +85,22 @@ rmsVertexError (const Eigen::Matrix3Xd& a, const Eigen::Matrix3Xd& b)
   return std::sqrt ((a - b).colwise ().squaredNorm ().mean ());
 }
 
+/** The largest |w - mean| / stddev over a fit's identity and expression weights, skipping the components the
+  * training never moved (rounding-level spreads): at most lambda where the box held. */
+double
+largestBoxDistance (const FitResult& fit, const MultilinearWaveletModel::Coefficients& k)
+{
+  double largest = 0.0;
+  const auto scan = [&] (const Eigen::MatrixXd& w, const Eigen::MatrixXd& mean, const Eigen::MatrixXd& stddev) {
+    for (Eigen::Index i = 0; i < w.size (); ++i)
+      if (stddev.data ()[i] >= 1e-9)
+        largest = std::max (largest, std::abs (w.data ()[i] - mean.data ()[i]) / stddev.data ()[i]);
+  };
+  scan (fit.identity_weights, k.identity_mean, k.identity_stddev);
+  scan (fit.expression_weights, k.expression_mean, k.expression_stddev);
+  return largest;
+}
+
 TEST (MultilinearWaveletFitter, RecoversAKnownSimilarityAndShapeFromACleanScan)
 {
   const CleanCase scan = cleanCase (0.3, 11);
@@ -252,18 +268,8 @@ TEST (MultilinearWaveletFitter, WeightsStayInsideTheBoxWhenTheScanLiesOutsideIt)
   const MultilinearWaveletModel::Coefficients& k = model->getCoefficients ();
   // Initialisation allows lambda = 1, surface fitting 0.5 widened to what initialisation reached: never
   // beyond one standard deviation, and the box is active somewhere.
-  double largest = 0.0;
-  const auto check = [&] (const Eigen::MatrixXd& w, const Eigen::MatrixXd& mean, const Eigen::MatrixXd& stddev) {
-    for (Eigen::Index i = 0; i < w.size (); ++i) {
-      if (stddev.data ()[i] < 1e-9)
-        continue;  // components the training never moved (rounding-level spreads)
-      const double z = std::abs (w.data ()[i] - mean.data ()[i]) / stddev.data ()[i];
-      EXPECT_LE (z, 1.0 + 1e-9) << "entry " << i << " w " << w.data ()[i] << " mean " << mean.data ()[i] << " sd " << stddev.data ()[i];
-      largest = std::max (largest, z);
-    }
-  };
-  check (fit.identity_weights, k.identity_mean, k.identity_stddev);
-  check (fit.expression_weights, k.expression_mean, k.expression_stddev);
+  const double largest = largestBoxDistance (fit, k);
+  EXPECT_LE (largest, 1.0 + 1e-9);
   EXPECT_GT (largest, 0.99);
 }
 
@@ -286,20 +292,8 @@ TEST (MultilinearWaveletFitter, ActiveSetRoundsKeepTheBoxAndFitCloserWhereItBind
   options.active_set_iterations = 2;
   fitter.setOptions (options);
   const FitResult rounds = fitter.fit (target, landmarks);
-  const MultilinearWaveletModel::Coefficients& k = model->getCoefficients ();
-  const auto largestZ = [] (const Eigen::MatrixXd& w, const Eigen::MatrixXd& mean, const Eigen::MatrixXd& stddev) {
-    double largest = 0.0;
-    for (Eigen::Index i = 0; i < w.size (); ++i)
-      if (stddev.data ()[i] >= 1e-9)
-        largest = std::max (largest, std::abs (w.data ()[i] - mean.data ()[i]) / stddev.data ()[i]);
-    return largest;
-  };
-  EXPECT_LE (largestZ (rounds.identity_weights, k.identity_mean, k.identity_stddev), 1.0 + 1e-9);
-  EXPECT_LE (largestZ (rounds.expression_weights, k.expression_mean, k.expression_stddev), 1.0 + 1e-9);
-  const auto rms = [&] (const FitResult& fit) {
-    return std::sqrt ((fit.model_shape - truth.shape).colwise ().squaredNorm ().mean ());
-  };
-  EXPECT_LT (rms (rounds), 0.95 * rms (projected));
+  EXPECT_LE (largestBoxDistance (rounds, model->getCoefficients ()), 1.0 + 1e-9);
+  EXPECT_LT (rmsVertexError (rounds.model_shape, truth.shape), 0.95 * rmsVertexError (projected.model_shape, truth.shape));
   EXPECT_LT (rounds.report.passes.back ().final_cost, projected.report.passes.back ().final_cost);
 }
 

@@ -15,8 +15,7 @@ int
 BoxPrior::bound (ceres::Problem& problem, double* block, int size, const double* mean, const double* stddev,
                  const double* reference, double lambda, const std::vector<bool>& fit)
 {
-  Bounded bounded;
-  bounded.block = block;
+  bounded_.push_back ({block, lower_.size (), size});
   int free_components = 0;
   std::vector<int> held;
   for (int j = 0; j < size; ++j) {
@@ -29,12 +28,11 @@ BoxPrior::bound (ceres::Problem& problem, double* block, int size, const double*
       ++free_components;
     problem.SetParameterLowerBound (block, j, bounds.lower);
     problem.SetParameterUpperBound (block, j, bounds.upper);
-    bounded.lower.push_back (bounds.lower);
-    bounded.upper.push_back (bounds.upper);
-    bounded.free.push_back (!bounds.held);
+    lower_.push_back (bounds.lower);
+    upper_.push_back (bounds.upper);
+    free_.push_back (bounds.held ? 0 : 1);
   }
   hold (problem, block, size, held, free_components);
-  bounded_.push_back (std::move (bounded));
   return free_components;
 }
 
@@ -65,37 +63,35 @@ BoxPrior::holdPushedOut (ceres::Problem& problem, unsigned threads)
     evaluate.parameter_blocks.push_back (bounded.block);
   }
   // A component off its bounds stays free whatever the gradient: where none is on one (a level's first pass
-  // starts inside its box), the gradient is not needed.
-  const auto onLower = [] (const Bounded& b, int j) {
-    return b.block[j] <= b.lower[static_cast<std::size_t> (j)] + 1e-9 * (b.upper[static_cast<std::size_t> (j)] - b.lower[static_cast<std::size_t> (j)]);
-  };
-  const auto onUpper = [] (const Bounded& b, int j) {
-    return b.block[j] >= b.upper[static_cast<std::size_t> (j)] - 1e-9 * (b.upper[static_cast<std::size_t> (j)] - b.lower[static_cast<std::size_t> (j)]);
-  };
+  // starts inside its box), the gradient is not needed. Flat entry i = b.offset + j is block b's component j.
+  const auto onLower = [&] (std::size_t i, double x) { return x <= lower_[i] + 1e-9 * (upper_[i] - lower_[i]); };
+  const auto onUpper = [&] (std::size_t i, double x) { return x >= upper_[i] - 1e-9 * (upper_[i] - lower_[i]); };
   bool any_on_bound = false;
-  for (const Bounded& bounded : bounded_)
-    for (int j = 0; j < static_cast<int> (bounded.free.size ()) && !any_on_bound; ++j)
-      any_on_bound = bounded.free[static_cast<std::size_t> (j)] && (onLower (bounded, j) || onUpper (bounded, j));
+  for (const Bounded& b : bounded_)
+    for (int j = 0; j < b.size && !any_on_bound; ++j) {
+      const std::size_t i = b.offset + static_cast<std::size_t> (j);
+      any_on_bound = free_[i] && (onLower (i, b.block[j]) || onUpper (i, b.block[j]));
+    }
   std::vector<double> gradient;
   if (any_on_bound && !problem.Evaluate (evaluate, nullptr, nullptr, &gradient, nullptr))
     throw MlwException ("fitting: the cost's gradient could not be evaluated");
+  // The gradient lists the blocks in evaluate.parameter_blocks' order, bounded_'s, so its entries are the flat ones.
   int free_components = 0;
-  std::size_t offset = 0;
-  for (const Bounded& bounded : bounded_) {
-    const int size = static_cast<int> (bounded.free.size ());
+  std::vector<int> held;
+  for (const Bounded& b : bounded_) {
     int free_here = 0;
-    std::vector<int> held;
-    for (int j = 0; j < size; ++j) {
-      const double g = any_on_bound ? gradient[offset + static_cast<std::size_t> (j)] : 0.0;
+    held.clear ();
+    for (int j = 0; j < b.size; ++j) {
+      const std::size_t i = b.offset + static_cast<std::size_t> (j);
+      const double g = any_on_bound ? gradient[i] : 0.0;
       // Descent moves along -g: out through the lower bound when g > 0, through the upper one when g < 0.
-      const bool pushed_out = (g > 0.0 && onLower (bounded, j)) || (g < 0.0 && onUpper (bounded, j));
-      if (bounded.free[static_cast<std::size_t> (j)] && !pushed_out)
+      const bool pushed_out = (g > 0.0 && onLower (i, b.block[j])) || (g < 0.0 && onUpper (i, b.block[j]));
+      if (free_[i] && !pushed_out)
         ++free_here;
       else
         held.push_back (j);
     }
-    offset += static_cast<std::size_t> (size);
-    hold (problem, bounded.block, size, held, free_here);
+    hold (problem, b.block, b.size, held, free_here);
     free_components += free_here;
   }
   return free_components;

@@ -41,12 +41,13 @@ public:
   void restore () const;
 
 private:
-  /** One bounded block: its box and which components bound () left free. */
+  /** One bounded block; its components' boxes and free flags are entries [offset, offset + size) of lower_,
+    * upper_ and free_ (flat, so that bounding a level's thousands of blocks allocates nothing per block). */
   struct Bounded
   {
     double* block = nullptr;
-    std::vector<double> lower, upper;
-    std::vector<bool> free;
+    std::size_t offset = 0;
+    int size = 0;
   };
 
   /** Holds the components \a held of \a block: constant when none is free, else by a SubsetManifold. */
@@ -55,6 +56,8 @@ private:
   bool hold_by_manifold_ = false;
   std::vector<std::pair<double*, double>> held_;
   std::vector<Bounded> bounded_;
+  std::vector<double> lower_, upper_;
+  std::vector<char> free_;  ///< 1: bound () left the component free
   std::map<std::vector<int>, std::unique_ptr<ceres::Manifold>> manifolds_;  ///< one per pattern of held components
 };
 
